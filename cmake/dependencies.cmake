@@ -1,0 +1,20 @@
+# Every third-party dependency is found here, once, from the Debian packages
+# that scripts/setup installs. Folders link the imported targets by name.
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)       # Eigen3::Eigen
+find_package(Ceres 2.1 REQUIRED)                  # Ceres::ceres
+find_package(nlohmann_json 3 REQUIRED)            # nlohmann_json::nlohmann_json
+find_package(CLI11 REQUIRED)                      # CLI11::CLI11
+find_package(tomlplusplus 3 REQUIRED)             # tomlplusplus::tomlplusplus
+find_package(nanoflann REQUIRED)                  # nanoflann::nanoflann
+find_package(Qhull QUIET)                         # mujoco's config needs it
+find_package(mujoco 2.2 REQUIRED)                 # mujoco::mujoco
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)   # PkgConfig::IPOPT
+if(ANKLETUNE_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+if(ANKLETUNE_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()

@@ -1,0 +1,17 @@
+# One GoogleTest binary per tests/<folder>/<unit>_test.cpp. Each folder's
+# CMakeLists.txt calls ankletune_add_folder_tests(<folder> LIBS ...).
+function(ankletune_add_folder_tests folder)
+  cmake_parse_arguments(A "" "" "LIBS" ${ARGN})
+  file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+  foreach(src ${tests})
+    get_filename_component(unit ${src} NAME_WE)
+    ankletune_add_test(NAME ${folder}_${unit} SOURCES ${src}
+      LIBS ${A_LIBS} LABELS ${folder})
+  endforeach()
+endfunction()
+
+foreach(dir controllers datasets gait ident sim tuning deploy reports app e2e)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
