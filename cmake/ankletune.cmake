@@ -24,8 +24,18 @@ endfunction()
 
 # ankletune_add_library(NAME <folder> SOURCES ... [DEPS ...] [PRIVATE_DEPS ...])
 # Creates target ankletune_<folder> (alias ankletune::<folder>).
+# A folder without sources yet is an INTERFACE library, so dependents link.
 function(ankletune_add_library)
   cmake_parse_arguments(A "" "NAME" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  if(NOT A_SOURCES)
+    add_library(ankletune_${A_NAME} INTERFACE)
+    add_library(ankletune::${A_NAME} ALIAS ankletune_${A_NAME})
+    target_include_directories(ankletune_${A_NAME} INTERFACE
+      $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
+      $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)
+    target_link_libraries(ankletune_${A_NAME} INTERFACE ${A_DEPS})
+    return()
+  endif()
   add_library(ankletune_${A_NAME} STATIC ${A_SOURCES})
   add_library(ankletune::${A_NAME} ALIAS ankletune_${A_NAME})
   ankletune_target_defaults(ankletune_${A_NAME})

@@ -1,0 +1,1 @@
+ankletune_add_folder_tests(controllers LIBS ankletune::controllers)

@@ -1,0 +1,1 @@
+ankletune_add_folder_tests(deploy LIBS ankletune::deploy)

@@ -1,0 +1,1 @@
+ankletune_add_folder_tests(ident LIBS ankletune::ident)

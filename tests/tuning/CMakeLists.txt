@@ -1,0 +1,1 @@
+ankletune_add_folder_tests(tuning LIBS ankletune::tuning)

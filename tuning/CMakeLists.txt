@@ -1,0 +1,5 @@
+# tuning/: stability cost, Ipopt problems, tuning jobs.
+file(GLOB_RECURSE ANKLETUNE_TUNING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+ankletune_add_library(NAME tuning
+  SOURCES ${ANKLETUNE_TUNING_SOURCES}
+  DEPS ankletune::sim ankletune::ident ankletune::gait ankletune::controllers ankletune::datasets PkgConfig::IPOPT Ceres::ceres Threads::Threads)
