@@ -21,6 +21,18 @@ const MarkerTrajectory* Session::MarkerForRole(const std::string& role) const {
   return markers.Find(it == meta.marker_map.end() ? role : it->second);
 }
 
+size_t GapReport::frames_filled() const {
+  size_t n = 0;
+  for (const auto& g : filled) n += g.length_frames;
+  return n;
+}
+
+size_t GapReport::frames_left() const {
+  size_t n = 0;
+  for (const auto& g : left) n += g.length_frames;
+  return n;
+}
+
 const char* ToString(Side side) { return side == Side::kLeft ? "left" : "right"; }
 
 const char* ToString(ControllerKind kind) {

@@ -116,12 +116,33 @@ struct GaitEvent {
   EventKind kind = EventKind::kFootStrike;
 };
 
+// A run of consecutive frames where a marker is missing (any of x, y, z NaN).
+struct MarkerGap {
+  std::string marker;         // column stem in the file
+  size_t start_frame = 0;     // index of the first missing frame
+  size_t length_frames = 0;
+  double start_time_s = 0.0;  // time of the first missing frame
+};
+
+// What gap filling did (datasets/gap_fill.h): gaps filled by cubic
+// interpolation, and gaps left NaN (too long, or at the start or end of the
+// recording) that later analysis uses to exclude the strides they touch.
+struct GapReport {
+  std::vector<MarkerGap> filled;
+  std::vector<MarkerGap> left;
+  size_t frames_filled() const;
+  size_t frames_left() const;
+};
+
 struct Session {
   SessionMeta meta;
   ProsthesisLog prosthesis;   // may be empty for non-prosthetic recordings
   MarkerSet markers;
   CopTrack cop;
   std::vector<GaitEvent> recorded_events;  // from events.csv, if present
+  // Filled by ReadSession: marker gaps filled and left (empty when the
+  // session was built in memory or read with gap filling off).
+  GapReport marker_gaps;
 
   // The marker for a role through meta.marker_map (identity if unmapped);
   // nullptr if the session has no such marker.
