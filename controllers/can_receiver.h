@@ -1,0 +1,150 @@
+// Device side of the parameter-download protocol (controllers/can_protocol.h,
+// docs/can-protocol.md): a receiver state machine that reassembles a stream
+// of numbered segments into the inactive one of two slots, checks the
+// envelope and the CRC-32, runs the device validator, and activates the
+// staged image only on COMMIT and only at a safe instant.
+//
+// Embedded rules: no heap, no exceptions, bounded buffers (two slots of
+// kCanSlotCapacityBytes and a kCanTxQueueDepth transmit queue), bounded
+// loops. The firmware calls HandleFrame() for every received frame, Poll()
+// from the control loop (it applies a pending commit when the hooks report
+// a safe instant and discards a transfer that stalled longer than
+// timeout_ms), and drains PopTx() into the CAN controller.
+//
+// Slots: A/B. The image is received into the slot that is not active; its
+// former content (the previous set) is lost when a transfer starts, so a
+// rollback is possible only until the next push begins. Slots model
+// non-volatile storage: Reset() (a power cycle) keeps them and loses the
+// transfer, the pending commit and the transmit queue.
+//
+// Example (firmware main loop):
+//   static CanReceiver rx(config, &hooks);
+//   rx.InstallActive(factory_image, sizeof factory_image, 0);
+//   on_can_frame: rx.HandleFrame(frame, now_ms);
+//   each 1 ms:    rx.Poll(now_ms); while (rx.PopTx(&f)) can_send(f);
+#ifndef ANKLETUNE_CONTROLLERS_CAN_RECEIVER_H_
+#define ANKLETUNE_CONTROLLERS_CAN_RECEIVER_H_
+
+#include <cstdint>
+
+#include "controllers/can_frame.h"
+#include "controllers/can_protocol.h"
+
+namespace ankletune::controllers {
+
+inline constexpr uint32_t kCanSlotCapacityBytes = 16384;
+inline constexpr int kCanTxQueueDepth = 8;
+
+// What the receiver asks of the rest of the firmware.
+class CanDeviceHooks {
+ public:
+  // 0 when the image may be staged, else an abort code (for a parameter
+  // block: kValidationBase + ParameterFault, or kTooLarge / kLengthMismatch).
+  virtual uint32_t ValidateImage(const uint8_t* image, uint32_t size) = 0;
+  // True at an instant when parameters may change (standstill or swing).
+  virtual bool IsSafeInstant() = 0;
+  // Called once when a committed image becomes the active set.
+  virtual void ApplyImage(const uint8_t* image, uint32_t size) = 0;
+
+ protected:
+  ~CanDeviceHooks() = default;
+};
+
+struct CanReceiverConfig {
+  uint8_t node_id = 1;               // 1..127
+  uint16_t schema_id = 0;            // accepted envelope schema id
+  uint32_t firmware_version = 0;     // must lie in the envelope's [min, max]
+  uint32_t timeout_ms = 500;         // stalled transfer is discarded after this
+  uint8_t block_size = 127;          // segments per block, 1..127
+
+  bool IsValid() const {
+    return node_id >= kCanMinNode && node_id <= kCanMaxNode && block_size >= 1 &&
+           block_size <= kCanMaxSeq && timeout_ms > 0;
+  }
+};
+
+enum class CanSlotState : uint8_t {
+  kEmpty = 0,
+  kReceiving = 1,
+  kStaged = 2,    // complete, verified, awaiting COMMIT
+  kActive = 3,
+  kPrevious = 4,  // was active; ROLLBACK target
+};
+
+struct CanSlot {
+  uint8_t image[kCanSlotCapacityBytes];
+  uint32_t size;
+  uint32_t crc32;
+  uint32_t generation;
+  CanSlotState state;
+};
+
+class CanReceiver {
+ public:
+  // hooks must outlive the receiver. An invalid config leaves the receiver
+  // ignoring every frame (config_ok() is false).
+  CanReceiver(const CanReceiverConfig& config, CanDeviceHooks* hooks);
+
+  // Boot: puts a (factory or stored) image into slot 0 as the active set.
+  // Returns false if it is too large or the hooks refuse it.
+  bool InstallActive(const uint8_t* image, uint32_t size, uint32_t generation);
+
+  void HandleFrame(const CanFrame& frame, uint32_t now_ms);
+  void Poll(uint32_t now_ms);
+  // Next frame to transmit; false when the queue is empty.
+  bool PopTx(CanFrame* out);
+  // Power cycle: transfer, pending commit and queue lost; slots kept.
+  void Reset();
+
+  bool config_ok() const { return config_ok_; }
+  bool receiving() const { return receiving_; }
+  bool commit_pending() const { return pending_slot_ >= 0; }
+  int active_index() const { return active_; }
+  const CanSlot& slot(int i) const { return slots_[i & 1]; }
+  const CanSlot& active() const { return slots_[active_]; }
+  uint32_t tx_overflows() const { return tx_overflows_; }
+
+ private:
+  void HandleCommand(const CanFrame& frame, uint32_t now_ms);
+  void HandleSegment(const CanFrame& frame, uint32_t now_ms);
+  void OnInitiate(const CanFrame& frame, uint32_t now_ms);
+  void OnEnd(const CanFrame& frame);
+  void OnCommit(uint32_t crc, bool rollback);
+  void OnRead(const CanFrame& frame);
+  void SendBlockAck();
+  void CheckEnvelope();
+  void Discard();
+  void Abort(uint32_t code);
+  void Push(const CanFrame& frame);
+  bool TryActivatePending();
+  uint32_t SegmentCount() const;
+
+  CanReceiverConfig config_;
+  CanDeviceHooks* hooks_;
+  bool config_ok_;
+  bool fd_ = false;
+  CanSlot slots_[2];
+  int active_ = 0;
+  int pending_slot_ = -1;  // slot awaiting a safe instant, -1 if none
+  // Transfer state.
+  bool receiving_ = false;
+  bool envelope_checked_ = false;
+  uint8_t token_ = 0;
+  uint8_t segment_bytes_ = kCanClassicSegmentBytes;
+  uint8_t last_seq_ = 0;
+  uint32_t total_bytes_ = 0;
+  uint32_t received_bytes_ = 0;
+  uint32_t block_end_ = 0;  // segment index that closes the current block
+  uint32_t last_activity_ms_ = 0;
+  uint8_t envelope_bytes_[kCanEnvelopeBytes];
+  CanEnvelope envelope_{};
+  // Transmit ring.
+  CanFrame tx_[kCanTxQueueDepth];
+  int tx_head_ = 0;
+  int tx_count_ = 0;
+  uint32_t tx_overflows_ = 0;
+};
+
+}  // namespace ankletune::controllers
+
+#endif  // ANKLETUNE_CONTROLLERS_CAN_RECEIVER_H_
