@@ -1,0 +1,171 @@
+#include "tuning/trust_region.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "tuning/smooth_nlp.h"
+#include "tuning/synthetic_cost.h"
+
+namespace ankletune::tuning {
+namespace {
+
+// The admittance tuning space: K_d [N·m/deg], K [-], B_d [N·m·s/deg].
+ParameterSpace AdmittanceSpace() {
+  ParameterSpace s;
+  s.names = {"K_d_nm_per_deg", "K", "B_d_nms_per_deg"};
+  s.lower = {5.0, 0.0, 0.0};
+  s.upper = {25.0, 1.0, 0.05};
+  s.start = {15.0, 0.45, 0.0};
+  return s;
+}
+
+SyntheticCostOptions NoisyBowl(const ParameterSpace& s, double noise_sd) {
+  SyntheticCostOptions o;
+  o.optimum = {18.3, 0.62, 0.021};
+  o.range = {s.upper[0] - s.lower[0], s.upper[1] - s.lower[1], s.upper[2] - s.lower[2]};
+  o.curvature = {4.0, 3.0, 2.0};
+  o.cross = 1.0;
+  o.noise_sd = noise_sd;
+  return o;
+}
+
+// Largest error as a fraction of each variable's range.
+double RangeError(const ParameterSpace& s, const std::vector<double>& x,
+                  const std::vector<double>& truth) {
+  double worst = 0.0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    worst = std::max(worst, std::abs(x[i] - truth[i]) / (s.upper[i] - s.lower[i]));
+  }
+  return worst;
+}
+
+constexpr double kNoiseSd = 0.002;          // cost units; the bowl rises ~0.1 over 15 % of range
+constexpr double kRangeTolerance = 0.01;    // 1 % of each variable's range
+constexpr int kEvaluationBudget = 40;
+
+TEST(TrustRegionTest, FindsKnownOptimumOfNoisyCostWithin40Evaluations) {
+  const ParameterSpace space = AdmittanceSpace();
+  const SyntheticCostOptions bowl = NoisyBowl(space, kNoiseSd);
+  TrustRegionOptions options;
+  options.max_evaluations = kEvaluationBudget;
+  // Several noise realisations: the result must not hinge on a lucky one.
+  for (uint64_t seed : {11u, 21u, 31u, 41u, 51u, 61u, 71u, 81u}) {
+    EvaluationStore store;
+    const TrustRegionResult r =
+        MinimizeNoisyCost(space, MakeSyntheticCost(bowl), {seed}, {}, options, &store);
+    EXPECT_LE(static_cast<int>(r.evaluations.size()), kEvaluationBudget);
+    EXPECT_LE(RangeError(space, r.x, bowl.optimum), kRangeTolerance)
+        << "seed " << seed << ": K_d " << r.x[0] << " K " << r.x[1] << " B_d " << r.x[2]
+        << " (" << r.stop_reason << ")";
+  }
+}
+
+// The same cost handed to Ipopt with finite-difference gradients of the raw
+// noisy function: the gradient is noise/h, and the result is far off.
+TEST(TrustRegionTest, RawFiniteDifferencesFailOnTheSameNoise) {
+  const ParameterSpace space = AdmittanceSpace();
+  const SyntheticCostOptions bowl = NoisyBowl(space, kNoiseSd);
+  const CostFunction cost = MakeSyntheticCost(bowl);
+  const std::vector<uint64_t> seeds{11, 12};
+  auto f_unit = [&](const std::vector<double>& u) { return cost(space.FromUnit(u), seeds).cost; };
+  constexpr double kStep = 1e-4;
+  SmoothFunction f{f_unit, [&](const std::vector<double>& u) {
+                     std::vector<double> g(u.size());
+                     for (size_t i = 0; i < u.size(); ++i) {
+                       std::vector<double> a = u, b = u;
+                       a[i] += kStep;
+                       b[i] -= kStep;
+                       g[i] = (f_unit(a) - f_unit(b)) / (2 * kStep);
+                     }
+                     return g;
+                   }};
+  const SmoothNlpResult r =
+      MinimizeSmooth(f, {}, {0, 0, 0}, {1, 1, 1}, space.ToUnit(space.start));
+  const double err = RangeError(space, space.FromUnit(r.u), bowl.optimum);
+  EXPECT_GT(err, 5 * kRangeTolerance) << "finite differences unexpectedly coped ("
+                                      << r.status_text << ")";
+}
+
+TEST(TrustRegionTest, NoiseFreeQuadraticConvergesToItsMinimum) {
+  const ParameterSpace space = AdmittanceSpace();
+  const SyntheticCostOptions bowl = NoisyBowl(space, 0.0);
+  TrustRegionOptions options;
+  options.max_evaluations = 60;
+  const TrustRegionResult r =
+      MinimizeNoisyCost(space, MakeSyntheticCost(bowl), {1}, {}, options, nullptr);
+  EXPECT_LE(RangeError(space, r.x, bowl.optimum), 1e-4);
+}
+
+TEST(TrustRegionTest, MetricConstraintKeepsTheOptimumFeasible) {
+  // Constrain the noise-free cost's first variable through a metric:
+  // K_d ≤ 12 although the unconstrained optimum is 18.3.
+  const ParameterSpace space = AdmittanceSpace();
+  const CostFunction base = MakeSyntheticCost(NoisyBowl(space, 0.0));
+  CostFunction cost = [&](const std::vector<double>& x, const std::vector<uint64_t>& s) {
+    Evaluation e = base(x, s);
+    e.metrics["k_d"] = x[0];
+    return e;
+  };
+  TrustRegionOptions options;
+  options.max_evaluations = 60;
+  const TrustRegionResult r =
+      MinimizeNoisyCost(space, cost, {1}, {{"k_d", -INFINITY, 12.0}}, options, nullptr);
+  EXPECT_LE(r.x[0], 12.0 + 1e-5);
+  EXPECT_NEAR(r.x[0], 12.0, 0.05);
+}
+
+TEST(TrustRegionTest, InvalidSpaceIsRefusedWithTheVariableName) {
+  ParameterSpace s = AdmittanceSpace();
+  s.lower[1] = s.upper[1];
+  try {
+    MinimizeNoisyCost(s, MakeSyntheticCost(NoisyBowl(AdmittanceSpace(), 0)), {1}, {}, {},
+                      nullptr);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'K'"), std::string::npos) << e.what();
+  }
+}
+
+// A job interrupted after some evaluations and resumed from its store ends
+// where an uninterrupted job ends, without re-running finished evaluations.
+TEST(TrustRegionTest, ResumedRunEqualsUninterruptedRun) {
+  namespace fs = std::filesystem;
+  const ParameterSpace space = AdmittanceSpace();
+  const CostFunction cost = MakeSyntheticCost(NoisyBowl(space, kNoiseSd));
+  TrustRegionOptions options;
+  options.max_evaluations = kEvaluationBudget;
+  options.threads = 2;
+  const TrustRegionResult whole = MinimizeNoisyCost(space, cost, {3}, {}, options, nullptr);
+
+  const fs::path dir = fs::temp_directory_path() / "ankletune_tr_resume";
+  fs::remove_all(dir);
+  int calls = 0;
+  struct Killed {};
+  CostFunction dying = [&](const std::vector<double>& x, const std::vector<uint64_t>& s) {
+    if (++calls > 17) throw Killed{};  // not std::exception: escapes like a kill
+    return cost(x, s);
+  };
+  options.threads = 1;
+  {
+    EvaluationStore store(dir, false);
+    EXPECT_THROW(MinimizeNoisyCost(space, dying, {3}, {}, options, &store), Killed);
+  }
+  int resumed_calls = 0;
+  CostFunction counting = [&](const std::vector<double>& x, const std::vector<uint64_t>& s) {
+    ++resumed_calls;
+    return cost(x, s);
+  };
+  EvaluationStore store(dir, true);
+  EXPECT_EQ(store.loaded_from_disk(), 17u);
+  const TrustRegionResult resumed = MinimizeNoisyCost(space, counting, {3}, {}, options, &store);
+  EXPECT_EQ(resumed.reused_evaluations, 17);
+  EXPECT_EQ(resumed_calls, static_cast<int>(resumed.evaluations.size()) - 17);
+  ASSERT_EQ(resumed.x.size(), whole.x.size());
+  for (size_t i = 0; i < whole.x.size(); ++i) EXPECT_EQ(resumed.x[i], whole.x[i]);
+  EXPECT_THROW(EvaluationStore(dir, false), std::exception);  // refuses to overwrite
+}
+
+}  // namespace
+}  // namespace ankletune::tuning

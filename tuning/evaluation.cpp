@@ -1,0 +1,166 @@
+#include "tuning/evaluation.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cinttypes>
+#include <cstdio>
+#include <exception>
+#include <thread>
+
+#include "datasets/atomic_file.h"
+#include "datasets/input_error.h"
+
+namespace ankletune::tuning {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+uint64_t Fnv1a64(const std::string& s) {
+  uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+json ToJson(const Evaluation& e) {
+  json j;
+  j["x"] = e.x;
+  j["seeds"] = e.seeds;
+  j["cost"] = e.ok ? json(e.cost) : json(nullptr);
+  j["metrics"] = e.metrics;
+  j["ok"] = e.ok;
+  j["error"] = e.error;
+  j["index"] = e.index;
+  return j;
+}
+
+Evaluation FromJson(const json& j) {
+  Evaluation e;
+  e.x = j.at("x").get<std::vector<double>>();
+  e.seeds = j.at("seeds").get<std::vector<uint64_t>>();
+  e.ok = j.at("ok").get<bool>();
+  e.cost = e.ok ? j.at("cost").get<double>() : 0.0;
+  e.metrics = j.at("metrics").get<std::map<std::string, double>>();
+  e.error = j.at("error").get<std::string>();
+  e.index = j.at("index").get<int>();
+  return e;
+}
+
+}  // namespace
+
+std::string EvaluationKey(const std::vector<double>& x, const std::vector<uint64_t>& seeds) {
+  std::string text;
+  char buf[64];
+  for (double v : x) {
+    std::snprintf(buf, sizeof buf, "%.17g,", v);
+    text += buf;
+  }
+  text += "|";
+  for (uint64_t s : seeds) text += std::to_string(s) + ",";
+  std::snprintf(buf, sizeof buf, "%016" PRIx64, Fnv1a64(text));
+  return buf;
+}
+
+EvaluationStore::EvaluationStore(const fs::path& dir, bool resume) : dir_(dir / "evaluations") {
+  std::error_code ec;
+  if (fs::exists(dir_)) {
+    bool any = false;
+    for (const auto& entry : fs::directory_iterator(dir_)) {
+      if (entry.path().extension() != ".json") continue;  // temp files of a killed write
+      any = true;
+      if (!resume) break;
+      const std::string text = datasets::ReadFile(entry.path());
+      try {
+        Evaluation e = FromJson(json::parse(text));
+        records_[EvaluationKey(e.x, e.seeds)] = std::move(e);
+        ++loaded_;
+      } catch (const std::exception& ex) {
+        throw datasets::InputError(entry.path().string() + ": corrupt evaluation record (" +
+                                   ex.what() + "); delete it to re-run that evaluation");
+      }
+    }
+    if (any && !resume) {
+      throw datasets::InputError(dir.string() +
+                                 ": holds evaluations of a previous job; pass --resume to "
+                                 "continue it or choose a new --out directory");
+    }
+  }
+  fs::create_directories(dir_, ec);
+  if (ec) throw datasets::InputError(dir_.string() + ": cannot create: " + ec.message());
+}
+
+std::optional<Evaluation> EvaluationStore::Find(const std::vector<double>& x,
+                                                const std::vector<uint64_t>& seeds) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = records_.find(EvaluationKey(x, seeds));
+  if (it == records_.end()) return std::nullopt;
+  return it->second;
+}
+
+void EvaluationStore::Record(const Evaluation& e) {
+  const std::string key = EvaluationKey(e.x, e.seeds);
+  if (!dir_.empty()) datasets::WriteFileAtomic(dir_ / (key + ".json"), ToJson(e).dump(1));
+  std::lock_guard<std::mutex> lock(mutex_);
+  records_[key] = e;
+}
+
+size_t EvaluationStore::size() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return records_.size();
+}
+
+std::vector<Evaluation> EvaluateBatch(const std::vector<std::vector<double>>& xs,
+                                      const std::vector<uint64_t>& seeds,
+                                      const CostFunction& cost, EvaluationStore* store,
+                                      int threads, int* reused) {
+  std::vector<Evaluation> out(xs.size());
+  std::vector<size_t> todo;
+  int n_reused = 0;
+  for (size_t i = 0; i < xs.size(); ++i) {
+    if (store != nullptr) {
+      if (auto found = store->Find(xs[i], seeds)) {
+        out[i] = *found;
+        ++n_reused;
+        continue;
+      }
+    }
+    todo.push_back(i);
+  }
+  if (reused != nullptr) *reused = n_reused;
+
+  std::atomic<size_t> next{0};
+  auto worker = [&] {
+    for (size_t k = next++; k < todo.size(); k = next++) {
+      const size_t i = todo[k];
+      Evaluation e;
+      try {
+        e = cost(xs[i], seeds);
+      } catch (const std::exception& ex) {
+        e.ok = false;
+        e.error = ex.what();
+      }
+      e.x = xs[i];
+      e.seeds = seeds;
+      if (e.ok && !std::isfinite(e.cost)) {
+        e.ok = false;
+        e.error = "cost is not finite";
+      }
+      if (store != nullptr) store->Record(e);
+      out[i] = std::move(e);
+    }
+  };
+  const int n_threads = std::max(1, std::min<int>(threads, static_cast<int>(todo.size())));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < n_threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  return out;
+}
+
+}  // namespace ankletune::tuning

@@ -1,0 +1,105 @@
+#include "tuning/quadratic_model.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+
+namespace ankletune::tuning {
+namespace {
+
+// Basis of the quadratic in d = u − u0: [1, d_i, ½ d_i², d_i d_j (i<j)].
+Eigen::VectorXd Basis(const std::vector<double>& u, const std::vector<double>& u0) {
+  const int n = static_cast<int>(u.size());
+  Eigen::VectorXd phi(QuadraticModel::CoefficientCount(n));
+  int k = 0;
+  phi[k++] = 1.0;
+  for (int i = 0; i < n; ++i) phi[k++] = u[i] - u0[i];
+  for (int i = 0; i < n; ++i) {
+    for (int j = i; j < n; ++j) {
+      const double di = u[i] - u0[i], dj = u[j] - u0[j];
+      phi[k++] = (i == j) ? 0.5 * di * di : di * dj;
+    }
+  }
+  return phi;
+}
+
+}  // namespace
+
+bool QuadraticModel::Fit(const std::vector<std::vector<double>>& points,
+                         const std::vector<double>& values, const std::vector<double>& center,
+                         double radius, double ridge) {
+  n_ = static_cast<int>(center.size());
+  center_ = center;
+  const int p = CoefficientCount(n_);
+  if (static_cast<int>(points.size()) < p || points.size() != values.size() || !(radius > 0)) {
+    return false;
+  }
+  const int m = static_cast<int>(points.size());
+  // The kernel never gets narrower than kMinBandwidth: near the optimum the
+  // trust region shrinks, but a narrow kernel would fit the noise.
+  constexpr double kMinBandwidth = 0.2;
+  const double bandwidth = std::max(2.0 * radius, kMinBandwidth);
+  Eigen::MatrixXd a(m, p);
+  Eigen::VectorXd b(m), w(m);
+  for (int i = 0; i < m; ++i) {
+    double dist2 = 0.0;
+    for (int j = 0; j < n_; ++j) dist2 += std::pow(points[i][j] - center[j], 2);
+    w[i] = std::exp(-0.5 * dist2 / std::pow(bandwidth, 2));
+    a.row(i) = Basis(points[i], center).transpose();
+    b[i] = values[i];
+  }
+  // Scale the columns so the ridge term treats every coefficient alike.
+  const Eigen::MatrixXd wa = w.cwiseSqrt().asDiagonal() * a;
+  const Eigen::VectorXd wb = w.cwiseSqrt().asDiagonal() * b;
+  Eigen::VectorXd scale = wa.colwise().norm().transpose();
+  for (int j = 0; j < p; ++j) scale[j] = scale[j] > 0 ? scale[j] : 1.0;
+  const Eigen::MatrixXd as = wa * scale.cwiseInverse().asDiagonal();
+  Eigen::MatrixXd normal = as.transpose() * as;
+  normal.diagonal().array() += ridge;
+  Eigen::LDLT<Eigen::MatrixXd> ldlt(normal);
+  if (ldlt.info() != Eigen::Success) return false;
+  const Eigen::VectorXd coef_scaled = ldlt.solve(as.transpose() * wb);
+  if (!coef_scaled.allFinite()) return false;
+  // Rank check: a singular design gives a huge condition estimate.
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(as);
+  const auto& sv = svd.singularValues();
+  if (sv[sv.size() - 1] < 1e-9 * sv[0]) return false;
+  const Eigen::VectorXd coef = coef_scaled.cwiseQuotient(scale);
+
+  int k = 0;
+  c_ = coef[k++];
+  g_.assign(n_, 0.0);
+  for (int i = 0; i < n_; ++i) g_[i] = coef[k++];
+  h_.assign(static_cast<size_t>(n_) * n_, 0.0);
+  for (int i = 0; i < n_; ++i) {
+    for (int j = i; j < n_; ++j) {
+      h_[i * n_ + j] = coef[k];
+      h_[j * n_ + i] = coef[k];
+      ++k;
+    }
+  }
+  const Eigen::VectorXd r = wa * coef - wb;
+  residual_rms_ = std::sqrt(r.squaredNorm() / std::max(1e-300, w.sum()));
+  return true;
+}
+
+double QuadraticModel::Value(const std::vector<double>& u) const {
+  double v = c_;
+  for (int i = 0; i < n_; ++i) {
+    const double di = u[i] - center_[i];
+    v += g_[i] * di;
+    for (int j = 0; j < n_; ++j) v += 0.5 * di * h_[i * n_ + j] * (u[j] - center_[j]);
+  }
+  return v;
+}
+
+std::vector<double> QuadraticModel::Gradient(const std::vector<double>& u) const {
+  std::vector<double> grad(g_);
+  for (int i = 0; i < n_; ++i) {
+    for (int j = 0; j < n_; ++j) grad[i] += h_[i * n_ + j] * (u[j] - center_[j]);
+  }
+  return grad;
+}
+
+}  // namespace ankletune::tuning

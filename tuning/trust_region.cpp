@@ -1,0 +1,356 @@
+#include "tuning/trust_region.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include "tuning/quadratic_model.h"
+#include "tuning/smooth_nlp.h"
+
+namespace ankletune::tuning {
+namespace {
+
+using Vec = std::vector<double>;
+
+// The trust box [lo, lo + 2r] per axis, shifted to lie inside [0, 1].
+void TrustBox(const Vec& center, double radius, Vec* lo, Vec* hi) {
+  const size_t n = center.size();
+  lo->resize(n);
+  hi->resize(n);
+  const double width = std::min(1.0, 2.0 * radius);
+  for (size_t i = 0; i < n; ++i) {
+    (*lo)[i] = std::clamp(center[i] - radius, 0.0, 1.0 - width);
+    (*hi)[i] = (*lo)[i] + width;
+  }
+}
+
+// Centre, axial and corner points of the trust box (pairs of axes for n > 3):
+// at least as many points as a full quadratic has coefficients.
+std::vector<Vec> InitialDesign(const Vec& center, double radius) {
+  Vec lo, hi;
+  TrustBox(center, radius, &lo, &hi);
+  const size_t n = center.size();
+  Vec mid(n);
+  for (size_t i = 0; i < n; ++i) mid[i] = std::clamp(center[i], lo[i], hi[i]);
+  std::vector<Vec> design{mid};
+  for (size_t i = 0; i < n; ++i) {
+    Vec a = mid, b = mid;
+    a[i] = lo[i];
+    b[i] = hi[i];
+    design.push_back(a);
+    design.push_back(b);
+  }
+  if (n <= 3) {
+    for (size_t mask = 0; mask < (1u << n); ++mask) {
+      Vec c(n);
+      for (size_t i = 0; i < n; ++i) c[i] = (mask >> i) & 1u ? hi[i] : lo[i];
+      design.push_back(c);
+    }
+  } else {
+    for (size_t i = 0; i < n; ++i) {
+      for (size_t j = i + 1; j < n; ++j) {
+        Vec c = mid;
+        c[i] = hi[i];
+        c[j] = hi[j];
+        design.push_back(c);
+        c[i] = lo[i];
+        c[j] = lo[j];
+        design.push_back(c);
+      }
+    }
+  }
+  // Remove duplicates that clamping can create.
+  std::vector<Vec> unique;
+  for (const Vec& p : design) {
+    if (std::find(unique.begin(), unique.end(), p) == unique.end()) unique.push_back(p);
+  }
+  return unique;
+}
+
+std::vector<Vec> UnitPoints(const ParameterSpace& space, const std::vector<Evaluation>& evals,
+                            std::vector<double>* values, const std::string& metric = "") {
+  std::vector<Vec> pts;
+  values->clear();
+  for (const auto& e : evals) {
+    if (!e.ok) continue;
+    double v = e.cost;
+    if (!metric.empty()) {
+      const auto it = e.metrics.find(metric);
+      if (it == e.metrics.end() || !std::isfinite(it->second)) continue;
+      v = it->second;
+    }
+    pts.push_back(space.ToUnit(e.x));
+    values->push_back(v);
+  }
+  return pts;
+}
+
+struct SubProblem {
+  QuadraticModel objective;
+  std::vector<QuadraticModel> metric_models;
+  bool ok = false;
+};
+
+SubProblem FitModels(const ParameterSpace& space, const std::vector<Evaluation>& evals,
+                     const std::vector<MetricConstraint>& constraints, const Vec& center,
+                     double radius) {
+  SubProblem sp;
+  Vec values;
+  std::vector<Vec> pts = UnitPoints(space, evals, &values);
+  sp.ok = sp.objective.Fit(pts, values, center, radius);
+  for (const auto& c : constraints) {
+    QuadraticModel m;
+    pts = UnitPoints(space, evals, &values, c.metric);
+    if (!m.Fit(pts, values, center, radius)) {
+      sp.ok = false;
+    }
+    sp.metric_models.push_back(m);
+  }
+  return sp;
+}
+
+SmoothNlpResult SolveSubProblem(const SubProblem& sp,
+                                const std::vector<MetricConstraint>& constraints,
+                                const Vec& center, double radius) {
+  Vec lo, hi;
+  TrustBox(center, radius, &lo, &hi);
+  SmoothFunction f{[&](const Vec& u) { return sp.objective.Value(u); },
+                   [&](const Vec& u) { return sp.objective.Gradient(u); }};
+  std::vector<SmoothFunction> g;
+  for (size_t j = 0; j < constraints.size(); ++j) {
+    const QuadraticModel& m = sp.metric_models[j];
+    if (std::isfinite(constraints[j].upper)) {
+      const double ub = constraints[j].upper;
+      g.push_back({[&m, ub](const Vec& u) { return m.Value(u) - ub; },
+                   [&m](const Vec& u) { return m.Gradient(u); }});
+    }
+    if (std::isfinite(constraints[j].lower)) {
+      const double lb = constraints[j].lower;
+      g.push_back({[&m, lb](const Vec& u) { return lb - m.Value(u); },
+                   [&m](const Vec& u) {
+                     Vec grad = m.Gradient(u);
+                     for (double& v : grad) v = -v;
+                     return grad;
+                   }});
+    }
+  }
+  Vec start = center;
+  for (size_t i = 0; i < start.size(); ++i) start[i] = std::clamp(start[i], lo[i], hi[i]);
+  return MinimizeSmooth(f, g, lo, hi, start);
+}
+
+double InfNorm(const Vec& a, const Vec& b) {
+  double d = 0.0;
+  for (size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(a[i] - b[i]));
+  return d;
+}
+
+}  // namespace
+
+bool ParameterSpace::IsValid(std::string* error) const {
+  const size_t n = names.size();
+  if (n == 0) {
+    *error = "no tuning variables";
+    return false;
+  }
+  if (lower.size() != n || upper.size() != n || start.size() != n) {
+    *error = "names, lower, upper and start must have the same length";
+    return false;
+  }
+  for (size_t i = 0; i < n; ++i) {
+    if (!(std::isfinite(lower[i]) && std::isfinite(upper[i]) && lower[i] < upper[i])) {
+      *error = "variable '" + names[i] + "': empty bounds [" + std::to_string(lower[i]) + ", " +
+               std::to_string(upper[i]) + "]";
+      return false;
+    }
+    if (!(start[i] >= lower[i] && start[i] <= upper[i])) {
+      *error = "variable '" + names[i] + "': start " + std::to_string(start[i]) +
+               " outside [" + std::to_string(lower[i]) + ", " + std::to_string(upper[i]) + "]";
+      return false;
+    }
+  }
+  return true;
+}
+
+Vec ParameterSpace::ToUnit(const Vec& x) const {
+  Vec u(x.size());
+  for (size_t i = 0; i < x.size(); ++i) u[i] = (x[i] - lower[i]) / (upper[i] - lower[i]);
+  return u;
+}
+
+Vec ParameterSpace::FromUnit(const Vec& u) const {
+  Vec x(u.size());
+  for (size_t i = 0; i < u.size(); ++i) x[i] = lower[i] + u[i] * (upper[i] - lower[i]);
+  return x;
+}
+
+bool TrustRegionOptions::IsValid(std::string* error) const {
+  if (max_evaluations < 1) {
+    *error = "max_evaluations must be >= 1";
+    return false;
+  }
+  if (!(min_radius > 0 && min_radius <= initial_radius && initial_radius <= max_radius &&
+        max_radius <= 0.5)) {
+    *error = "radii must satisfy 0 < min_radius <= initial_radius <= max_radius <= 0.5";
+    return false;
+  }
+  if (extra_points_per_iteration < 0 || threads < 1) {
+    *error = "extra_points_per_iteration must be >= 0 and threads >= 1";
+    return false;
+  }
+  if (!(wall_time_budget_s > 0)) {
+    *error = "wall_time_budget_s must be > 0";
+    return false;
+  }
+  return true;
+}
+
+TrustRegionResult MinimizeNoisyCost(const ParameterSpace& space, const CostFunction& cost,
+                                    const std::vector<uint64_t>& seeds,
+                                    const std::vector<MetricConstraint>& constraints,
+                                    const TrustRegionOptions& options, EvaluationStore* store,
+                                    const ProgressCallback& progress) {
+  std::string error;
+  if (!space.IsValid(&error)) throw std::invalid_argument("tuning space: " + error);
+  if (!options.IsValid(&error)) throw std::invalid_argument("trust-region options: " + error);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+
+  TrustRegionResult result;
+  auto best_cost = [&] {
+    double b = std::numeric_limits<double>::infinity();
+    for (const auto& e : result.evaluations) {
+      if (e.ok) b = std::min(b, e.cost);
+    }
+    return b;
+  };
+  Vec center = space.ToUnit(space.start);
+  auto evaluate = [&](std::vector<Vec> unit_points) {
+    const int room = options.max_evaluations - static_cast<int>(result.evaluations.size());
+    if (static_cast<int>(unit_points.size()) > room) unit_points.resize(std::max(0, room));
+    std::vector<Vec> xs;
+    for (const Vec& u : unit_points) xs.push_back(space.FromUnit(u));
+    int reused = 0;
+    std::vector<Evaluation> batch =
+        EvaluateBatch(xs, seeds, cost, store, options.threads, &reused);
+    result.reused_evaluations += reused;
+    for (auto& e : batch) {
+      e.index = static_cast<int>(result.evaluations.size());
+      result.evaluations.push_back(std::move(e));
+    }
+    if (progress) {
+      progress({static_cast<int>(result.evaluations.size()), options.max_evaluations,
+                best_cost(), space.FromUnit(center), elapsed()});
+    }
+  };
+
+  double radius = options.initial_radius;
+  evaluate(InitialDesign(center, radius));
+
+  std::mt19937_64 rng(options.design_seed);
+  int iteration = 0;
+  result.stop_reason = "evaluation budget reached";
+  while (static_cast<int>(result.evaluations.size()) < options.max_evaluations) {
+    if (elapsed() > options.wall_time_budget_s) {
+      result.stop_reason = "wall-time budget reached";
+      break;
+    }
+    if (radius < options.min_radius) {
+      // Converged in the trust-region sense; spend what is left of the
+      // budget sampling at the smallest radius, which only sharpens the
+      // noise-averaging model around the optimum.
+      result.converged = true;
+      result.stop_reason = "converged: trust radius reached min_radius";
+      radius = options.min_radius;
+    }
+    ++iteration;
+    TrustRegionIteration it;
+    it.iteration = iteration;
+    it.radius = radius;
+    it.center_x = space.FromUnit(center);
+
+    SubProblem sp = FitModels(space, result.evaluations, constraints, center, radius);
+    Vec lo, hi;
+    TrustBox(center, radius, &lo, &hi);
+    std::vector<Vec> batch;
+    if (!sp.ok) {
+      // Too few usable points (failures): add geometry points in the box.
+      std::uniform_real_distribution<double> uni(0.0, 1.0);
+      for (int k = 0; k < 1 + options.extra_points_per_iteration; ++k) {
+        Vec p(center.size());
+        for (size_t i = 0; i < p.size(); ++i) p[i] = lo[i] + uni(rng) * (hi[i] - lo[i]);
+        batch.push_back(p);
+      }
+      it.ipopt_status = "model not identifiable: geometry points added";
+      evaluate(batch);
+      radius *= 0.75;
+      result.iterations.push_back(it);
+      continue;
+    }
+    it.model_value = sp.objective.Value(center);
+    it.model_noise = sp.objective.residual_rms();
+    const SmoothNlpResult nlp = SolveSubProblem(sp, constraints, center, radius);
+    it.ipopt_status = nlp.status_text;
+    result.ipopt_status = nlp.status_text;
+    result.ipopt_converged = nlp.converged;
+    const Vec candidate = nlp.u;
+    const double step = InfNorm(candidate, center);
+
+    batch.push_back(candidate);
+    std::bernoulli_distribution coin(0.5);
+    for (int k = 0; k < options.extra_points_per_iteration; ++k) {
+      Vec p = candidate;
+      for (size_t i = 0; i < p.size(); ++i) {
+        p[i] = std::clamp(p[i] + (coin(rng) ? 0.5 : -0.5) * radius, 0.0, 1.0);
+      }
+      batch.push_back(p);
+    }
+    evaluate(batch);
+
+    const SubProblem refit = FitModels(space, result.evaluations, constraints, candidate, radius);
+    const bool better = refit.ok && refit.objective.Value(candidate) < refit.objective.Value(center);
+    it.accepted = better && step > 1e-9;
+    if (it.accepted) {
+      center = candidate;
+      // A step to the trust boundary suggests the optimum lies further out.
+      if (step >= 0.99 * radius) {
+        radius = std::min(options.max_radius, 2.0 * radius);
+      } else {
+        radius = std::max(0.5 * radius, std::min(radius, 2.0 * step));
+      }
+    } else {
+      radius *= 0.5;
+    }
+    result.iterations.push_back(it);
+  }
+
+  // The answer is the final model's minimiser, not the luckiest noisy sample.
+  const SubProblem final_sp = FitModels(space, result.evaluations, constraints, center,
+                                        std::max(radius, options.min_radius));
+  if (final_sp.ok) {
+    const SmoothNlpResult nlp =
+        SolveSubProblem(final_sp, constraints, center, std::max(radius, options.min_radius));
+    result.x = space.FromUnit(nlp.u);
+    result.predicted_cost = nlp.objective;
+    result.model_noise = final_sp.objective.residual_rms();
+    result.ipopt_status = nlp.status_text;
+    result.ipopt_converged = nlp.converged;
+  } else {
+    double b = std::numeric_limits<double>::infinity();
+    result.x = space.FromUnit(center);
+    for (const auto& e : result.evaluations) {
+      if (e.ok && e.cost < b) {
+        b = e.cost;
+        result.x = e.x;
+      }
+    }
+    result.predicted_cost = b;
+    result.stop_reason += "; final model not identifiable, best evaluated point returned";
+  }
+  return result;
+}
+
+}  // namespace ankletune::tuning
