@@ -1,0 +1,82 @@
+// Moving average, linear resampling, first differences (see signal.h).
+#include "gait/signal.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace ankletune::gait {
+
+std::vector<double> MovingAverage(const std::vector<double>& x, size_t window) {
+  if (window == 0) throw std::invalid_argument("MovingAverage: window must be >= 1");
+  const size_t before = window / 2;
+  const size_t after = window - 1 - before;
+  const size_t n = x.size();
+  std::vector<double> y(n);
+  // Prefix sums of values and of NaN counts keep this O(n).
+  std::vector<double> sum(n + 1, 0.0);
+  std::vector<size_t> nans(n + 1, 0);
+  for (size_t i = 0; i < n; ++i) {
+    const bool bad = !std::isfinite(x[i]);
+    sum[i + 1] = sum[i] + (bad ? 0.0 : x[i]);
+    nans[i + 1] = nans[i] + (bad ? 1 : 0);
+  }
+  for (size_t i = 0; i < n; ++i) {
+    const size_t lo = i >= before ? i - before : 0;
+    const size_t hi = std::min(n, i + after + 1);
+    y[i] = nans[hi] - nans[lo] > 0 ? std::nan("")
+                                   : (sum[hi] - sum[lo]) / static_cast<double>(hi - lo);
+  }
+  return y;
+}
+
+std::vector<double> ResampleLinear(const std::vector<double>& t_in,
+                                   const std::vector<double>& x_in,
+                                   const std::vector<double>& t_out) {
+  if (t_in.size() != x_in.size()) {
+    std::ostringstream m;
+    m << "ResampleLinear: " << t_in.size() << " times but " << x_in.size() << " values";
+    throw std::invalid_argument(m.str());
+  }
+  std::vector<double> y(t_out.size(), std::nan(""));
+  if (t_in.size() < 2) return y;
+  size_t j = 0;
+  for (size_t i = 0; i < t_out.size(); ++i) {
+    const double t = t_out[i];
+    if (!(t >= t_in.front() && t <= t_in.back())) continue;
+    // t_out is usually increasing: advance from the last interval, restart if not.
+    if (t < t_in[j]) j = 0;
+    while (j + 2 < t_in.size() && t_in[j + 1] < t) ++j;
+    const double t0 = t_in[j], t1 = t_in[j + 1];
+    const double u = (t - t0) / (t1 - t0);
+    if (u == 0.0) {
+      y[i] = x_in[j];
+    } else if (u == 1.0) {
+      y[i] = x_in[j + 1];
+    } else {
+      y[i] = x_in[j] + u * (x_in[j + 1] - x_in[j]);
+    }
+  }
+  return y;
+}
+
+std::vector<double> FirstDifference(const std::vector<double>& x, double dt_s) {
+  if (!(dt_s > 0.0)) throw std::invalid_argument("FirstDifference: dt_s must be > 0");
+  std::vector<double> d(x.size(), 0.0);
+  if (x.size() < 2) return d;
+  for (size_t i = 0; i + 1 < x.size(); ++i) d[i] = (x[i + 1] - x[i]) / dt_s;
+  d.back() = d[d.size() - 2];
+  return d;
+}
+
+std::vector<double> UniformTime(double t0_s, double t1_s, double rate_hz) {
+  std::vector<double> t;
+  if (!(rate_hz > 0.0) || !(t1_s >= t0_s)) return t;
+  const auto n = static_cast<size_t>(std::floor((t1_s - t0_s) * rate_hz + 1e-9)) + 1;
+  t.reserve(n);
+  for (size_t i = 0; i < n; ++i) t.push_back(t0_s + static_cast<double>(i) / rate_hz);
+  return t;
+}
+
+}  // namespace ankletune::gait
