@@ -1,0 +1,143 @@
+// Closed loop on the host series-elastic plant: the AC imposes its K_d as
+// the ankle quasi-stiffness; the TC leaves the (softer) passive spring.
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "controllers/prosthesis_controller.h"
+#include "tests/controllers/sea_plant.h"
+
+namespace ankletune::controllers {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kControlRateHz = 1000.0;
+constexpr double kStridePeriodS = 1.47;      // the paper's mean stride
+constexpr double kStanceFraction = 0.6;
+constexpr double kPeakMomentNm = 1.2 * 59.0;  // 1.2 N m/kg x 59 kg
+// Tibia swing amplitude giving L_n ~ 1.1 with the default TibiaConfig, so
+// the TC command is x_g (no moment-feedback blend, eq. (2)).
+constexpr double kTibiaAmplitudeRad = 0.2976;
+constexpr int kStrides = 6;
+constexpr double kQuasiStiffnessTolerance = 0.05;  // +-5 % of K_d
+
+// Least-squares slope of y against x.
+double Slope(const std::vector<double>& x, const std::vector<double>& y) {
+  double mx = 0, my = 0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    mx += x[i];
+    my += y[i];
+  }
+  mx /= static_cast<double>(x.size());
+  my /= static_cast<double>(x.size());
+  double sxy = 0, sxx = 0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    sxy += (x[i] - mx) * (y[i] - my);
+    sxx += (x[i] - mx) * (x[i] - mx);
+  }
+  return sxy / sxx;
+}
+
+// Parameters with a flat gait LUT (reference angle 0 everywhere): q_e is
+// then constant through stance and the moment-angle slope is the imposed
+// stiffness alone.
+ParameterBlock FlatGaitParameters(double k_d_nm_per_deg) {
+  ParameterBlock p = MakeDefaultParameterBlock();
+  for (float& v : p.gait_lut.values) v = 0.0f;
+  p.admittance.k_d_nm_per_rad = static_cast<float>(k_d_nm_per_deg * 180.0 / kPi);
+  SealParameterBlock(&p);
+  return p;
+}
+
+struct TrialResult {
+  double quasi_stiffness_nm_per_deg;
+  double max_abs_command_m;
+  uint32_t faults;
+  bool finite;
+};
+
+// Walks kStrides strides; in each stance the external moment follows the
+// stance profile. The quasi-stiffness is the slope of spring moment vs
+// ankle angle while the moment rises through 20-85 % of its peak in the
+// last stride's loading phase.
+TrialResult RunTrial(const ParameterBlock& params, ControllerMode mode) {
+  host::SeaPlant plant{host::SeaPlantConfig{}};
+  plant.Reset(0.0);
+  ProsthesisController ctl;
+  EXPECT_EQ(ctl.Init(params, mode), ParameterFault::kNone);
+  const double h = 1.0 / kControlRateHz;
+  const double omega = 2.0 * kPi / kStridePeriodS;
+  const int steps = static_cast<int>(kStrides * kStridePeriodS * kControlRateHz);
+  const double stance_s = kStanceFraction * kStridePeriodS;
+  std::vector<double> angle_deg;
+  std::vector<double> moment_nm;
+  TrialResult r{0.0, 0.0, 0u, true};
+  double peak_seen = 0.0;
+  for (int i = 0; i < steps; ++i) {
+    const double t = i * h;
+    const double t_stride = std::fmod(t, kStridePeriodS);
+    const int stride = static_cast<int>(t / kStridePeriodS);
+    // Tibia angle -A cos(w t): heel strike (tibia furthest back) at t = 0.
+    const double gyro = kTibiaAmplitudeRad * omega * std::sin(omega * t);
+    SensorSample s{static_cast<float>(plant.ankle_angle_rad()),
+                   static_cast<float>(plant.motor_position_m()), static_cast<float>(gyro)};
+    const ControlOutput out = ctl.Step(s, static_cast<float>(h));
+    r.faults |= out.faults;
+    r.finite = r.finite && std::isfinite(out.motor_position_command_m);
+    r.max_abs_command_m = std::fmax(r.max_abs_command_m, std::fabs(out.motor_position_command_m));
+    const double m_ext = host::StanceMomentProfile(t_stride, stance_s, kPeakMomentNm);
+    plant.Advance(h, out.motor_position_command_m, m_ext);
+    if (stride == kStrides - 1 && t_stride < 0.75 * stance_s) {
+      const double m = plant.spring_moment_nm();
+      peak_seen = std::fmax(peak_seen, m);
+      angle_deg.push_back(plant.ankle_angle_rad() * 180.0 / kPi);
+      moment_nm.push_back(m);
+    }
+  }
+  std::vector<double> a, m;
+  for (size_t i = 0; i < angle_deg.size(); ++i) {
+    if (moment_nm[i] >= 0.2 * peak_seen && moment_nm[i] <= 0.85 * peak_seen) {
+      a.push_back(angle_deg[i]);
+      m.push_back(moment_nm[i]);
+    }
+  }
+  EXPECT_GT(a.size(), 50u);
+  r.quasi_stiffness_nm_per_deg = Slope(a, m);
+  return r;
+}
+
+class AdmittanceQuasiStiffness : public ::testing::TestWithParam<double> {};
+
+TEST_P(AdmittanceQuasiStiffness, MatchesDesiredStiffness) {
+  const double k_d = GetParam();
+  const TrialResult r = RunTrial(FlatGaitParameters(k_d), ControllerMode::kAdmittance);
+  std::printf("AC K_d = %.1f N m/deg: quasi-stiffness %.3f N m/deg\n", k_d,
+              r.quasi_stiffness_nm_per_deg);
+  EXPECT_TRUE(r.finite);
+  EXPECT_EQ(r.faults, 0u);
+  EXPECT_NEAR(r.quasi_stiffness_nm_per_deg, k_d, kQuasiStiffnessTolerance * k_d);
+}
+
+INSTANTIATE_TEST_SUITE_P(PaperStiffnesses, AdmittanceQuasiStiffness,
+                         ::testing::Values(10.0, 15.0, 20.0));
+
+TEST(TibiaQuasiStiffness, ClearlyBelowAdmittance) {
+  const TrialResult r = RunTrial(FlatGaitParameters(15.0), ControllerMode::kTibia);
+  std::printf("TC quasi-stiffness %.3f N m/deg\n", r.quasi_stiffness_nm_per_deg);
+  EXPECT_TRUE(r.finite);
+  EXPECT_EQ(r.faults, 0u);
+  // The TC holds x_g, so the ankle shows the passive spring, k r^2 cos^2 q
+  // less the load term (sea_geometry.h): about 5 N m/deg, half the softest
+  // AC setting.
+  const SeaGeometry g;
+  const double passive_nm_per_deg =
+      static_cast<double>(g.spring_stiffness_n_per_m * g.lever_arm_m * g.lever_arm_m) * kPi / 180.0;
+  EXPECT_LT(r.quasi_stiffness_nm_per_deg, 0.6 * 10.0);
+  EXPECT_LT(r.quasi_stiffness_nm_per_deg, passive_nm_per_deg);
+  EXPECT_GT(r.quasi_stiffness_nm_per_deg, 0.7 * passive_nm_per_deg);
+}
+
+}  // namespace
+}  // namespace ankletune::controllers
