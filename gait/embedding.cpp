@@ -1,0 +1,117 @@
+#include "gait/embedding.h"
+
+#include <cmath>
+#include <string>
+
+#include <nanoflann.hpp>
+
+#include "datasets/input_error.h"
+
+namespace ankletune::gait {
+
+using datasets::InputError;
+
+Embedding DelayEmbed(const std::vector<double>& x, size_t dim, size_t delay) {
+  if (dim == 0 || delay == 0) {
+    throw InputError("delay embedding: dimension " + std::to_string(dim) + " and delay " +
+                     std::to_string(delay) + " must both be ≥ 1");
+  }
+  const size_t span = (dim - 1) * delay;
+  if (x.size() <= span) {
+    throw InputError("delay embedding: series of " + std::to_string(x.size()) +
+                     " samples is too short for d = " + std::to_string(dim) +
+                     ", τ = " + std::to_string(delay));
+  }
+  Embedding e;
+  e.dim = dim;
+  e.delay = delay;
+  e.n_points = x.size() - span;
+  e.coords.resize(e.n_points * dim);
+  for (size_t n = 0; n < e.n_points; ++n) {
+    for (size_t m = 0; m < dim; ++m) e.coords[n * dim + m] = x[n + m * delay];
+  }
+  return e;
+}
+
+namespace {
+
+// nanoflann's dataset interface over the first `count` rows of an Embedding.
+struct EmbeddingAdaptor {
+  const Embedding* embedding;
+  size_t count;
+  size_t kdtree_get_point_count() const { return count; }
+  double kdtree_get_pt(size_t idx, size_t m) const {
+    return embedding->coords[idx * embedding->dim + m];
+  }
+  template <class BBox>
+  bool kdtree_get_bbox(BBox&) const {
+    return false;
+  }
+};
+
+using Tree = nanoflann::KDTreeSingleIndexAdaptor<
+    nanoflann::L2_Simple_Adaptor<double, EmbeddingAdaptor>, EmbeddingAdaptor, -1, size_t>;
+
+// Keeps the single nearest point outside the exclusion window. worstDist()
+// reports a hair above the best distance so that later candidates at exactly
+// the same distance still reach addPoint and the smaller index wins, as in a
+// brute-force scan.
+class ExcludingNearest {
+ public:
+  using DistanceType = double;
+  ExcludingNearest(size_t query_index, size_t exclusion)
+      : query_(query_index), exclusion_(exclusion) {}
+
+  bool addPoint(double dist2, size_t index) {
+    const size_t gap = index > query_ ? index - query_ : query_ - index;
+    if (gap <= exclusion_) return true;
+    if (dist2 < best_ || (dist2 == best_ && index < best_index_)) {
+      best_ = dist2;
+      best_index_ = index;
+      worst_ = std::nextafter(best_, std::numeric_limits<double>::infinity());
+    }
+    return true;
+  }
+  double worstDist() const { return worst_; }
+  bool full() const { return best_index_ != kNoNeighbour; }
+  size_t index() const { return best_index_; }
+  double dist2() const { return best_; }
+
+ private:
+  size_t query_, exclusion_;
+  double best_ = std::numeric_limits<double>::infinity();
+  double worst_ = std::numeric_limits<double>::infinity();
+  size_t best_index_ = kNoNeighbour;
+};
+
+}  // namespace
+
+struct NeighbourIndex::Impl {
+  EmbeddingAdaptor adaptor;
+  Tree tree;
+  Impl(const Embedding& e, size_t count)
+      : adaptor{&e, count},
+        tree(static_cast<int>(e.dim), adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10)) {}
+};
+
+NeighbourIndex::NeighbourIndex(const Embedding& embedding, size_t n_indexed) {
+  n_indexed_ = n_indexed == 0 ? embedding.n_points : n_indexed;
+  if (n_indexed_ > embedding.n_points) {
+    throw InputError("neighbour index: " + std::to_string(n_indexed_) +
+                     " points requested but the embedding has " +
+                     std::to_string(embedding.n_points));
+  }
+  impl_ = std::make_unique<Impl>(embedding, n_indexed_);
+}
+
+NeighbourIndex::~NeighbourIndex() = default;
+
+size_t NeighbourIndex::Nearest(const double* query, size_t query_index, size_t exclusion,
+                               double* dist2) const {
+  ExcludingNearest result(query_index, exclusion);
+  impl_->tree.findNeighbors(result, query, nanoflann::SearchParams());
+  if (dist2 != nullptr) *dist2 = result.dist2();
+  return result.index();
+}
+
+}  // namespace ankletune::gait

@@ -1,0 +1,57 @@
+// Delay embedding of a scalar series and exact nearest-neighbour search in it.
+//
+// Takens' reconstruction as the paper writes it (Methods, "Maximum Lyapunov
+// Exponents", eq. 3): s(n) = [x(n), x(n + τ), …, x(n + (d − 1)τ)],
+// n = 0 … N − (d − 1)τ − 1.
+//
+// NeighbourIndex answers "the nearest indexed point to s(q) whose time index j
+// satisfies |j − q| > exclusion" through a nanoflann k-d tree (1.4.2 API). The
+// temporal exclusion (a Theiler window) is applied inside the tree search by
+// a result set that refuses excluded indices, so the answer is exactly the
+// brute-force one; ties in distance resolve to the smaller index.
+#pragma once
+
+#include <cstddef>
+#include <limits>
+#include <memory>
+#include <vector>
+
+namespace ankletune::gait {
+
+struct Embedding {
+  size_t dim = 0;
+  size_t delay = 0;
+  size_t n_points = 0;
+  std::vector<double> coords;  // row-major, n_points × dim
+  const double* point(size_t i) const { return coords.data() + i * dim; }
+};
+
+// Throws datasets::InputError if dim or delay is 0 or the series is too short
+// for one point.
+Embedding DelayEmbed(const std::vector<double>& x, size_t dim, size_t delay);
+
+inline constexpr size_t kNoNeighbour = std::numeric_limits<size_t>::max();
+
+class NeighbourIndex {
+ public:
+  // Indexes points 0 … n_indexed − 1 of `embedding` (all if n_indexed == 0).
+  // `embedding` must outlive the index.
+  explicit NeighbourIndex(const Embedding& embedding, size_t n_indexed = 0);
+  ~NeighbourIndex();
+  NeighbourIndex(const NeighbourIndex&) = delete;
+  NeighbourIndex& operator=(const NeighbourIndex&) = delete;
+
+  // Nearest indexed point to `query` among indices j with |j − query_index| >
+  // exclusion; kNoNeighbour if none. *dist2 receives the squared distance.
+  size_t Nearest(const double* query, size_t query_index, size_t exclusion,
+                 double* dist2) const;
+
+  size_t size() const { return n_indexed_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  size_t n_indexed_ = 0;
+};
+
+}  // namespace ankletune::gait

@@ -1,0 +1,104 @@
+// The k-d tree neighbour search with a temporal exclusion window must give
+// exactly the brute-force answer.
+#include "gait/embedding.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "datasets/input_error.h"
+
+namespace ankletune::gait {
+namespace {
+
+TEST(Embedding, CoordinatesAreDelayedSamples) {
+  std::vector<double> x(20);
+  for (size_t i = 0; i < x.size(); ++i) x[i] = static_cast<double>(i);
+  const Embedding e = DelayEmbed(x, 3, 4);
+  ASSERT_EQ(e.n_points, 20u - 8u);
+  EXPECT_EQ(e.point(5)[0], 5.0);
+  EXPECT_EQ(e.point(5)[1], 9.0);
+  EXPECT_EQ(e.point(5)[2], 13.0);
+  EXPECT_THROW(DelayEmbed(x, 3, 10), datasets::InputError);
+  EXPECT_THROW(DelayEmbed(x, 0, 1), datasets::InputError);
+}
+
+// Brute force: the first index with the smallest squared distance among
+// indexed points outside the window.
+size_t BruteNearest(const Embedding& e, size_t n_indexed, size_t q, size_t exclusion,
+                    double* best2) {
+  size_t best = kNoNeighbour;
+  *best2 = std::numeric_limits<double>::infinity();
+  for (size_t j = 0; j < n_indexed; ++j) {
+    const size_t gap = j > q ? j - q : q - j;
+    if (gap <= exclusion) continue;
+    double d2 = 0;
+    for (size_t m = 0; m < e.dim; ++m) {
+      const double diff = e.point(q)[m] - e.point(j)[m];
+      d2 += diff * diff;
+    }
+    if (d2 < *best2) {
+      *best2 = d2;
+      best = j;
+    }
+  }
+  return best;
+}
+
+void ExpectSameAsBruteForce(const std::vector<double>& x, size_t dim, size_t delay,
+                            size_t exclusion, size_t n_indexed_less) {
+  const Embedding e = DelayEmbed(x, dim, delay);
+  const size_t n_indexed = e.n_points - n_indexed_less;
+  const NeighbourIndex index(e, n_indexed);
+  size_t mismatches = 0;
+  for (size_t q = 0; q < e.n_points; ++q) {
+    double tree2 = 0, brute2 = 0;
+    const size_t a = index.Nearest(e.point(q), q, exclusion, &tree2);
+    const size_t b = BruteNearest(e, n_indexed, q, exclusion, &brute2);
+    if (a != b) ++mismatches;
+    if (a != kNoNeighbour) {
+      // Same point, so the same squared distance up to summation order.
+      EXPECT_NEAR(tree2, brute2, 1e-12 * (1.0 + brute2));
+    }
+  }
+  EXPECT_EQ(mismatches, 0u) << "d = " << dim << ", exclusion = " << exclusion;
+}
+
+TEST(Embedding, KdTreeMatchesBruteForceOnNoisyOscillation) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  std::vector<double> x(3000);
+  for (size_t i = 0; i < x.size(); ++i) {
+    const double t = static_cast<double>(i) / 100.0;
+    x[i] = std::sin(2 * M_PI * t) + 0.4 * std::sin(4 * M_PI * t + 0.3) + noise(rng);
+  }
+  ExpectSameAsBruteForce(x, 1, 1, 0, 0);
+  ExpectSameAsBruteForce(x, 3, 10, 100, 0);
+  ExpectSameAsBruteForce(x, 5, 8, 100, 1000);  // queries beyond the indexed set
+}
+
+TEST(Embedding, KdTreeMatchesBruteForceWithExactTies) {
+  // Values on a coarse grid make many equal distances: the smaller index must
+  // win as in the scan.
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> level(0, 5);
+  std::vector<double> x(2500);
+  for (auto& v : x) v = level(rng);
+  ExpectSameAsBruteForce(x, 2, 3, 20, 0);
+  ExpectSameAsBruteForce(x, 4, 1, 0, 0);
+}
+
+TEST(Embedding, NoNeighbourWhenWindowCoversAll) {
+  const std::vector<double> x = {0, 1, 2, 3, 4, 5};
+  const Embedding e = DelayEmbed(x, 1, 1);
+  const NeighbourIndex index(e);
+  double d2 = 0;
+  EXPECT_EQ(index.Nearest(e.point(2), 2, 10, &d2), kNoNeighbour);
+  EXPECT_EQ(index.Nearest(e.point(0), 0, 4, &d2), 5u);
+}
+
+}  // namespace
+}  // namespace ankletune::gait

@@ -1,0 +1,133 @@
+// The whole per-series chain (AMI → FNN → divergence → fits) and the
+// windowed analysis on signals with known behaviour.
+#include "gait/lyapunov.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "datasets/input_error.h"
+#include "tests/gait/stability_signals.h"
+
+namespace ankletune::gait {
+namespace {
+
+TEST(Lyapunov, LorenzWithAutomaticDelay) {
+  constexpr double kLorenzLambda = 0.906;
+  constexpr double kRelativeTolerance = 0.10;
+  LyapunovOptions o;
+  o.samples_per_stride = 100;
+  o.dim = 3;
+  o.exclusion_samples = 100;
+  o.short_from = 1.0;
+  o.short_to = 4.0;
+  const LyapunovResult r = ComputeLyapunov(testing::LorenzX(10000, 2000), o);
+  EXPECT_TRUE(r.delay_auto);
+  EXPECT_FALSE(r.dim_auto);
+  EXPECT_NEAR(r.lambda_s, kLorenzLambda, kRelativeTolerance * kLorenzLambda);
+  EXPECT_EQ(r.n_points, 10000u);
+  EXPECT_EQ(r.divergence.size(), 1001u);
+}
+
+// Gait-like CoM velocities: ML at the stride frequency, AP and VT dominated
+// by the step frequency (2nd harmonic), as on a treadmill.
+std::vector<double> Ml(unsigned seed) {
+  return testing::GaitLikeVelocity(150, 100, {0.08, 0.01, 0.025, 0.004}, 0.02, 0.002, seed);
+}
+std::vector<double> Ap(unsigned seed) {
+  return testing::GaitLikeVelocity(150, 100, {0.01, 0.10, 0.01, 0.035}, 0.02, 0.002, seed);
+}
+std::vector<double> Vt(unsigned seed) {
+  return testing::GaitLikeVelocity(150, 100, {0.005, 0.12, 0.005, 0.03}, 0.02, 0.002, seed);
+}
+
+TEST(Lyapunov, GaitLikeDelayAndDimensionInPaperRanges) {
+  // The paper's Table: τ ≈ 7-10 samples, d ≈ 3-4 at 100 samples per stride.
+  const LyapunovOptions o;
+  const std::vector<std::vector<double>> series = {Ml(1), Ap(2), Vt(3)};
+  for (size_t k = 0; k < series.size(); ++k) {
+    const LyapunovResult r = ComputeLyapunov(series[k], o);
+    SCOPED_TRACE("direction " + std::to_string(k) + ": τ " + std::to_string(r.delay) +
+                 ", d " + std::to_string(r.dim));
+    // ML is dominated by the stride frequency, so its delay runs longer than
+    // AP/VT (paper: 10 vs 7); allow up to 13 samples.
+    EXPECT_GE(r.delay, 7u);
+    EXPECT_LE(r.delay, 13u);
+    EXPECT_GE(r.dim, 3u);
+    EXPECT_LE(r.dim, 4u);
+    // A stable orbit: no long-term divergence, positive short-term.
+    EXPECT_NEAR(r.lambda_l, 0.0, 0.05) << "direction " << k;
+    EXPECT_GT(r.lambda_s, 0.0) << "direction " << k;
+  }
+}
+
+TEST(Lyapunov, RejectsFitRangesBeyondTrackedStrides) {
+  LyapunovOptions o;
+  o.long_to = 12.0;
+  std::string error;
+  EXPECT_FALSE(o.IsValid(&error));
+  EXPECT_NE(error.find("tracked"), std::string::npos);
+  EXPECT_THROW(ComputeLyapunov(Ml(1), o), datasets::InputError);
+}
+
+TEST(Lyapunov, WindowsReduceWithFewerStridesAndSkipNaN) {
+  const std::vector<double> x =
+      testing::GaitLikeVelocity(40, 50, {0.01, 0.10, 0.01, 0.035}, 0.02, 0.002, 4);
+  LyapunovOptions o;
+  o.samples_per_stride = 50;
+  o.delay = 5;
+  o.dim = 4;
+  o.tracked_strides = 5;
+  o.long_from = 2;
+  o.long_to = 5;
+  WindowOptions w;
+  w.window_strides = 30;
+  w.n_windows = 15;  // needs 44 strides, 40 given: 11 windows
+  const WindowedLyapunov full = ComputeWindowedLyapunov(x, 40, o, w);
+  EXPECT_EQ(full.windows.size(), 11u);
+  EXPECT_FALSE(full.reduction.empty());
+  EXPECT_EQ(full.window_start_stride.front(), 0u);
+  EXPECT_EQ(full.lambda_s.n, 11u);
+
+  std::vector<double> holed = x;
+  holed[39 * 50 + 10] = std::nan("");  // only the windows that reach stride 39
+  const WindowedLyapunov partial = ComputeWindowedLyapunov(holed, 40, o, w);
+  EXPECT_EQ(partial.windows.size(), 10u);
+  ASSERT_EQ(partial.skipped.size(), 1u);
+  EXPECT_NE(partial.skipped[0].find("not finite"), std::string::npos);
+  // Windows untouched by the hole give the same numbers as before.
+  EXPECT_DOUBLE_EQ(partial.windows[0].lambda_s, full.windows[0].lambda_s);
+
+  EXPECT_THROW(ComputeWindowedLyapunov(std::vector<double>(10 * 50, 0.0), 10, o, w),
+               datasets::InputError);
+  EXPECT_THROW(ComputeWindowedLyapunov(x, 39, o, w), datasets::InputError);
+}
+
+TEST(Lyapunov, WindowsUseTheLastStridesAndThreadsAgree) {
+  const std::vector<double> x =
+      testing::GaitLikeVelocity(50, 50, {0.08, 0.01, 0.025, 0.004}, 0.02, 0.002, 8);
+  LyapunovOptions o;
+  o.samples_per_stride = 50;
+  o.tracked_strides = 5;
+  o.long_from = 2;
+  o.long_to = 5;
+  WindowOptions w;
+  w.window_strides = 30;
+  w.n_windows = 5;
+  w.threads = 1;
+  const WindowedLyapunov one = ComputeWindowedLyapunov(x, 50, o, w);
+  w.threads = 2;
+  const WindowedLyapunov two = ComputeWindowedLyapunov(x, 50, o, w);
+  EXPECT_TRUE(one.reduction.empty());
+  ASSERT_EQ(one.windows.size(), 5u);
+  EXPECT_EQ(one.window_start_stride.front(), 16u);  // 50 − (30 + 4)
+  for (size_t i = 0; i < 5; ++i) EXPECT_DOUBLE_EQ(one.windows[i].lambda_l, two.windows[i].lambda_l);
+  // The first window equals the series analysed on its own.
+  const std::vector<double> first(x.begin() + 16 * 50, x.begin() + 46 * 50);
+  EXPECT_DOUBLE_EQ(ComputeLyapunov(first, o).lambda_s, one.windows[0].lambda_s);
+}
+
+}  // namespace
+}  // namespace ankletune::gait

@@ -1,0 +1,118 @@
+// Rosenstein's divergence: against a brute-force implementation written
+// here, on the Lorenz attractor (known exponent 0.906) and on a stable noisy
+// limit cycle (λ_L ≈ 0).
+#include "gait/rosenstein.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "datasets/input_error.h"
+#include "gait/ami.h"
+#include "tests/gait/stability_signals.h"
+
+namespace ankletune::gait {
+namespace {
+
+constexpr double kCurveTolerance = 1e-9;
+
+// Direct definition: nearest neighbour by scanning, distances with sqrt and
+// std::log, averaged per offset.
+std::vector<double> BruteDivergence(const std::vector<double>& x, size_t d, size_t tau,
+                                    size_t m, size_t exclusion) {
+  const size_t n_emb = x.size() - (d - 1) * tau;
+  const size_t n_ref = n_emb - m;
+  auto dist = [&](size_t a, size_t b) {
+    double s = 0;
+    for (size_t k = 0; k < d; ++k) s += (x[a + k * tau] - x[b + k * tau]) * (x[a + k * tau] - x[b + k * tau]);
+    return std::sqrt(s);
+  };
+  std::vector<double> sum(m + 1, 0.0);
+  double pairs = 0;
+  for (size_t j = 0; j < n_ref; ++j) {
+    size_t best = n_ref;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < n_ref; ++k) {
+      if ((k > j ? k - j : j - k) <= exclusion) continue;
+      const double dd = dist(j, k);
+      if (dd < best_d) {
+        best_d = dd;
+        best = k;
+      }
+    }
+    pairs += 1;
+    for (size_t i = 0; i <= m; ++i) sum[i] += std::log(dist(j + i, best + i));
+  }
+  for (auto& s : sum) s /= pairs;
+  return sum;
+}
+
+TEST(Rosenstein, CurveMatchesBruteForce) {
+  const std::vector<double> x = testing::LorenzX(1500, 1000);
+  DivergenceOptions o;
+  o.dim = 3;
+  o.delay = 11;
+  o.samples_per_stride = 100;
+  o.tracked_strides = 2;
+  o.exclusion_samples = 50;
+  const DivergenceCurve c = RosensteinDivergence(x, o);
+  const std::vector<double> ref = BruteDivergence(x, 3, 11, 200, 50);
+  ASSERT_EQ(c.mean_log_distance.size(), ref.size());
+  for (size_t i = 0; i < ref.size(); ++i) {
+    EXPECT_NEAR(c.mean_log_distance[i], ref[i], kCurveTolerance) << "i = " << i;
+  }
+}
+
+TEST(Rosenstein, LorenzLargestExponent) {
+  // Acceptance: 10 000 points after the transient, 100 samples per "stride"
+  // (1 stride = 1 time unit), d = 3, τ from AMI, exclusion 100; slope over
+  // 1-4 strides within 10 % of 0.906.
+  constexpr double kLorenzLambda = 0.906;
+  constexpr double kRelativeTolerance = 0.10;
+  const std::vector<double> x = testing::LorenzX(10000, 2000);
+  const AmiDelay tau = FirstMinimumDelay(x, AmiOptions{});
+  DivergenceOptions o;
+  o.dim = 3;
+  o.delay = tau.delay;
+  o.samples_per_stride = 100;
+  o.tracked_strides = 5;
+  o.exclusion_samples = 100;
+  const DivergenceCurve c = RosensteinDivergence(x, o);
+  const double slope = FitDivergenceSlope(c, 1.0, 4.0);
+  EXPECT_NEAR(slope, kLorenzLambda, kRelativeTolerance * kLorenzLambda) << "τ = " << tau.delay;
+}
+
+TEST(Rosenstein, NoisyLimitCycleHasFlatLongTermDivergence) {
+  constexpr double kFlatTolerance = 0.05;
+  const std::vector<double> x =
+      testing::GaitLikeVelocity(150, 100, {0.05, 0.12, 0.03, 0.02}, 0.02, 0.004, 17);
+  DivergenceOptions o;
+  o.dim = 5;
+  o.delay = 10;
+  o.samples_per_stride = 100;
+  o.tracked_strides = 10;
+  const DivergenceCurve c = RosensteinDivergence(x, o);
+  EXPECT_NEAR(FitDivergenceSlope(c, 4.0, 10.0), 0.0, kFlatTolerance);
+  // Neighbours start close and separate within the first stride.
+  EXPECT_GT(FitDivergenceSlope(c, 0.0, 1.0), 0.0);
+}
+
+TEST(Rosenstein, RejectsBadInput) {
+  DivergenceOptions o;
+  o.dim = 3;
+  o.delay = 5;
+  EXPECT_THROW(RosensteinDivergence(std::vector<double>(5000, 1.0), o), datasets::InputError);
+  std::vector<double> x = testing::LorenzX(5000, 500);
+  EXPECT_THROW(RosensteinDivergence(std::vector<double>(x.begin(), x.begin() + 1100), o),
+               datasets::InputError);
+  x[2500] = std::nan("");
+  EXPECT_THROW(RosensteinDivergence(x, o), datasets::InputError);
+  const DivergenceCurve c = RosensteinDivergence(testing::LorenzX(5000, 500), o);
+  EXPECT_THROW(FitDivergenceSlope(c, 4.0, 12.0), datasets::InputError);
+  EXPECT_THROW(FitDivergenceSlope(c, 1.0, 1.0), datasets::InputError);
+}
+
+}  // namespace
+}  // namespace ankletune::gait
