@@ -82,9 +82,8 @@ CanFrame MakeInitiate(uint8_t node, bool fd, uint8_t token, uint32_t stream_leng
 
 CanFrame MakeInitiateAck(uint8_t node, bool fd, uint8_t token, uint8_t block_size,
                          uint32_t capacity) {
-  CanFrame f = MakeCanMessage(kCanResponseIdBase + node, fd, CanCommand::kInitiateAck,
-                              kCanProtocolVersion, block_size, token, capacity);
-  return f;
+  return MakeCanMessage(kCanResponseIdBase + node, fd, CanCommand::kInitiateAck,
+                        kCanProtocolVersion, block_size, token, capacity);
 }
 
 CanFrame MakeSegment(uint8_t node, bool fd, uint32_t index, bool last, const uint8_t* bytes,
@@ -101,19 +100,20 @@ CanFrame MakeSegment(uint8_t node, bool fd, uint32_t index, bool last, const uin
   return f;
 }
 
-CanFrame MakeBlockAck(uint8_t node, bool fd, uint8_t token, uint8_t last_seq,
-                      uint8_t block_size, uint32_t bytes_received) {
-  CanFrame f = MakeCanMessage(kCanResponseIdBase + node, fd, CanCommand::kBlockAck, last_seq,
-                              block_size, token, bytes_received);
-  return f;
+CanFrame MakeBlockEnd(uint8_t node, bool fd, uint8_t token, uint16_t segments, uint32_t crc) {
+  return MakeCanMessage(kCanCommandIdBase + node, fd, CanCommand::kBlockEnd, token,
+                        static_cast<uint8_t>(segments), static_cast<uint8_t>(segments >> 8),
+                        crc);
 }
 
-CanFrame MakeQuery(uint8_t node, bool fd, uint8_t token) {
-  return MakeCanMessage(kCanCommandIdBase + node, fd, CanCommand::kQuery, 0, 0, token, 0);
+CanFrame MakeBlockAck(uint8_t node, bool fd, uint8_t token, uint16_t segments, uint32_t crc) {
+  return MakeCanMessage(kCanResponseIdBase + node, fd, CanCommand::kBlockAck, token,
+                        static_cast<uint8_t>(segments), static_cast<uint8_t>(segments >> 8),
+                        crc);
 }
 
 CanFrame MakeEnd(uint8_t node, bool fd, uint8_t token, uint32_t image_crc32) {
-  return MakeCanMessage(kCanCommandIdBase + node, fd, CanCommand::kEnd, 0, 0, token,
+  return MakeCanMessage(kCanCommandIdBase + node, fd, CanCommand::kEnd, token, 0, 0,
                         image_crc32);
 }
 

@@ -10,12 +10,15 @@
 // last in-order sequence number (the host resends from there), an end frame
 // carries the CRC, and either side may abort with a 32-bit code. Unlike SDO
 // the stored image only becomes active by a separate COMMIT that the device
-// honours at a safe instant, and two slots allow a rollback.
+// honours at a safe instant, and two slots allow a rollback; and each block
+// is closed by a BLOCK_END carrying the running CRC-32 of the stream, so a
+// corrupted segment costs one block (the device rewinds to the last
+// verified block), not the whole transfer.
 //
 // Protocol version changelog (kCanProtocolVersion):
-//   1  first version: INITIATE/segments/BLOCK_ACK/QUERY/END/COMMIT/ROLLBACK/
-//      READ/ABORT, 32-byte envelope, sequence numbers 1..127 continuing
-//      across blocks.
+//   1  first version: INITIATE, segments, BLOCK_END/BLOCK_ACK with a running
+//      CRC-32 per block, END, COMMIT, ROLLBACK, READ, ABORT; 32-byte
+//      envelope; sequence numbers 1..127 continuing across blocks.
 #ifndef ANKLETUNE_CONTROLLERS_CAN_PROTOCOL_H_
 #define ANKLETUNE_CONTROLLERS_CAN_PROTOCOL_H_
 
@@ -39,7 +42,7 @@ inline constexpr uint8_t kCanMaxNode = 127;
 enum class CanCommand : uint8_t {
   kInitiate = 0x10,
   kEnd = 0x11,
-  kQuery = 0x13,
+  kBlockEnd = 0x12,
   kCommit = 0x14,
   kRead = 0x15,
   kRollback = 0x16,
@@ -78,11 +81,11 @@ enum class CanAbortCode : uint32_t {
   kTimeout = 0x05040000,            // device: transfer stalled, image discarded
   kBadCommand = 0x05040001,         // unknown command specifier
   kBadBlockSize = 0x05040002,       // segment size not 7 (classic) / 63 (FD)
-  kBadSequence = 0x05040003,        // END before all bytes arrived
+  kBadSequence = 0x05040003,        // END before all bytes arrived and verified
   kCrcMismatch = 0x05040004,        // image CRC-32 differs from envelope/END
   kTooLarge = 0x05040005,           // image larger than a slot
   kProtocolVersion = 0x05040006,    // host speaks another protocol version
-  kNoTransfer = 0x05040007,         // QUERY/END with no transfer in progress
+  kNoTransfer = 0x05040007,         // BLOCK_END/END with no transfer in progress
   kSchemaMismatch = 0x06040043,     // envelope schema id != device schema
   kFirmwareIncompatible = 0x06040047,  // device firmware outside [min, max]
   kLengthMismatch = 0x06070010,     // envelope length != INITIATE length
@@ -126,6 +129,8 @@ inline constexpr uint8_t kCanClassicSegmentBytes = 7;
 inline constexpr uint8_t kCanFdSegmentBytes = 63;
 inline constexpr uint8_t kCanSeqLastFlag = 0x80;
 inline constexpr uint8_t kCanMaxSeq = 127;
+// Largest stream (envelope + image) the 16-bit segment count can address.
+inline constexpr uint32_t kCanMaxSegments = 65535;
 
 // Sequence number (1..127) of zero-based segment index i; numbers continue
 // across blocks so a late duplicate carries the number of the same bytes.
@@ -160,9 +165,10 @@ CanFrame MakeInitiateAck(uint8_t node, bool fd, uint8_t token, uint8_t block_siz
 // Segment with zero-based index `index`, `count` data bytes (<= segment size).
 CanFrame MakeSegment(uint8_t node, bool fd, uint32_t index, bool last, const uint8_t* bytes,
                      uint8_t count);
-CanFrame MakeBlockAck(uint8_t node, bool fd, uint8_t token, uint8_t last_seq,
-                      uint8_t block_size, uint32_t bytes_received);
-CanFrame MakeQuery(uint8_t node, bool fd, uint8_t token);
+// BLOCK_END / BLOCK_ACK: `segments` = segment count reached, `crc` = running
+// CRC-32 (Crc32Update from 0) of the stream bytes those segments carry.
+CanFrame MakeBlockEnd(uint8_t node, bool fd, uint8_t token, uint16_t segments, uint32_t crc);
+CanFrame MakeBlockAck(uint8_t node, bool fd, uint8_t token, uint16_t segments, uint32_t crc);
 CanFrame MakeEnd(uint8_t node, bool fd, uint8_t token, uint32_t image_crc32);
 CanFrame MakeEndAck(uint8_t node, bool fd, uint8_t slot, uint32_t image_crc32);
 CanFrame MakeCommit(uint8_t node, bool fd, uint32_t image_crc32);

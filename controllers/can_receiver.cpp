@@ -97,19 +97,11 @@ void CanReceiver::HandleCommand(const CanFrame& frame, uint32_t now_ms) {
     case CanCommand::kInitiate:
       OnInitiate(frame, now_ms);
       return;
-    case CanCommand::kQuery:
-      if (receiving_ && d[3] == token_) {
-        last_activity_ms_ = now_ms;
-        const uint32_t next = received_bytes_ / segment_bytes_;
-        const uint32_t end = next + config_.block_size;
-        block_end_ = end < SegmentCount() ? end : SegmentCount();
-        SendBlockAck();
-      } else {
-        Abort(Code(CanAbortCode::kNoTransfer));
-      }
+    case CanCommand::kBlockEnd:
+      OnBlockEnd(frame, now_ms);
       return;
     case CanCommand::kEnd:
-      if (receiving_ && d[3] == token_) last_activity_ms_ = now_ms;
+      if (receiving_ && d[1] == token_) last_activity_ms_ = now_ms;
       OnEnd(frame);
       return;
     case CanCommand::kCommit:
@@ -145,25 +137,20 @@ void CanReceiver::OnInitiate(const CanFrame& frame, uint32_t now_ms) {
     Abort(Code(CanAbortCode::kBadBlockSize));
     return;
   }
-  // A repeated INITIATE of the running transfer (its answer was lost) is
-  // answered again without restarting.
-  if (receiving_ && d[3] == token_ && total == total_bytes_ && received_bytes_ == 0) {
+  if (receiving_ && d[3] == token_ && total == total_bytes_) {
+    // A repeated INITIATE of the running transfer (its answer was lost, or
+    // it arrived late) is answered again without restarting.
     last_activity_ms_ = now_ms;
     Push(MakeInitiateAck(config_.node_id, fd_, token_, config_.block_size,
                          kCanSlotCapacityBytes + kCanEnvelopeBytes));
-    return;
-  }
-  if (receiving_ && d[3] == token_ && total == total_bytes_) {
-    // Late duplicate of the running transfer's INITIATE: report progress.
-    last_activity_ms_ = now_ms;
-    SendBlockAck();
     return;
   }
   if (total < kCanEnvelopeBytes) {
     Abort(Code(CanAbortCode::kLengthMismatch));
     return;
   }
-  if (total - kCanEnvelopeBytes > kCanSlotCapacityBytes) {
+  if (total - kCanEnvelopeBytes > kCanSlotCapacityBytes ||
+      (total + expected_segment - 1) / expected_segment > kCanMaxSegments) {
     Abort(Code(CanAbortCode::kTooLarge));
     return;
   }
@@ -180,17 +167,18 @@ void CanReceiver::OnInitiate(const CanFrame& frame, uint32_t now_ms) {
   segment_bytes_ = expected_segment;
   total_bytes_ = total;
   received_bytes_ = 0;
-  last_seq_ = 0;
-  const uint32_t segments = SegmentCount();
-  block_end_ = config_.block_size < segments ? config_.block_size : segments;
+  running_crc_ = 0;
+  checkpoint_bytes_ = 0;
+  checkpoint_crc_ = 0;
   last_activity_ms_ = now_ms;
   Push(MakeInitiateAck(config_.node_id, fd_, token_, config_.block_size,
                        kCanSlotCapacityBytes + kCanEnvelopeBytes));
 }
 
 void CanReceiver::SendBlockAck() {
-  Push(MakeBlockAck(config_.node_id, fd_, token_, last_seq_, config_.block_size,
-                    received_bytes_));
+  Push(MakeBlockAck(config_.node_id, fd_, token_,
+                    static_cast<uint16_t>((received_bytes_ + segment_bytes_ - 1) / segment_bytes_),
+                    running_crc_));
 }
 
 void CanReceiver::CheckEnvelope() {
@@ -213,56 +201,64 @@ void CanReceiver::CheckEnvelope() {
 }
 
 void CanReceiver::HandleSegment(const CanFrame& frame, uint32_t now_ms) {
-  if (!receiving_ || frame.len < 1) return;
+  if (!receiving_ || frame.len < 1 || received_bytes_ >= total_bytes_) return;
   const uint8_t seq = frame.data[0] & 0x7F;
   const bool last = (frame.data[0] & kCanSeqLastFlag) != 0;
   const uint32_t segments = SegmentCount();
   const uint32_t index = received_bytes_ / segment_bytes_;
-  if (index < segments && seq == CanSegmentSeq(index)) {
-    const uint32_t left = total_bytes_ - received_bytes_;
-    const uint32_t count = left < segment_bytes_ ? left : segment_bytes_;
-    const bool is_last = index + 1 == segments;
-    // A frame too short for its bytes, or with a wrong last flag, cannot be
-    // this segment: ignore it and let the block ack ask for a resend.
-    if (frame.len < 1 + count || last != is_last) return;
-    CanSlot& staging = slots_[1 - active_];
-    for (uint32_t i = 0; i < count; ++i) {
-      const uint32_t pos = received_bytes_ + i;
-      if (pos < kCanEnvelopeBytes) {
-        envelope_bytes_[pos] = frame.data[1 + i];
-      } else {
-        staging.image[pos - kCanEnvelopeBytes] = frame.data[1 + i];
-      }
+  // Only the next segment in order is taken; anything else (a loss before
+  // it, a duplicate, a late frame) is ignored and the block's BLOCK_ACK
+  // tells the host where to resume.
+  if (index >= segments || seq != CanSegmentSeq(index)) return;
+  const uint32_t left = total_bytes_ - received_bytes_;
+  const uint32_t count = left < segment_bytes_ ? left : segment_bytes_;
+  if (frame.len < 1 + count || last != (index + 1 == segments)) return;
+  CanSlot& staging = slots_[1 - active_];
+  for (uint32_t i = 0; i < count; ++i) {
+    const uint32_t pos = received_bytes_ + i;
+    if (pos < kCanEnvelopeBytes) {
+      envelope_bytes_[pos] = frame.data[1 + i];
+    } else {
+      staging.image[pos - kCanEnvelopeBytes] = frame.data[1 + i];
     }
-    received_bytes_ += count;
-    last_seq_ = seq;
-    last_activity_ms_ = now_ms;
-    if (!envelope_checked_ && received_bytes_ >= kCanEnvelopeBytes) {
-      CheckEnvelope();
-      if (!receiving_) return;
-    }
-    if (index + 1 == block_end_) {
-      SendBlockAck();
-      const uint32_t end = block_end_ + config_.block_size;
-      block_end_ = end < segments ? end : segments;
-    }
+  }
+  running_crc_ = Crc32Update(running_crc_, frame.data + 1, count);
+  received_bytes_ += count;
+  last_activity_ms_ = now_ms;
+}
+
+void CanReceiver::OnBlockEnd(const CanFrame& frame, uint32_t now_ms) {
+  const uint8_t* d = frame.data;
+  if (!receiving_ || d[1] != token_) {
+    Abort(Code(CanAbortCode::kNoTransfer));
     return;
   }
-  // The host closed a block but something in it went missing: tell it where
-  // to resume.
-  if (block_end_ > 0 && (seq == CanSegmentSeq(block_end_ - 1) || last)) {
-    last_activity_ms_ = now_ms;
-    SendBlockAck();
-    const uint32_t end = index + config_.block_size;
-    block_end_ = end < segments ? end : segments;
+  last_activity_ms_ = now_ms;
+  const uint32_t end = static_cast<uint32_t>(d[2]) | (static_cast<uint32_t>(d[3]) << 8);
+  const uint32_t crc = GetU32(d + 4);
+  const uint32_t index = (received_bytes_ + segment_bytes_ - 1) / segment_bytes_;
+  if (index == end) {
+    if (running_crc_ == crc) {
+      checkpoint_bytes_ = received_bytes_;
+      checkpoint_crc_ = running_crc_;
+      if (!envelope_checked_ && checkpoint_bytes_ >= kCanEnvelopeBytes) {
+        CheckEnvelope();
+        if (!receiving_) return;
+      }
+    } else {
+      // Some byte since the last verified block is wrong: go back there.
+      received_bytes_ = checkpoint_bytes_;
+      running_crc_ = checkpoint_crc_;
+    }
   }
+  SendBlockAck();
 }
 
 void CanReceiver::OnEnd(const CanFrame& frame) {
   const uint32_t crc = GetU32(frame.data + 4);
   const int staging_index = 1 - active_;
   CanSlot& staging = slots_[staging_index];
-  if (!receiving_ || frame.data[3] != token_) {
+  if (!receiving_ || frame.data[1] != token_) {
     // A repeated END (its answer was lost) finds the image already staged.
     if (staging.state == CanSlotState::kStaged && staging.crc32 == crc) {
       Push(MakeEndAck(config_.node_id, fd_, static_cast<uint8_t>(staging_index), crc));
@@ -271,7 +267,8 @@ void CanReceiver::OnEnd(const CanFrame& frame) {
     }
     return;
   }
-  if (received_bytes_ < total_bytes_) {
+  if (received_bytes_ < total_bytes_ || checkpoint_bytes_ < total_bytes_) {
+    // Not everything verified yet: tell the host where the stream stands.
     SendBlockAck();
     return;
   }

@@ -1,8 +1,10 @@
 // Device side of the parameter-download protocol (controllers/can_protocol.h,
 // docs/can-protocol.md): a receiver state machine that reassembles a stream
-// of numbered segments into the inactive one of two slots, checks the
-// envelope and the CRC-32, runs the device validator, and activates the
-// staged image only on COMMIT and only at a safe instant.
+// of numbered segments into the inactive one of two slots, verifies every
+// block against the host's running CRC-32 (rewinding to the last verified
+// block on a mismatch), checks the envelope and the image CRC-32, runs the
+// device validator, and activates the staged image only on COMMIT and only
+// at a safe instant.
 //
 // Embedded rules: no heap, no exceptions, bounded buffers (two slots of
 // kCanSlotCapacityBytes and a kCanTxQueueDepth transmit queue), bounded
@@ -55,7 +57,7 @@ struct CanReceiverConfig {
   uint16_t schema_id = 0;            // accepted envelope schema id
   uint32_t firmware_version = 0;     // must lie in the envelope's [min, max]
   uint32_t timeout_ms = 500;         // stalled transfer is discarded after this
-  uint8_t block_size = 127;          // segments per block, 1..127
+  uint8_t block_size = 127;          // most segments per block the host may send
 
   bool IsValid() const {
     return node_id >= kCanMinNode && node_id <= kCanMaxNode && block_size >= 1 &&
@@ -111,6 +113,7 @@ class CanReceiver {
   void OnEnd(const CanFrame& frame);
   void OnCommit(uint32_t crc, bool rollback);
   void OnRead(const CanFrame& frame);
+  void OnBlockEnd(const CanFrame& frame, uint32_t now_ms);
   void SendBlockAck();
   void CheckEnvelope();
   void Discard();
@@ -131,10 +134,11 @@ class CanReceiver {
   bool envelope_checked_ = false;
   uint8_t token_ = 0;
   uint8_t segment_bytes_ = kCanClassicSegmentBytes;
-  uint8_t last_seq_ = 0;
   uint32_t total_bytes_ = 0;
   uint32_t received_bytes_ = 0;
-  uint32_t block_end_ = 0;  // segment index that closes the current block
+  uint32_t running_crc_ = 0;      // Crc32Update over the received stream bytes
+  uint32_t checkpoint_bytes_ = 0;  // end of the last verified block
+  uint32_t checkpoint_crc_ = 0;
   uint32_t last_activity_ms_ = 0;
   uint8_t envelope_bytes_[kCanEnvelopeBytes];
   CanEnvelope envelope_{};
