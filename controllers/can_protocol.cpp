@@ -149,8 +149,9 @@ CanFrame MakeReadAck(uint8_t node, bool fd, CanReadSelector selector, uint8_t fl
                         static_cast<uint8_t>(selector), flags, active_slot, value);
 }
 
-CanFrame MakeAbort(uint32_t id, bool fd, uint32_t code) {
-  return MakeCanMessage(id, fd, CanCommand::kAbort, 0, 0, 0, code);
+CanFrame MakeAbort(uint32_t id, bool fd, uint32_t code, uint8_t request_cs,
+                   uint8_t request_token) {
+  return MakeCanMessage(id, fd, CanCommand::kAbort, request_cs, request_token, 0, code);
 }
 
 }  // namespace ankletune::controllers

@@ -178,7 +178,11 @@ CanFrame MakeCommitAck(uint8_t node, bool fd, uint8_t status, uint8_t slot,
 CanFrame MakeRead(uint8_t node, bool fd, CanReadSelector selector);
 CanFrame MakeReadAck(uint8_t node, bool fd, CanReadSelector selector, uint8_t flags,
                      uint8_t active_slot, uint32_t value);
-CanFrame MakeAbort(uint32_t id, bool fd, uint32_t code);
+// ABORT: [1] command specifier and [2] token of the request it answers (0
+// when unsolicited, e.g. a device timeout carries only the token), so a late
+// or garbled abort is never taken for the answer to another request.
+CanFrame MakeAbort(uint32_t id, bool fd, uint32_t code, uint8_t request_cs = 0,
+                   uint8_t request_token = 0);
 
 }  // namespace ankletune::controllers
 

@@ -66,7 +66,7 @@ bool CanReceiver::PopTx(CanFrame* out) {
 }
 
 void CanReceiver::Abort(uint32_t code) {
-  Push(MakeAbort(kCanResponseIdBase + config_.node_id, fd_, code));
+  Push(MakeAbort(kCanResponseIdBase + config_.node_id, fd_, code, request_cs_, request_token_));
 }
 
 void CanReceiver::Discard() {
@@ -87,6 +87,13 @@ void CanReceiver::HandleFrame(const CanFrame& frame, uint32_t now_ms) {
 
 void CanReceiver::HandleCommand(const CanFrame& frame, uint32_t now_ms) {
   fd_ = (frame.flags & kCanFlagFd) != 0;
+  request_cs_ = frame.data[0];
+  request_token_ = 0;
+  if (request_cs_ == static_cast<uint8_t>(CanCommand::kInitiate)) request_token_ = frame.data[3];
+  if (request_cs_ == static_cast<uint8_t>(CanCommand::kBlockEnd) ||
+      request_cs_ == static_cast<uint8_t>(CanCommand::kEnd)) {
+    request_token_ = frame.data[1];
+  }
   if (frame.len < 8) {
     Abort(Code(CanAbortCode::kBadCommand));
     return;
@@ -362,6 +369,8 @@ void CanReceiver::OnRead(const CanFrame& frame) {
 void CanReceiver::Poll(uint32_t now_ms) {
   if (!config_ok_) return;
   if (receiving_ && now_ms - last_activity_ms_ > config_.timeout_ms) {
+    request_cs_ = 0;
+    request_token_ = token_;
     Discard();
     Abort(Code(CanAbortCode::kTimeout));
   }

@@ -126,6 +126,8 @@ class CanReceiver {
   CanDeviceHooks* hooks_;
   bool config_ok_;
   bool fd_ = false;
+  uint8_t request_cs_ = 0;     // command being answered (echoed in ABORT)
+  uint8_t request_token_ = 0;
   CanSlot slots_[2];
   int active_ = 0;
   int pending_slot_ = -1;  // slot awaiting a safe instant, -1 if none

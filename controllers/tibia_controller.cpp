@@ -85,14 +85,17 @@ void FillDefaultGaitLut(Lut2d* lut) {
 }
 
 TibiaOutput TibiaController::Step(const TibiaConfig& c, const TibiaTables& tables,
-                                  float w_rad_per_s, float moment_nm, float period_s) {
+                                  float w_raw_rad_per_s, float moment_nm, float period_s) {
   TibiaState& s = state_;
-  // Drift removal: a leaky integral of the gyro, minus its own slow mean
-  // (a bias b would otherwise leave the orbit centred at b * tau).
+  // Drift removal: the gyro bias is its slow mean (a walking tibia turns
+  // back and forth, so its mean rate is zero); the tibia angle is the leaky
+  // integral of the de-biased rate minus its own slow mean.
+  const float wd = LowPassWeight(period_s, c.gyro_drift_time_constant_s);
+  s.gyro_bias_rad_per_s += (w_raw_rad_per_s - s.gyro_bias_rad_per_s) * wd;
+  const float w_rad_per_s = w_raw_rad_per_s - s.gyro_bias_rad_per_s;
   const float leak = c.gyro_drift_time_constant_s / (c.gyro_drift_time_constant_s + period_s);
   s.integrated_angle_rad = leak * (s.integrated_angle_rad + w_rad_per_s * period_s);
-  s.drift_rad += (s.integrated_angle_rad - s.drift_rad) *
-                 LowPassWeight(period_s, c.gyro_drift_time_constant_s);
+  s.drift_rad += (s.integrated_angle_rad - s.drift_rad) * wd;
   s.tibia_angle_rad = s.integrated_angle_rad - s.drift_rad;
 
   const float wa = LowPassWeight(period_s, c.amplitude_time_constant_s);
@@ -125,7 +128,7 @@ TibiaOutput TibiaController::Step(const TibiaConfig& c, const TibiaTables& table
     s.normalised_stride_length = 0.0f;
   }
 
-  if (std::fabs(w_rad_per_s) < c.standstill_gyro_rad_per_s) {
+  if (std::fabs(w_raw_rad_per_s) < c.standstill_gyro_rad_per_s) {
     if (s.still_time_s < c.standstill_time_s) s.still_time_s += period_s;
   } else {
     s.still_time_s = 0.0f;

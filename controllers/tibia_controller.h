@@ -4,9 +4,11 @@
 // invariants", ICRA 2009 (the paper's reference holgate2009novel).
 //
 // Per step, from the tibia gyro w (rad/s) and the measured moment M:
-//   1. Tibia angle th = integral of w, with drift removed by a first-order
-//      high-pass (time constant gyro_drift_time_constant_s): the gyro bias
-//      integrates into a ramp, the high-pass keeps the stride oscillation.
+//   1. Drift removal, all with time constant gyro_drift_time_constant_s:
+//      the gyro bias is the low-pass of w (a walking tibia's mean rate is
+//      zero) and is subtracted; the tibia angle th is the leaky integral of
+//      the de-biased rate minus its own low-pass (a band-pass around the
+//      stride frequency, so no bias integrates into a ramp).
 //   2. Phase plane: u = th / A_th, v = w / A_w with A the running amplitudes
 //      (A^2 = low-pass of 2 x^2, i.e. the amplitude of a sinusoid of that
 //      RMS, time constant amplitude_time_constant_s). The phase angle
@@ -78,7 +80,7 @@ struct TibiaOutput {
 };
 
 struct TibiaState {
-  float integrated_angle_rad = 0.0f;  // raw integral of the gyro
+  float integrated_angle_rad = 0.0f;  // leaky integral of the de-biased gyro
   float drift_rad = 0.0f;             // its low-pass (removed)
   float tibia_angle_rad = 0.0f;
   float angle_power = 0.0f;           // low-pass of 2 th^2
@@ -91,6 +93,7 @@ struct TibiaState {
   uint8_t in_swing = 0;
   uint8_t stride_valid = 0;
   uint8_t reserved = 0;
+  float gyro_bias_rad_per_s = 0.0f;   // low-pass of the gyro (removed)
 };
 
 class TibiaController {
