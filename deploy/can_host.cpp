@@ -28,20 +28,25 @@ bool IsRefusal(uint32_t code) {
          code == Code(A::kFirmwareIncompatible) || code == Code(A::kLengthMismatch);
 }
 
-bool IsAbortWith(const CanFrame& f, std::initializer_list<c::CanAbortCode> codes) {
+// An ABORT answering request `cs` with `token`, carrying one of `codes`
+// (kValidationBase stands for every validator code).
+bool IsAbortWith(const CanFrame& f, c::CanCommand cs, uint8_t token,
+                 std::initializer_list<c::CanAbortCode> codes) {
   if (!IsCommand(f, c::CanCommand::kAbort)) return false;
+  if (f.data[1] != static_cast<uint8_t>(cs) || f.data[2] != token) return false;
   const uint32_t code = c::GetU32(f.data + 4);
-  if (code >= Code(c::CanAbortCode::kValidationBase) &&
-      code < Code(c::CanAbortCode::kValidationBase) + 0x100) {
-    for (c::CanAbortCode a : codes) {
-      if (a == c::CanAbortCode::kValidationBase) return true;
-    }
-    return false;
-  }
+  const uint32_t base = Code(c::CanAbortCode::kValidationBase);
   for (c::CanAbortCode a : codes) {
     if (Code(a) == code) return true;
+    if (a == c::CanAbortCode::kValidationBase && code > base && code < base + 0x100) return true;
   }
   return false;
+}
+
+// The device's own timeout abort for the transfer with `token`.
+bool IsTransferTimeout(const CanFrame& f, uint8_t token) {
+  return IsCommand(f, c::CanCommand::kAbort) && f.data[1] == 0 && f.data[2] == token &&
+         c::GetU32(f.data + 4) == Code(c::CanAbortCode::kTimeout);
 }
 
 bool SameStatus(const DeviceStatus& a, const DeviceStatus& b) {
@@ -50,6 +55,8 @@ bool SameStatus(const DeviceStatus& a, const DeviceStatus& b) {
          a.previous_generation == b.previous_generation && a.flags == b.flags &&
          a.active_slot == b.active_slot;
 }
+
+constexpr int64_t kCommitPollUs = 20'000;
 
 std::string Hex32(uint32_t v) {
   char buf[16];
@@ -206,9 +213,14 @@ CanHost::Outcome CanHost::Transfer(const std::vector<uint8_t>& stream, uint32_t 
       options_.progress(PushProgress{std::min(verified * seg, total), total, transfer, phase});
     }
   };
-  auto on_abort = [&](const CanFrame& f) {
+  // `single_frame`: the refusal rests on one unverified frame (INITIATE and
+  // its answer), which a corrupted frame could fake: believe it only when
+  // the next transfer gets the same answer.
+  auto on_abort = [&](const CanFrame& f, bool single_frame) {
     result->abort_code = c::GetU32(f.data + 4);
-    if (IsRefusal(result->abort_code)) {
+    const bool confirmed = !single_frame || unconfirmed_refusal_ == result->abort_code;
+    if (single_frame) unconfirmed_refusal_ = result->abort_code;
+    if (IsRefusal(result->abort_code) && confirmed) {
       result->refused = true;
       result->message = "device refused: " + DescribeAbort(result->abort_code);
       return Outcome::kRefused;
@@ -218,24 +230,36 @@ CanHost::Outcome CanHost::Transfer(const std::vector<uint8_t>& stream, uint32_t 
   };
 
   using A = c::CanAbortCode;
+  using C = c::CanCommand;
   std::optional<CanFrame> r = Exchange(c::MakeInitiate(node, fd, token, total), [&](const CanFrame& f) {
-    return (IsCommand(f, c::CanCommand::kInitiateAck) && f.data[3] == token) ||
-           IsAbortWith(f, {A::kProtocolVersion, A::kBadBlockSize, A::kTooLarge,
-                           A::kLengthMismatch});
+    return (IsCommand(f, C::kInitiateAck) && f.data[3] == token) ||
+           IsAbortWith(f, C::kInitiate, token,
+                       {A::kProtocolVersion, A::kBadBlockSize, A::kTooLarge, A::kLengthMismatch});
   });
   if (!r) {
     result->message = "no answer from " + NodeName() + " to INITIATE";
     return Outcome::kNoAnswer;
   }
-  if (IsCommand(*r, c::CanCommand::kAbort)) return on_abort(*r);
+  if (IsCommand(*r, C::kAbort)) return on_abort(*r, true);
   if (c::GetU32(r->data + 4) < total) {
-    result->refused = true;
-    result->message = "device refused: set of " + std::to_string(total) +
-                      " bytes exceeds its capacity of " + std::to_string(c::GetU32(r->data + 4));
-    return Outcome::kRefused;
+    const uint32_t pseudo = Code(A::kTooLarge);
+    result->message = "device capacity " + std::to_string(c::GetU32(r->data + 4)) +
+                      " bytes < set of " + std::to_string(total) + " bytes";
+    if (unconfirmed_refusal_ == pseudo) {
+      result->refused = true;
+      result->message = "device refused: " + result->message;
+      return Outcome::kRefused;
+    }
+    unconfirmed_refusal_ = pseudo;
+    return Outcome::kRetry;
   }
-  const uint32_t blk =
+  unconfirmed_refusal_ = 0;
+  const uint32_t max_blk =
       std::max<uint32_t>(1, std::min<uint32_t>(options_.block_segments, r->data[2]));
+  // Block length adapts to the bus: halves when a block came through less
+  // than half, doubles back after a clean one (every loss costs the rest of
+  // its block, since the device takes segments in order only).
+  uint32_t blk = max_blk;
 
   uint32_t pos = 0;
   bool verify_only = false;
@@ -258,16 +282,27 @@ CanHost::Outcome CanHost::Transfer(const std::vector<uint8_t>& stream, uint32_t 
     }
     r = Exchange(c::MakeBlockEnd(node, fd, token, static_cast<uint16_t>(end), crc_at[end]),
                  [&](const CanFrame& f) {
-                   return (IsCommand(f, c::CanCommand::kBlockAck) && f.data[1] == token) ||
-                          IsAbortWith(f, {A::kNoTransfer, A::kTimeout, A::kSchemaMismatch,
-                                          A::kFirmwareIncompatible, A::kLengthMismatch,
-                                          A::kBadEnvelope});
+                   return (IsCommand(f, C::kBlockAck) && f.data[1] == token) ||
+                          IsTransferTimeout(f, token) ||
+                          IsAbortWith(f, C::kBlockEnd, token,
+                                      {A::kNoTransfer, A::kSchemaMismatch,
+                                       A::kFirmwareIncompatible, A::kLengthMismatch,
+                                       A::kBadEnvelope});
                  });
     if (!r) {
       result->message = "no answer from " + NodeName() + " to BLOCK_END";
       return Outcome::kRetry;
     }
-    if (IsCommand(*r, c::CanCommand::kAbort)) return on_abort(*r);
+    if (IsCommand(*r, C::kAbort)) {
+      // The envelope is verified before it is judged, but a length mismatch
+      // there can stem from a garbled INITIATE length: retry that one.
+      if (c::GetU32(r->data + 4) == Code(A::kLengthMismatch)) {
+        result->abort_code = Code(A::kLengthMismatch);
+        result->message = "transfer interrupted: " + DescribeAbort(result->abort_code);
+        return Outcome::kRetry;
+      }
+      return on_abort(*r, false);
+    }
     const uint32_t p = static_cast<uint32_t>(r->data[2]) | (static_cast<uint32_t>(r->data[3]) << 8);
     const uint32_t crc = c::GetU32(r->data + 4);
     if (p > nseg) {
@@ -275,6 +310,14 @@ CanHost::Outcome CanHost::Transfer(const std::vector<uint8_t>& stream, uint32_t 
       continue;
     }
     if (crc == crc_at[p]) {
+      if (!verify_only && end > pos) {
+        const uint32_t gained = p > pos ? p - pos : 0;
+        if (gained == end - pos) {
+          blk = std::min(max_blk, blk * 2);
+        } else if (2 * gained < end - pos) {
+          blk = std::max<uint32_t>(std::min<uint32_t>(4, max_blk), blk / 2);
+        }
+      }
       pos = p;
       verify_only = false;
       report(pos, "sending");
@@ -288,17 +331,18 @@ CanHost::Outcome CanHost::Transfer(const std::vector<uint8_t>& stream, uint32_t 
   }
 
   r = Exchange(c::MakeEnd(node, fd, token, image_crc), [&](const CanFrame& f) {
-    return (IsCommand(f, c::CanCommand::kEndAck) && c::GetU32(f.data + 4) == image_crc) ||
-           (IsCommand(f, c::CanCommand::kBlockAck) && f.data[1] == token) ||
-           IsAbortWith(f, {A::kCrcMismatch, A::kValidationBase, A::kNoTransfer,
-                           A::kLengthMismatch, A::kBadSequence});
+    return (IsCommand(f, C::kEndAck) && c::GetU32(f.data + 4) == image_crc) ||
+           (IsCommand(f, C::kBlockAck) && f.data[1] == token) ||
+           IsAbortWith(f, C::kEnd, token,
+                       {A::kCrcMismatch, A::kValidationBase, A::kNoTransfer, A::kLengthMismatch,
+                        A::kBadSequence});
   });
   if (!r) {
     result->message = "no answer from " + NodeName() + " to END";
     return Outcome::kRetry;
   }
-  if (IsCommand(*r, c::CanCommand::kAbort)) return on_abort(*r);
-  if (IsCommand(*r, c::CanCommand::kBlockAck)) {
+  if (IsCommand(*r, C::kAbort)) return on_abort(*r, false);
+  if (IsCommand(*r, C::kBlockAck)) {
     result->message = "device had not verified the whole image at END";
     return Outcome::kRetry;
   }
@@ -316,7 +360,8 @@ CanHost::Outcome CanHost::CommitAndWait(bool rollback, uint32_t crc, uint32_t ge
       const CanFrame req = rollback ? c::MakeRollback(node, fd, crc) : c::MakeCommit(node, fd, crc);
       std::optional<CanFrame> r = Exchange(req, [&](const CanFrame& f) {
         return (IsCommand(f, c::CanCommand::kCommitAck) && c::GetU32(f.data + 4) == crc) ||
-               IsAbortWith(f, {rollback ? A::kNoPrevious : A::kNothingStaged});
+               IsAbortWith(f, rollback ? c::CanCommand::kRollback : c::CanCommand::kCommit, 0,
+                           {rollback ? A::kNoPrevious : A::kNothingStaged});
       });
       if (!r) {
         result->message = "no answer from " + NodeName() + (rollback ? " to ROLLBACK" : " to COMMIT");
@@ -334,8 +379,16 @@ CanHost::Outcome CanHost::CommitAndWait(bool rollback, uint32_t crc, uint32_t ge
   const int64_t deadline = transport_->NowUs() + options_.commit_timeout_us;
   int resends = 0;
   for (;;) {
-    DeviceStatus s = ReadStatus();
-    if (s.active_crc32 == crc && s.active_generation == generation) return Outcome::kOk;
+    // Cheap poll (one READ); the full, agreed status only once it looks done.
+    uint8_t flags = 0;
+    const uint32_t active =
+        ReadValue(static_cast<uint8_t>(c::CanReadSelector::kActiveCrc), &flags, nullptr);
+    DeviceStatus s;
+    s.flags = flags;
+    if (active == crc) {
+      s = ReadStatus();
+      if (s.active_crc32 == crc && s.active_generation == generation) return Outcome::kOk;
+    }
     if (transport_->NowUs() > deadline) {
       result->message = "no safe instant within " +
                         std::to_string(options_.commit_timeout_us / 1000) +
@@ -350,7 +403,7 @@ CanHost::Outcome CanHost::CommitAndWait(bool rollback, uint32_t crc, uint32_t ge
     }
     if (options_.progress) options_.progress(PushProgress{0, 0, 0, "waiting for a safe instant"});
     // Let time pass (the device's gait reaches swing or standstill).
-    while (ReceiveResponse(10'000)) {
+    while (ReceiveResponse(kCommitPollUs)) {
     }
   }
 }

@@ -114,6 +114,7 @@ class CanHost {
   CanTransport* transport_;
   CanHostOptions options_;
   uint8_t token_ = 0;
+  uint32_t unconfirmed_refusal_ = 0;  // INITIATE-stage refusal seen once
   uint64_t frames_sent_ = 0;
   uint64_t frames_received_ = 0;
 };
