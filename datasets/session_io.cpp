@@ -31,6 +31,12 @@ std::string Num(double v) {
   return buf;
 }
 
+std::string Fixed2(double v) {
+  char buf[400];
+  std::snprintf(buf, sizeof(buf), "%.2f", v);
+  return buf;
+}
+
 // An expected column: its stem (what it measures) and unit suffix.
 struct ColumnSpec {
   const char* stem;
@@ -90,7 +96,7 @@ void CheckTime(const CsvTable& t, const std::vector<double>& time,
   if (std::abs(rate_hz - expected_rate_hz) > options.rate_tolerance * expected_rate_hz) {
     throw InputError(t.path + ":" + std::to_string(t.line_of_row.front()) + "-" +
                      std::to_string(t.line_of_row.back()) + ": column 'time_s': sampling rate " +
-                     Num(rate_hz) + " Hz (median step " + Num(1.0 / rate_hz) +
+                     Fixed2(rate_hz) + " Hz (median step " + Num(1.0 / rate_hz) +
                      " s), expected " + Num(expected_rate_hz) + " Hz from session.toml [rates] " +
                      rate_key);
   }
