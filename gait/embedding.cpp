@@ -49,8 +49,14 @@ struct EmbeddingAdaptor {
   }
 };
 
+// The tree's dimension as a template argument where it is small: nanoflann
+// then keeps per-query distance vectors in std::array (no heap allocation
+// per query) and unrolls the metric; -1 (run-time dimension) above.
+template <int kDim>
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<
-    nanoflann::L2_Simple_Adaptor<double, EmbeddingAdaptor>, EmbeddingAdaptor, -1, size_t>;
+    nanoflann::L2_Simple_Adaptor<double, EmbeddingAdaptor>, EmbeddingAdaptor, kDim, size_t>;
+constexpr size_t kMaxStaticDim = 10;
+constexpr size_t kLeafSize = 32;
 
 // Keeps the single nearest point outside the exclusion window. worstDist()
 // reports a hair above the best distance so that later candidates at exactly
@@ -87,12 +93,36 @@ class ExcludingNearest {
 }  // namespace
 
 struct NeighbourIndex::Impl {
-  EmbeddingAdaptor adaptor;
-  Tree tree;
-  Impl(const Embedding& e, size_t count)
-      : adaptor{&e, count},
-        tree(static_cast<int>(e.dim), adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10)) {}
+  virtual ~Impl() = default;
+  virtual void Search(ExcludingNearest* result, const double* query) const = 0;
 };
+
+namespace {
+
+template <int kDim>
+struct TreeImpl final : NeighbourIndex::Impl {
+  EmbeddingAdaptor adaptor;
+  Tree<kDim> tree;
+  TreeImpl(const Embedding& e, size_t count)
+      : adaptor{&e, count},
+        tree(static_cast<int>(e.dim), adaptor,
+             nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize)) {}
+  void Search(ExcludingNearest* result, const double* query) const override {
+    tree.findNeighbors(*result, query, nanoflann::SearchParams());
+  }
+};
+
+template <int kDim>
+std::unique_ptr<NeighbourIndex::Impl> MakeTree(const Embedding& e, size_t count) {
+  if constexpr (kDim > static_cast<int>(kMaxStaticDim)) {
+    return std::make_unique<TreeImpl<-1>>(e, count);
+  } else {
+    if (e.dim == static_cast<size_t>(kDim)) return std::make_unique<TreeImpl<kDim>>(e, count);
+    return MakeTree<kDim + 1>(e, count);
+  }
+}
+
+}  // namespace
 
 NeighbourIndex::NeighbourIndex(const Embedding& embedding, size_t n_indexed) {
   n_indexed_ = n_indexed == 0 ? embedding.n_points : n_indexed;
@@ -101,7 +131,7 @@ NeighbourIndex::NeighbourIndex(const Embedding& embedding, size_t n_indexed) {
                      " points requested but the embedding has " +
                      std::to_string(embedding.n_points));
   }
-  impl_ = std::make_unique<Impl>(embedding, n_indexed_);
+  impl_ = MakeTree<1>(embedding, n_indexed_);
 }
 
 NeighbourIndex::~NeighbourIndex() = default;
@@ -109,7 +139,7 @@ NeighbourIndex::~NeighbourIndex() = default;
 size_t NeighbourIndex::Nearest(const double* query, size_t query_index, size_t exclusion,
                                double* dist2) const {
   ExcludingNearest result(query_index, exclusion);
-  impl_->tree.findNeighbors(result, query, nanoflann::SearchParams());
+  impl_->Search(&result, query);
   if (dist2 != nullptr) *dist2 = result.dist2();
   return result.index();
 }

@@ -48,8 +48,9 @@ class NeighbourIndex {
 
   size_t size() const { return n_indexed_; }
 
+  struct Impl;  // the k-d tree, defined in embedding.cpp
+
  private:
-  struct Impl;
   std::unique_ptr<Impl> impl_;
   size_t n_indexed_ = 0;
 };

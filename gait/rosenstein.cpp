@@ -17,21 +17,29 @@ using datasets::InputError;
 
 // ln(v) for a positive normal double, ~1e-14 relative: exponent split plus
 // the atanh series of the mantissa in [√½, √2). The divergence curve takes
-// ~10⁷ logarithms per series; this form has no branches the compiler cannot
-// turn into selects, which keeps the inner loop several times faster than
-// libm's log while staying far below the noise of the estimate.
+// ~10⁷ logarithms per series; written with integer shifts, selects and no
+// int→double conversion (the exponent is rebuilt as a double through the
+// 2⁵² trick) the loop over a pair's distances vectorises with plain SSE2 and
+// runs several times faster than libm's log.
 inline double LnPositiveNormal(double v) {
   constexpr double kLn2 = 0.69314718055994530942;
-  constexpr double kSqrt2 = 1.41421356237309504880;
+  constexpr double kTwo52 = 4503599627370496.0;
+  constexpr uint64_t kMantissa = 0x000FFFFFFFFFFFFFull;
+  // Mantissa bits of √2: a mantissa at or above it is halved (exponent + 1)
+  // so that m ∈ [√½, √2). `high` is the carry of mant + (2⁵² − that), 0 or 1.
+  constexpr uint64_t kSqrt2Mantissa = 0x6A09E667F3BCDull;
   uint64_t bits;
   std::memcpy(&bits, &v, sizeof bits);
-  double e = static_cast<double>(static_cast<int64_t>(bits >> 52) - 1023);
-  bits = (bits & 0x000FFFFFFFFFFFFFull) | 0x3FF0000000000000ull;
+  const uint64_t mant = bits & kMantissa;
+  const uint64_t high = (mant + ((kMantissa + 1) - kSqrt2Mantissa)) >> 52;
+  // Biased exponent (+ high) as a double: (2⁵² + n) − 2⁵².
+  const uint64_t e_bits = ((bits >> 52) + high) | 0x4330000000000000ull;
+  double e;
+  std::memcpy(&e, &e_bits, sizeof e);
+  e -= kTwo52 + 1023.0;
+  const uint64_t m_bits = mant | ((1023 - high) << 52);
   double m;
-  std::memcpy(&m, &bits, sizeof m);
-  const bool high = m > kSqrt2;
-  m = high ? 0.5 * m : m;
-  e = high ? e + 1.0 : e;
+  std::memcpy(&m, &m_bits, sizeof m);
   const double s = (m - 1.0) / (m + 1.0);
   const double s2 = s * s;
   const double p =
@@ -39,6 +47,74 @@ inline double LnPositiveNormal(double v) {
       s2 * (1.0 / 13 + s2 * (1.0 / 15 + s2 * (1.0 / 17))))))));
   return e * kLn2 + 2.0 * s * p;
 }
+
+// Σ over pairs of ln d2_pair[i], per offset i. ln is the costly part, so the
+// pairs are taken in blocks of kBlock and one logarithm of their product
+// replaces kBlock logarithms (the series is scaled to unit SD beforehand, so
+// squared distances sit near 1 and a product of 8 stays far inside double
+// range; any offset where it would not is summed one log at a time). A pair
+// that touches a zero or subnormal distance is summed alone and counted per
+// offset.
+class LogSum {
+ public:
+  static constexpr size_t kBlock = 8;
+  explicit LogSum(size_t n)
+      : n_(n), sum_(n, 0.0), partial_(n, 0.0), block_(kBlock * n), product_(n) {}
+
+  void Add(const double* d2) {
+    double tiny = 0.0;
+    for (size_t i = 0; i < n_; ++i) tiny += d2[i] < DBL_MIN ? 1.0 : 0.0;
+    if (tiny != 0.0) {
+      for (size_t i = 0; i < n_; ++i) {
+        if (d2[i] > 0.0) {
+          sum_[i] += std::log(d2[i]);
+          partial_[i] += 1.0;
+        }
+      }
+      return;
+    }
+    std::memcpy(block_.data() + rows_ * n_, d2, n_ * sizeof(double));
+    if (++rows_ == kBlock) Flush();
+  }
+
+  void Flush() {
+    if (rows_ == 0) return;
+    for (size_t i = 0; i < n_; ++i) product_[i] = block_[i];
+    for (size_t r = 1; r < rows_; ++r) {
+      const double* row = block_.data() + r * n_;
+      for (size_t i = 0; i < n_; ++i) product_[i] *= row[i];
+    }
+    double out_of_range = 0.0;
+    for (size_t i = 0; i < n_; ++i) {
+      out_of_range += (product_[i] >= DBL_MIN && product_[i] <= DBL_MAX) ? 0.0 : 1.0;
+    }
+    if (out_of_range == 0.0) {
+      for (size_t i = 0; i < n_; ++i) sum_[i] += LnPositiveNormal(product_[i]);
+    } else {
+      for (size_t i = 0; i < n_; ++i) {
+        if (product_[i] >= DBL_MIN && product_[i] <= DBL_MAX) {
+          sum_[i] += LnPositiveNormal(product_[i]);
+        } else {
+          for (size_t r = 0; r < rows_; ++r) sum_[i] += LnPositiveNormal(block_[r * n_ + i]);
+        }
+      }
+    }
+    full_ += static_cast<double>(rows_);
+    rows_ = 0;
+  }
+
+  // Mean of ln d2 at offset i (after Flush); -inf if no pair contributed.
+  double Mean(size_t i) const {
+    const double count = full_ + partial_[i];
+    return count > 0.0 ? sum_[i] / count : -std::numeric_limits<double>::infinity();
+  }
+
+ private:
+  size_t n_;
+  std::vector<double> sum_, partial_, block_, product_;
+  size_t rows_ = 0;
+  double full_ = 0.0;
+};
 
 void CheckSeries(const std::vector<double>& x) {
   double lo = 0.0, hi = 0.0;
@@ -98,12 +174,22 @@ DivergenceCurve RosensteinDivergence(const std::vector<double>& x,
                      " samples and excluding ±" + std::to_string(exclusion) +
                      " need at least " + std::to_string(needed));
   }
-  const Embedding e = DelayEmbed(x, d, tau);
+  // Unit-SD copy: distances near 1 keep LogSum's block products in range;
+  // ln ‖·‖ of the original series is ln ‖·‖ of the copy + ln SD.
+  double mean = 0.0;
+  for (double v : x) mean += v;
+  mean /= static_cast<double>(x.size());
+  double ss = 0.0;
+  for (double v : x) ss += (v - mean) * (v - mean);
+  const double sd = std::sqrt(ss / static_cast<double>(x.size()));
+  std::vector<double> z(x.size());
+  for (size_t i = 0; i < x.size(); ++i) z[i] = (x[i] - mean) / sd;
+
+  const Embedding e = DelayEmbed(z, d, tau);
   const size_t n_ref = e.n_points - m_track;
   const NeighbourIndex index(e, n_ref);
 
-  std::vector<double> sum(m_track + 1, 0.0);
-  std::vector<double> count(m_track + 1, 0.0);
+  LogSum log_sum(m_track + 1);
   std::vector<double> sq(m_track + 1 + span);
   std::vector<double> d2(m_track + 1);
   DivergenceCurve out;
@@ -116,8 +202,8 @@ DivergenceCurve RosensteinDivergence(const std::vector<double>& x,
     ++out.n_pairs;
     // ‖s(j+i) − s(k+i)‖² = Σ_m (x(j+i+mτ) − x(k+i+mτ))²: one pass of squared
     // scalar differences, then d shifted sums.
-    const double* xj = x.data() + j;
-    const double* xk = x.data() + k;
+    const double* xj = z.data() + j;
+    const double* xk = z.data() + k;
     for (size_t t = 0; t < sq.size(); ++t) {
       const double diff = xj[t] - xk[t];
       sq[t] = diff * diff;
@@ -127,24 +213,14 @@ DivergenceCurve RosensteinDivergence(const std::vector<double>& x,
       const double* shifted = sq.data() + m * tau;
       for (size_t i = 0; i <= m_track; ++i) d2[i] += shifted[i];
     }
-    for (size_t i = 0; i <= m_track; ++i) {
-      const double v = d2[i];
-      if (v >= DBL_MIN) {
-        sum[i] += LnPositiveNormal(v);
-        count[i] += 1.0;
-      } else if (v > 0.0) {
-        sum[i] += std::log(v);
-        count[i] += 1.0;
-      }
-    }
+    log_sum.Add(d2.data());
   }
   if (out.n_pairs == 0) throw InputError("divergence: no neighbour pair with distance > 0");
   out.mean_log_distance.resize(m_track + 1);
-  for (size_t i = 0; i <= m_track; ++i) {
-    // ln ‖·‖ = ½ ln ‖·‖²
-    out.mean_log_distance[i] = count[i] > 0.0 ? 0.5 * sum[i] / count[i]
-                                              : -std::numeric_limits<double>::infinity();
-  }
+  log_sum.Flush();
+  const double ln_sd = std::log(sd);
+  // ln ‖·‖ = ½ ln ‖·‖²
+  for (size_t i = 0; i <= m_track; ++i) out.mean_log_distance[i] = 0.5 * log_sum.Mean(i) + ln_sd;
   return out;
 }
 

@@ -1,0 +1,93 @@
+// Speed of the maximum-Lyapunov-exponent chain (issue 6 targets):
+//   BM_Series15000   one 15 000-point series (150 strides × 100 samples):
+//                    AMI delay + FNN fractions for d = 1…5 + Rosenstein
+//                    divergence at d = 5 tracked 10 strides, λ_S and λ_L;
+//                    target ≤ 50 ms on one core.
+//   BM_Trial         a whole trial: 3 directions × 25 windows of 150 strides
+//                    out of 175, automatic τ and d per window, 2 threads;
+//                    target ≤ 2 s.
+// Also the parts alone, to see where the time goes.
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "gait/ami.h"
+#include "gait/fnn.h"
+#include "gait/lyapunov.h"
+#include "gait/rosenstein.h"
+#include "tests/gait/stability_signals.h"
+
+namespace {
+
+using namespace ankletune::gait;
+
+const std::vector<double>& Series(int direction, size_t strides) {
+  static std::vector<double> cache[3][2];
+  std::vector<double>& s = cache[direction][strides == 150 ? 0 : 1];
+  if (s.empty()) {
+    static const std::vector<double> harmonics[3] = {
+        {0.08, 0.01, 0.025, 0.004}, {0.01, 0.10, 0.01, 0.035}, {0.005, 0.12, 0.005, 0.03}};
+    s = testing::GaitLikeVelocity(strides, 100, harmonics[direction], 0.02, 0.002,
+                                  static_cast<unsigned>(10 + direction));
+  }
+  return s;
+}
+
+void BM_Series15000(benchmark::State& state) {
+  const std::vector<double>& x = Series(1, 150);
+  FnnOptions fnn;
+  for (auto _ : state) {
+    const AmiDelay tau = FirstMinimumDelay(x, AmiOptions{});
+    double fractions = 0.0;
+    for (size_t d = 1; d <= 5; ++d) fractions += FalseNeighbourFraction(x, d, tau.delay, fnn);
+    DivergenceOptions o;
+    o.dim = 5;
+    o.delay = tau.delay;
+    const DivergenceCurve c = RosensteinDivergence(x, o);
+    const double ls = FitDivergenceSlope(c, 0.0, 1.0);
+    const double ll = FitDivergenceSlope(c, 4.0, 10.0);
+    benchmark::DoNotOptimize(fractions + ls + ll);
+  }
+}
+BENCHMARK(BM_Series15000)->Unit(benchmark::kMillisecond);
+
+void BM_Ami15000(benchmark::State& state) {
+  const std::vector<double>& x = Series(1, 150);
+  for (auto _ : state) benchmark::DoNotOptimize(FirstMinimumDelay(x, AmiOptions{}).delay);
+}
+BENCHMARK(BM_Ami15000)->Unit(benchmark::kMillisecond);
+
+void BM_Fnn15000(benchmark::State& state) {
+  const std::vector<double>& x = Series(1, 150);
+  const size_t d = static_cast<size_t>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(FalseNeighbourFraction(x, d, 10, FnnOptions{}));
+}
+BENCHMARK(BM_Fnn15000)->DenseRange(1, 5)->Unit(benchmark::kMillisecond);
+
+void BM_Divergence15000(benchmark::State& state) {
+  const std::vector<double>& x = Series(1, 150);
+  DivergenceOptions o;
+  o.dim = 5;
+  o.delay = 10;
+  for (auto _ : state) benchmark::DoNotOptimize(RosensteinDivergence(x, o).n_pairs);
+}
+BENCHMARK(BM_Divergence15000)->Unit(benchmark::kMillisecond);
+
+void BM_Trial(benchmark::State& state) {
+  LyapunovOptions o;
+  WindowOptions w;
+  w.threads = static_cast<unsigned>(state.range(0));
+  for (auto _ : state) {
+    double sum = 0.0;
+    for (int dir = 0; dir < 3; ++dir) {
+      const WindowedLyapunov r = ComputeWindowedLyapunov(Series(dir, 175), 175, o, w);
+      sum += r.lambda_s.mean + r.lambda_l.mean;
+    }
+    benchmark::DoNotOptimize(sum);
+  }
+}
+BENCHMARK(BM_Trial)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
