@@ -1,0 +1,206 @@
+#include "gait/stability.h"
+
+#include <cmath>
+#include <exception>
+
+#include <nlohmann/json.hpp>
+
+#include "datasets/input_error.h"
+#include "datasets/units.h"
+#include "gait/com.h"
+#include "gait/signal.h"
+#include "gait/statistics.h"
+#include "gait/stride_normalise.h"
+
+namespace ankletune::gait {
+
+using datasets::InputError;
+using nlohmann::json;
+
+bool StabilityOptions::IsValid(std::string* error) const {
+  if (!lyapunov.IsValid(error) || !windows.IsValid(error)) return false;
+  if (std::fabs(lyapunov.samples_per_stride - std::round(lyapunov.samples_per_stride)) > 0.0) {
+    if (error) *error = "samples per stride must be a whole number";
+    return false;
+  }
+  return true;
+}
+
+namespace {
+
+std::vector<double> KeptStarts(const std::vector<Stride>& strides) {
+  std::vector<double> t;
+  for (const Stride& s : strides) {
+    if (s.kept) t.push_back(s.start_s);
+  }
+  return t;
+}
+
+void ComputeMosPart(const SessionAnalysis& a, StabilityResult* r) {
+  const PreprocessedSession& pre = a.pre;
+  const datasets::Session& session = *pre.source;
+  const int ps = static_cast<int>(session.meta.subject.prosthetic_side);
+  const double dt_s = 1.0 / session.meta.marker_rate_hz;
+  const ComTrack com = ComFromPelvis(
+      pre.marker_time_s,
+      PelvisMarkers([&](const char* role) { return pre.MarkerForRole(role); }), dt_s);
+  r->heel_marker = ps == 0 ? "LHEE" : "RHEE";
+  const datasets::MarkerTrajectory* heel = pre.MarkerForRole(r->heel_marker);
+  if (heel == nullptr) {
+    throw InputError("CoM: markers.csv has no prosthetic heel marker (role " + r->heel_marker + ")");
+  }
+  const PendulumLength l = PendulumLengthAtStrikes(com, *heel, KeptStarts(a.strides[ps]));
+  r->l_m = l.l_m;
+  r->l_strikes = l.n_strikes;
+
+  if (!pre.has_force) {
+    r->mos_error = "no force-mat data (cop.csv): margins of stability need the CoP";
+    return;
+  }
+  const std::vector<double> xml = ExtrapolatedCom(com.position_m[0], com.velocity_m_per_s[0], l.l_m);
+  const std::vector<double> xap = ExtrapolatedCom(com.position_m[1], com.velocity_m_per_s[1], l.l_m);
+  // The force mat was resampled to the marker rate; put the XcoM on its clock.
+  const std::vector<double> xml_c = ResampleLinear(pre.marker_time_s, xml, pre.cop_time_s);
+  const std::vector<double> xap_c = ResampleLinear(pre.marker_time_s, xap, pre.cop_time_s);
+  const std::vector<double> com_ml_c = ResampleLinear(pre.marker_time_s, com.position_m[0], pre.cop_time_s);
+  for (int side = 0; side < 2; ++side) {
+    r->mos[static_cast<size_t>(side)] =
+        MarginsOfStability(pre.cop_time_s, pre.cop[side].cop_ml_m, pre.cop[side].cop_ap_m, xml_c,
+                           xap_c, com_ml_c, a.strides[side]);
+  }
+}
+
+void ComputeLyapunovPart(const SessionAnalysis& a, const StabilityOptions& o, StabilityResult* r) {
+  const datasets::Session& session = *a.pre.source;
+  const int ps = static_cast<int>(session.meta.subject.prosthetic_side);
+  const double rate = session.meta.marker_rate_hz;
+  const ComTrack raw = ComFromPelvis(
+      session.markers.time_s,
+      PelvisMarkers([&](const char* role) { return session.MarkerForRole(role); }), 1.0 / rate);
+  const FilterSpec& f = a.pre.parameters.com_for_lyapunov;
+  const ComTrack com = FilteredCom(raw, f.order, f.cutoff_hz, rate);
+  const std::vector<double> boundaries = LongestContiguousRun(a.strides[ps]);
+  if (boundaries.size() < 2) throw InputError("no kept prosthetic-side strides for the Lyapunov exponents");
+  r->lyapunov_strides = boundaries.size() - 1;
+  const size_t sps = static_cast<size_t>(std::lround(o.lyapunov.samples_per_stride));
+  for (size_t d = 0; d < 3; ++d) {
+    try {
+      const std::vector<double> x =
+          NormaliseStrides(com.time_s, com.velocity_m_per_s[d], boundaries, sps);
+      r->lyapunov[d].result = ComputeWindowedLyapunov(x, r->lyapunov_strides, o.lyapunov, o.windows);
+    } catch (const std::exception& e) {
+      r->lyapunov[d].error = e.what();
+    }
+  }
+}
+
+json MeanSdJson(const MeanSd& m) { return {{"mean", m.mean}, {"sd", m.sd}}; }
+
+json ValuesJson(const std::vector<double>& values_m) {
+  json out;
+  std::vector<double> mm;
+  for (double v : values_m) mm.push_back(datasets::units::MToMm(v));
+  if (mm.empty()) {
+    out["mean"] = nullptr;
+    out["sd"] = nullptr;
+  } else {
+    const MeanSd m = ComputeMeanSd(mm, "margin of stability");
+    out["mean"] = m.mean;
+    out["sd"] = m.sd;
+  }
+  out["values"] = mm;
+  return out;
+}
+
+}  // namespace
+
+StabilityResult ComputeStability(const SessionAnalysis& analysis, const StabilityOptions& options) {
+  std::string error;
+  if (!options.IsValid(&error)) throw InputError("stability options: " + error);
+  if (analysis.pre.source == nullptr) throw InputError("stability: the analysis has no session");
+  StabilityResult r;
+  try {
+    ComputeMosPart(analysis, &r);
+  } catch (const std::exception& e) {
+    r.com_error = e.what();
+  }
+  if (options.compute_lyapunov) {
+    try {
+      ComputeLyapunovPart(analysis, options, &r);
+    } catch (const std::exception& e) {
+      r.lyapunov_error = e.what();
+    }
+  } else {
+    r.lyapunov_error = "not computed (disabled)";
+  }
+  return r;
+}
+
+json StabilityJson(const StabilityResult& r, const StabilityOptions& options) {
+  json out;
+  json& com = out["com"];
+  if (r.l_m) {
+    com = {{"l_m", *r.l_m}, {"n_strikes", r.l_strikes}, {"heel_marker", r.heel_marker}};
+  } else {
+    com = {{"l_m", nullptr}, {"error", r.com_error}};
+  }
+  json& mos = out["mos"];
+  if (!r.com_error.empty() || !r.mos_error.empty()) {
+    mos["error"] = r.com_error.empty() ? r.mos_error : r.com_error;
+  } else {
+    for (int side = 0; side < 2; ++side) {
+      const SideMargins& m = *r.mos[static_cast<size_t>(side)];
+      json s;
+      s["ml_mm"] = ValuesJson(m.ml_m);
+      s["ap_mm"] = ValuesJson(m.ap_m);
+      s["ml_signed_mm"] = ValuesJson(m.ml_signed_m);
+      s["n_cycles"] = m.ml_m.size();
+      s["skipped"] = m.skipped;
+      s["lateral_sign"] = m.lateral_sign;
+      mos[side == 0 ? "left" : "right"] = s;
+    }
+  }
+  json& ly = out["lyapunov"];
+  ly["samples_per_stride"] = options.lyapunov.samples_per_stride;
+  ly["strides"] = r.lyapunov_strides;
+  if (!r.lyapunov_error.empty()) {
+    ly["error"] = r.lyapunov_error;
+    return out;
+  }
+  for (size_t d = 0; d < 3; ++d) {
+    json& j = ly[kDirectionNames[d]];
+    const DirectionLyapunov& dl = r.lyapunov[d];
+    if (!dl.result) {
+      j["error"] = dl.error;
+      continue;
+    }
+    const WindowedLyapunov& w = *dl.result;
+    j["delay"] = MeanSdJson(w.delay);
+    j["dim"] = MeanSdJson(w.dim);
+    j["lambda_s"] = MeanSdJson(w.lambda_s);
+    j["lambda_l"] = MeanSdJson(w.lambda_l);
+    j["windows"] = json::array();
+    for (size_t i = 0; i < w.windows.size(); ++i) {
+      const LyapunovResult& lr = w.windows[i];
+      j["windows"].push_back({{"start_stride", w.window_start_stride[i]},
+                              {"delay", lr.delay},
+                              {"dim", lr.dim},
+                              {"lambda_s", lr.lambda_s},
+                              {"lambda_l", lr.lambda_l},
+                              {"n_pairs", lr.n_pairs}});
+    }
+    j["n_windows"] = w.windows.size();
+    j["window_strides"] = w.window_strides;
+    j["reduction"] = w.reduction;
+    j["skipped"] = w.skipped;
+  }
+  return out;
+}
+
+void AppendStability(const SessionAnalysis& analysis, json* analysis_json,
+                     const StabilityOptions& options) {
+  json s = StabilityJson(ComputeStability(analysis, options), options);
+  for (auto it = s.begin(); it != s.end(); ++it) (*analysis_json)[it.key()] = it.value();
+}
+
+}  // namespace ankletune::gait

@@ -1,0 +1,76 @@
+// The stability measures of one analysed session: CoM and pendulum length,
+// margins of stability per side, maximum Lyapunov exponents per direction.
+//
+// Runs the paper's "Stability Measures" (Methods) on what gait/analysis.h
+// already computed (preprocessed signals, events, strides):
+//   com       eqs. 1-2 on the filtered pelvis markers (4th order 5 Hz), l from
+//             the prosthetic heel at the prosthetic side's kept foot strikes;
+//   mos       eqs. 6-10 per kept cycle and side on the force-mat clock
+//             (gait/mos.h), XcoM resampled onto it;
+//   lyapunov  CoM from the unfiltered pelvis markers, 2nd-order 10 Hz
+//             low-pass, first difference, normalised to samples_per_stride per
+//             stride over the longest run of consecutive kept prosthetic-side
+//             strides, then 25 windows of 150 strides (gait/lyapunov.h).
+// Each part that cannot be computed (no force mat, a missing marker, too few
+// strides) carries an "error" field instead of numbers; the others still run.
+//
+// analysis.json fields (stable; gait/README.md):
+//   com.l_m, com.n_strikes, com.heel_marker
+//   mos.{left,right}.{ml_mm,ap_mm,ml_signed_mm}.{mean,sd,values}, .n_cycles,
+//       .skipped, .lateral_sign
+//   lyapunov.samples_per_stride, lyapunov.strides
+//   lyapunov.{ml,ap,vt}.{delay,dim,lambda_s,lambda_l}.{mean,sd},
+//       .windows[{start_stride,delay,dim,lambda_s,lambda_l,n_pairs}],
+//       .n_windows, .window_strides, .reduction, .skipped
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "gait/analysis.h"
+#include "gait/lyapunov.h"
+#include "gait/mos.h"
+
+namespace ankletune::gait {
+
+struct StabilityOptions {
+  LyapunovOptions lyapunov;   // samples_per_stride = 100 by default
+  WindowOptions windows;      // 25 windows of 150 strides
+  bool compute_lyapunov = true;
+  bool IsValid(std::string* error) const;
+};
+
+inline constexpr std::array<const char*, 3> kDirectionNames = {"ml", "ap", "vt"};
+
+struct DirectionLyapunov {
+  std::optional<WindowedLyapunov> result;
+  std::string error;  // set when result is empty
+};
+
+struct StabilityResult {
+  std::optional<double> l_m;
+  size_t l_strikes = 0;
+  std::string heel_marker;
+  std::string com_error;
+  std::array<std::optional<SideMargins>, 2> mos;  // 0 left, 1 right
+  std::string mos_error;
+  std::array<DirectionLyapunov, 3> lyapunov;      // ml, ap, vt
+  size_t lyapunov_strides = 0;
+  std::string lyapunov_error;                     // for all three directions
+};
+
+StabilityResult ComputeStability(const SessionAnalysis& analysis,
+                                 const StabilityOptions& options = {});
+
+// {"com": …, "mos": …, "lyapunov": …} as documented above.
+nlohmann::json StabilityJson(const StabilityResult& result, const StabilityOptions& options = {});
+
+// ComputeStability + StabilityJson merged into an analysis.json object.
+void AppendStability(const SessionAnalysis& analysis, nlohmann::json* analysis_json,
+                     const StabilityOptions& options = {});
+
+}  // namespace ankletune::gait
