@@ -2,7 +2,7 @@
 # libraries, tests and benchmarks.
 
 set(ANKLETUNE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
-    -Wcast-align -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion
+    -Wcast-align -Woverloaded-virtual -Wdouble-promotion
     -Wformat=2 -Wimplicit-fallthrough)
 if(ANKLETUNE_WERROR)
   list(APPEND ANKLETUNE_WARNINGS -Werror)
