@@ -2,6 +2,7 @@
 // the ankle quasi-stiffness; the TC leaves the (softer) passive spring.
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -13,7 +14,6 @@ namespace ankletune::controllers {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kControlRateHz = 1000.0;
 constexpr double kStridePeriodS = 1.47;      // the paper's mean stride
 constexpr double kStanceFraction = 0.6;
 constexpr double kPeakMomentNm = 1.2 * 59.0;  // 1.2 N m/kg x 59 kg
@@ -62,14 +62,14 @@ struct TrialResult {
 // stance profile. The quasi-stiffness is the slope of spring moment vs
 // ankle angle while the moment rises through 20-85 % of its peak in the
 // last stride's loading phase.
-TrialResult RunTrial(const ParameterBlock& params, ControllerMode mode) {
+TrialResult RunTrial(const ParameterBlock& params, ControllerMode mode, double control_rate_hz) {
   host::SeaPlant plant{host::SeaPlantConfig{}};
   plant.Reset(0.0);
   ProsthesisController ctl;
   EXPECT_EQ(ctl.Init(params, mode), ParameterFault::kNone);
-  const double h = 1.0 / kControlRateHz;
+  const double h = 1.0 / control_rate_hz;
   const double omega = 2.0 * kPi / kStridePeriodS;
-  const int steps = static_cast<int>(kStrides * kStridePeriodS * kControlRateHz);
+  const int steps = static_cast<int>(kStrides * kStridePeriodS * control_rate_hz);
   const double stance_s = kStanceFraction * kStridePeriodS;
   std::vector<double> angle_deg;
   std::vector<double> moment_nm;
@@ -108,12 +108,15 @@ TrialResult RunTrial(const ParameterBlock& params, ControllerMode mode) {
   return r;
 }
 
-class AdmittanceQuasiStiffness : public ::testing::TestWithParam<double> {};
+// (K_d in N m/deg, controller rate in Hz)
+class AdmittanceQuasiStiffness
+    : public ::testing::TestWithParam<std::tuple<double, double>> {};
 
 TEST_P(AdmittanceQuasiStiffness, MatchesDesiredStiffness) {
-  const double k_d = GetParam();
-  const TrialResult r = RunTrial(FlatGaitParameters(k_d), ControllerMode::kAdmittance);
-  std::printf("AC K_d = %.1f N m/deg: quasi-stiffness %.3f N m/deg\n", k_d,
+  const double k_d = std::get<0>(GetParam());
+  const double rate_hz = std::get<1>(GetParam());
+  const TrialResult r = RunTrial(FlatGaitParameters(k_d), ControllerMode::kAdmittance, rate_hz);
+  std::printf("AC K_d = %.1f N m/deg at %.0f Hz: quasi-stiffness %.3f N m/deg\n", k_d, rate_hz,
               r.quasi_stiffness_nm_per_deg);
   EXPECT_TRUE(r.finite);
   EXPECT_EQ(r.faults, 0u);
@@ -121,10 +124,11 @@ TEST_P(AdmittanceQuasiStiffness, MatchesDesiredStiffness) {
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperStiffnesses, AdmittanceQuasiStiffness,
-                         ::testing::Values(10.0, 15.0, 20.0));
+                         ::testing::Combine(::testing::Values(10.0, 15.0, 20.0),
+                                            ::testing::Values(500.0, 1000.0)));
 
 TEST(TibiaQuasiStiffness, ClearlyBelowAdmittance) {
-  const TrialResult r = RunTrial(FlatGaitParameters(15.0), ControllerMode::kTibia);
+  const TrialResult r = RunTrial(FlatGaitParameters(15.0), ControllerMode::kTibia, 1000.0);
   std::printf("TC quasi-stiffness %.3f N m/deg\n", r.quasi_stiffness_nm_per_deg);
   EXPECT_TRUE(r.finite);
   EXPECT_EQ(r.faults, 0u);
