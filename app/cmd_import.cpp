@@ -1,0 +1,94 @@
+// `ankletune import FILE.c3d|FILE.csv --map MAP.toml --out SESSION_DIR
+//  [--ankle-side left|right] [--report REPORT.json]`: turn a lab recording
+// into a session directory (datasets/import.h), printing what was mapped,
+// detected and left out.
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "ankletune_version.h"
+#include "app/command.h"
+#include "datasets/atomic_file.h"
+#include "datasets/column_map.h"
+#include "datasets/import.h"
+#include "datasets/input_error.h"
+#include "datasets/session_io.h"
+
+namespace ankletune::app {
+namespace {
+
+struct ImportArgs {
+  std::string input;
+  std::string map;
+  std::string out;
+  std::string ankle_side;
+  std::string report;
+  bool quiet = false;
+};
+
+nlohmann::json ReportJson(const datasets::ImportReport& r, const ImportArgs& a) {
+  nlohmann::json j;
+  j["tool"] = std::string("ankletune ") + ANKLETUNE_VERSION;
+  j["input"] = a.input;
+  j["map"] = a.map;
+  j["session"] = a.out;
+  j["axes"] = r.axes;
+  j["axes_detected"] = r.axes_detected;
+  j["axes_reason"] = r.axes_reason;
+  j["markers"] = r.markers;
+  j["missing_roles"] = r.missing_roles;
+  j["contacts"] = nlohmann::json::array();
+  for (const auto& c : r.contacts) {
+    j["contacts"].push_back({{"plate", c.plate + 1}, {"start_s", c.start_s}, {"end_s", c.end_s},
+                             {"frames", c.frames}, {"foot", c.foot},
+                             {"peak_force_n", c.peak_force_n}});
+  }
+  j["contacts_left_out"] = r.contacts_left_out;
+  j["events"] = r.events;
+  j["speed_m_per_s"] = r.speed_m_per_s;
+  j["speed_source"] = r.speed_source;
+  j["notes"] = r.notes;
+  return j;
+}
+
+void Setup(CLI::App& root) {
+  auto args = std::make_shared<ImportArgs>();
+  CLI::App* cmd = root.add_subcommand(
+      "import", "Import a lab recording (C3D, or a CSV table) into a session directory");
+  cmd->add_option("input", args->input, "recording: .c3d or .csv")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--map", args->map, "import map (TOML; examples in datasets/example/maps/)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", args->out, "session directory to write (replaced atomically)")->required();
+  cmd->add_option("--ankle-side", args->ankle_side,
+                  "CSV: which side's ankle channels fill prosthesis.csv (default: the map's "
+                  "subject.prosthetic_side)")
+      ->check(CLI::IsMember({"left", "right"}));
+  cmd->add_option("--report", args->report, "also write the import report as JSON here");
+  cmd->add_flag("-q,--quiet", args->quiet, "print nothing on success");
+  cmd->callback([args] {
+    const datasets::ImportMap map = datasets::ReadImportMap(args->map);
+    datasets::ImportOptions options;
+    if (args->ankle_side == "left") options.ankle_side = datasets::Side::kLeft;
+    if (args->ankle_side == "right") options.ankle_side = datasets::Side::kRight;
+    datasets::ImportReport report;
+    const datasets::Session session = datasets::ImportRecording(args->input, map, &report, options);
+    datasets::WriteSession(args->out, session);
+    if (!args->report.empty()) {
+      datasets::WriteFileAtomic(args->report, ReportJson(report, *args).dump(2) + "\n");
+    }
+    if (!args->quiet) {
+      std::printf("imported %s -> %s (%zu marker frames at %.0f Hz, %zu events)\n",
+                  args->input.c_str(), args->out.c_str(), session.markers.size(),
+                  session.meta.marker_rate_hz, session.recorded_events.size());
+      std::fputs(report.Summary().c_str(), stdout);
+    }
+  });
+}
+
+CommandRegistrar reg("import", &Setup);
+
+}  // namespace
+}  // namespace ankletune::app
