@@ -110,7 +110,6 @@ CanHost::CanHost(CanTransport* transport, const CanHostOptions& options)
   std::string error;
   if (transport_ == nullptr) throw std::invalid_argument("CanHost: no transport");
   if (!options_.IsValid(&error)) throw std::invalid_argument("CanHost: " + error);
-  token_ = static_cast<uint8_t>(transport_->NowUs());
 }
 
 std::string CanHost::NodeName() const { return "node " + std::to_string(options_.node); }
@@ -452,6 +451,10 @@ PushResult CanHost::Push(const std::vector<uint8_t>& image, uint16_t schema_id,
     result.frames_sent = frames_sent_;
     return result;
   }
+  // The token depends only on what is pushed and what the device reported,
+  // so replaying a recorded session reproduces every frame.
+  token_ = static_cast<uint8_t>(crc ^ (crc >> 8) ^ (crc >> 16) ^ (crc >> 24) ^
+                                result.before.active_crc32);
   if (result.before.active_crc32 == crc && result.before.active_generation == generation) {
     result.verdict = PushVerdict::kApplied;
     result.after = result.before;
