@@ -22,7 +22,10 @@
 // TC/AC states carry over so the command stays continuous.
 //
 // Step() never allocates, raises exceptions, locks or loops unboundedly; the same
-// sequence of inputs after Init() gives bitwise the same outputs.
+// sequence of inputs after Init() gives bitwise the same outputs. There are
+// no locks: call RequestParameterSwap(), SetMode() and ClearFaults() from the
+// control context between two Step() calls (the CAN receiver does), never
+// concurrently with Step().
 #ifndef ANKLETUNE_CONTROLLERS_PROSTHESIS_CONTROLLER_H_
 #define ANKLETUNE_CONTROLLERS_PROSTHESIS_CONTROLLER_H_
 

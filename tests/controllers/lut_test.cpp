@@ -153,6 +153,19 @@ TEST(Lut2d, OutOfRangeOnEitherAxisClampsAndFlags) {
   EXPECT_TRUE(std::isfinite(c.value));
 }
 
+TEST(Lut2d, TwoNodeAxesStayExactForPlanesInCubicMode) {
+  // With two nodes Keys' boundary rule needs three; the axis is extended
+  // linearly instead, so a plane is still reproduced.
+  const Lut2d t = Make2d(LutAxis{0.0f, 1.0f, 2, 0}, LutAxis{-1.0f, 2.0f, 2, 0},
+                         [](double x, double y) { return 1.0 + 2.0 * x - 3.0 * y; });
+  for (float x = 0.0f; x <= 1.0f; x += 0.1f) {
+    for (float y = -1.0f; y <= 1.0f; y += 0.1f) {
+      EXPECT_NEAR(Evaluate(t, x, y, Interpolation::kCubic).value, 1.0 + 2.0 * static_cast<double>(x) - 3.0 * static_cast<double>(y),
+                  kCubicTolerance);
+    }
+  }
+}
+
 TEST(LutAxis, Validity) {
   EXPECT_TRUE(IsValidAxis(LutAxis{0.0f, 1.0f, 2, 0}));
   EXPECT_TRUE(IsValidAxis(LutAxis{0.0f, 1.0f, kLutMaxNodes, 0}));
