@@ -62,8 +62,11 @@ void LoadEvents(const std::vector<double>& t, const std::vector<double>& load, d
         offset = t[j] + load[j] / slope;
       }
       if (std::isfinite(on_s)) contacts.push_back({on_s, std::clamp(offset, t[j], t[i])});
+      on_s = std::nan("");
     }
   }
+  // A contact still loaded when the record ends has an onset but no offset.
+  if (loaded && std::isfinite(on_s)) contacts.push_back({on_s, std::nan("")});
   // Merge contacts separated by a too-short unloaded phase, then drop
   // contacts too short to be a stance.
   std::vector<Contact> merged;
@@ -75,9 +78,9 @@ void LoadEvents(const std::vector<double>& t, const std::vector<double>& load, d
     }
   }
   for (const Contact& c : merged) {
-    if (c.off_s - c.on_s < min_phase_s) continue;
+    if (c.off_s - c.on_s < min_phase_s) continue;  // false when off_s is NaN: kept
     onsets->push_back(c.on_s);
-    offsets->push_back(c.off_s);
+    if (std::isfinite(c.off_s)) offsets->push_back(c.off_s);
   }
 }
 
