@@ -51,7 +51,18 @@ uint32_t CheckSensors(const SafetyLimits& l, float ankle_angle_rad, float motor_
 
 float LimitMotorCommand(const SafetyLimits& l, float requested_m, float previous_m,
                         float period_s, uint8_t* limit_flags) {
-  if (!std::isfinite(requested_m)) return previous_m;
+  // The travel wins over the rate: a previous command outside the travel
+  // (a new parameter set with a narrower travel) is first brought inside,
+  // so the result always lies within the travel.
+  float prev = previous_m;
+  if (prev < l.motor_position_min_m) {
+    prev = l.motor_position_min_m;
+    *limit_flags |= LimitBit(LimitFlag::kMotorPositionClamped);
+  } else if (prev > l.motor_position_max_m) {
+    prev = l.motor_position_max_m;
+    *limit_flags |= LimitBit(LimitFlag::kMotorPositionClamped);
+  }
+  if (!std::isfinite(requested_m)) return prev;
   float x = requested_m;
   if (x < l.motor_position_min_m) {
     x = l.motor_position_min_m;
@@ -61,11 +72,11 @@ float LimitMotorCommand(const SafetyLimits& l, float requested_m, float previous
     *limit_flags |= LimitBit(LimitFlag::kMotorPositionClamped);
   }
   const float max_step = l.motor_speed_max_m_per_s * period_s;
-  if (x > previous_m + max_step) {
-    x = previous_m + max_step;
+  if (x > prev + max_step) {
+    x = prev + max_step;
     *limit_flags |= LimitBit(LimitFlag::kMotorRateClamped);
-  } else if (x < previous_m - max_step) {
-    x = previous_m - max_step;
+  } else if (x < prev - max_step) {
+    x = prev - max_step;
     *limit_flags |= LimitBit(LimitFlag::kMotorRateClamped);
   }
   return x;

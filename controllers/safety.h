@@ -91,8 +91,10 @@ uint32_t CheckSensors(const SafetyLimits& limits, float ankle_angle_rad, float m
                       float tibia_gyro_rad_per_s, float period_s);
 
 // Clamps a motor command to the travel and, from the previous command, to
-// the speed limit. Sets limit bits in *limit_flags. A non-finite request
-// returns previous_m (itself assumed finite).
+// the speed limit; the result is always inside the travel (a previous
+// command outside it is first clamped). Sets limit bits in *limit_flags. A
+// non-finite request returns the (clamped) previous command, itself assumed
+// finite.
 float LimitMotorCommand(const SafetyLimits& limits, float requested_m, float previous_m,
                         float period_s, uint8_t* limit_flags);
 

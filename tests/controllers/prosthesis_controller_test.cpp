@@ -289,6 +289,33 @@ TEST(ProsthesisController, MotorTravelAndRateLimitsAreFlagged) {
   EXPECT_NEAR(o.motor_position_command_m, 0.009f - max_step, 1e-7f);
 }
 
+TEST(ProsthesisController, CommandStaysInsideTheTravelFromAnyStart) {
+  // First sample beyond the travel (25 mm > 20 mm, inside the hard
+  // envelope so not a fault): the command is clamped into the travel at once.
+  ProsthesisController ctl;
+  ctl.Init(MakeDefaultParameterBlock(), ControllerMode::kTibia);
+  const ControlOutput o = ctl.Step(SensorSample{0.0f, 0.025f, 0.0f}, kPeriodS);
+  EXPECT_EQ(o.faults, 0u);
+  EXPECT_LE(o.motor_position_command_m, SafetyLimits{}.motor_position_max_m);
+  EXPECT_NE(o.limit_flags & LimitBit(LimitFlag::kMotorPositionClamped), 0);
+  // A swap to a narrower travel: the next command is inside the new travel.
+  ParameterBlock narrow = MakeDefaultParameterBlock();
+  narrow.limits.motor_position_min_m = 0.002f;
+  narrow.parameter_set_id = 3;
+  SealParameterBlock(&narrow);
+  // Standing unloaded: the TC settles near x_g ~ 0.4 mm, below the new
+  // minimum travel.
+  const SensorSample standing{0.0f, 0.0f, 0.0f};
+  for (int i = 0; i < 1000; ++i) ctl.Step(standing, kPeriodS);
+  ASSERT_TRUE(ctl.IsSafeInstant());
+  ASSERT_LT(ctl.state().last_output.motor_position_command_m, 0.002f);
+  ctl.RequestParameterSwap(narrow);
+  const ControlOutput n = ctl.Step(standing, kPeriodS);
+  EXPECT_EQ(ctl.active_parameters().parameter_set_id, 3u);
+  EXPECT_GE(n.motor_position_command_m, 0.002f);
+  EXPECT_NE(n.limit_flags & LimitBit(LimitFlag::kMotorPositionClamped), 0);
+}
+
 TEST(ProsthesisController, OutputsStayFiniteUnderGarbage) {
   std::mt19937 rng(5);
   std::uniform_int_distribution<int> kind(0, 5);
