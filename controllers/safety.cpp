@@ -52,7 +52,7 @@ uint32_t CheckSensors(const SafetyLimits& l, float ankle_angle_rad, float motor_
 float LimitMotorCommand(const SafetyLimits& l, float requested_m, float previous_m,
                         float period_s, uint8_t* limit_flags) {
   // The travel wins over the rate: a previous command outside the travel
-  // (a new parameter set with a narrower travel) is first brought inside,
+  // (after a swap to a narrower travel) is first brought inside,
   // so the result always lies within the travel.
   float prev = previous_m;
   if (prev < l.motor_position_min_m) {
