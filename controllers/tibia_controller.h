@@ -17,7 +17,11 @@
 //      100 phi / (2 pi), in [0, 100).
 //   3. Stride length L_s = 4 leg_length_m sin(A_th) (a leg swinging +-A_th
 //      takes a step of 2 l sin A_th; a stride is two steps) and
-//      L_n = L_s / ssp_stride_length_m (eq. (4)).
+//      L_n = L_s / ssp_stride_length_m (eq. (4)). The shank swings further
+//      than the whole leg, so L_s is a proxy (on the Moore et al. 2015
+//      treadmill data it reads 1.6 m for a 1.07 m stride): set
+//      ssp_stride_length_m to this estimator's L_s at the user's
+//      self-selected pace so that the scale cancels in L_n.
 //   4. Reference angle q_g = gait LUT(gait percent, L_n), motor reference
 //      x_g = LUT3(q_g, 0) (the prosthesis kinematics at zero load).
 //   5. Moment feedback x_m = x_g + moment_feedback_gain_m_per_nm * M.
