@@ -36,10 +36,11 @@ const std::vector<double>& Series(int direction, size_t strides) {
 void BM_Series15000(benchmark::State& state) {
   const std::vector<double>& x = Series(1, 150);
   FnnOptions fnn;
+  fnn.max_dim = 5;
+  fnn.stop_at_threshold = false;  // the whole FNN curve d = 1 … 5
   for (auto _ : state) {
     const AmiDelay tau = FirstMinimumDelay(x, AmiOptions{});
-    double fractions = 0.0;
-    for (size_t d = 1; d <= 5; ++d) fractions += FalseNeighbourFraction(x, d, tau.delay, fnn);
+    const double fractions = FalseNearestNeighbours(x, tau.delay, fnn).fraction.back();
     DivergenceOptions o;
     o.dim = 5;
     o.delay = tau.delay;
@@ -59,8 +60,11 @@ BENCHMARK(BM_Ami15000)->Unit(benchmark::kMillisecond);
 
 void BM_Fnn15000(benchmark::State& state) {
   const std::vector<double>& x = Series(1, 150);
-  const size_t d = static_cast<size_t>(state.range(0));
-  for (auto _ : state) benchmark::DoNotOptimize(FalseNeighbourFraction(x, d, 10, FnnOptions{}));
+  FnnOptions fnn;
+  fnn.max_dim = static_cast<size_t>(state.range(0));
+  fnn.stop_at_threshold = false;
+  fnn.threshold = 0.999;  // only so that d = 1 alone is accepted
+  for (auto _ : state) benchmark::DoNotOptimize(FalseNearestNeighbours(x, 10, fnn).dim);
 }
 BENCHMARK(BM_Fnn15000)->DenseRange(1, 5)->Unit(benchmark::kMillisecond);
 

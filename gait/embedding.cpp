@@ -68,6 +68,13 @@ class ExcludingNearest {
   ExcludingNearest(size_t query_index, size_t exclusion)
       : query_(query_index), exclusion_(exclusion) {}
 
+  // Starts from a known candidate (outside the window, indexed).
+  void Seed(double dist2, size_t index) {
+    best_ = dist2;
+    best_index_ = index;
+    worst_ = std::nextafter(best_, std::numeric_limits<double>::infinity());
+  }
+
   bool addPoint(double dist2, size_t index) {
     const size_t gap = index > query_ ? index - query_ : query_ - index;
     if (gap <= exclusion_) return true;
@@ -131,14 +138,35 @@ NeighbourIndex::NeighbourIndex(const Embedding& embedding, size_t n_indexed) {
                      " points requested but the embedding has " +
                      std::to_string(embedding.n_points));
   }
+  embedding_ = &embedding;
   impl_ = MakeTree<1>(embedding, n_indexed_);
 }
 
 NeighbourIndex::~NeighbourIndex() = default;
 
 size_t NeighbourIndex::Nearest(const double* query, size_t query_index, size_t exclusion,
-                               double* dist2) const {
+                               double* dist2, size_t hint, size_t second_hint) const {
   ExcludingNearest result(query_index, exclusion);
+  double best2 = std::numeric_limits<double>::infinity();
+  size_t best = kNoNeighbour;
+  for (const size_t h : {hint, second_hint}) {
+    if (h >= n_indexed_) continue;
+    const size_t gap = h > query_index ? h - query_index : query_index - h;
+    if (gap <= exclusion) continue;
+    // Same arithmetic (and order) as nanoflann's L2_Simple_Adaptor, so an
+    // equal-distance point found by the tree compares exactly.
+    const double* p = embedding_->point(h);
+    double d2 = 0.0;
+    for (size_t m = 0; m < embedding_->dim; ++m) {
+      const double diff = query[m] - p[m];
+      d2 += diff * diff;
+    }
+    if (d2 < best2 || (d2 == best2 && h < best)) {
+      best2 = d2;
+      best = h;
+    }
+  }
+  if (best != kNoNeighbour) result.Seed(best2, best);
   impl_->Search(&result, query);
   if (dist2 != nullptr) *dist2 = result.dist2();
   return result.index();

@@ -43,14 +43,19 @@ class NeighbourIndex {
 
   // Nearest indexed point to `query` among indices j with |j − query_index| >
   // exclusion; kNoNeighbour if none. *dist2 receives the squared distance.
-  size_t Nearest(const double* query, size_t query_index, size_t exclusion,
-                 double* dist2) const;
+  // `hint` (an index, or kNoNeighbour) is a likely answer, e.g. the previous
+  // query's neighbour + 1 when walking along a trajectory: its distance
+  // bounds the search from the start, which prunes most of the tree. The
+  // result does not depend on the hints (the closer of the two is used).
+  size_t Nearest(const double* query, size_t query_index, size_t exclusion, double* dist2,
+                 size_t hint = kNoNeighbour, size_t second_hint = kNoNeighbour) const;
 
   size_t size() const { return n_indexed_; }
 
   struct Impl;  // the k-d tree, defined in embedding.cpp
 
  private:
+  const Embedding* embedding_ = nullptr;
   std::unique_ptr<Impl> impl_;
   size_t n_indexed_ = 0;
 };

@@ -26,8 +26,11 @@ double SeriesSd(const std::vector<double>& x) {
   return sd;
 }
 
+// `nn` carries each point's neighbour from the previous dimension in (a
+// true neighbour usually stays one, so it bounds the search well) and this
+// dimension's out.
 double Fraction(const std::vector<double>& x, size_t dim, size_t delay, double r_a,
-                const FnnOptions& o) {
+                const FnnOptions& o, std::vector<size_t>* nn) {
   const size_t span = dim * delay;  // x(n + dτ) must exist
   if (x.size() <= span + o.theiler + 2) {
     throw InputError("FNN: series of " + std::to_string(x.size()) +
@@ -39,9 +42,13 @@ double Fraction(const std::vector<double>& x, size_t dim, size_t delay, double r
   const NeighbourIndex index(e, count);
   size_t valid = 0, false_count = 0;
   const double a_limit2 = o.a_tol * o.a_tol * r_a * r_a;
+  nn->resize(count, kNoNeighbour);
+  size_t hint = kNoNeighbour;
   for (size_t n = 0; n < count; ++n) {
     double r2 = 0.0;
-    const size_t r = index.Nearest(e.point(n), n, o.theiler, &r2);
+    const size_t r = index.Nearest(e.point(n), n, o.theiler, &r2, hint, (*nn)[n]);
+    (*nn)[n] = r;
+    hint = r == kNoNeighbour ? kNoNeighbour : r + 1;
     if (r == kNoNeighbour || !(r2 > 0.0)) continue;
     ++valid;
     const double extra = x[n + span] - x[r + span];
@@ -74,7 +81,8 @@ double FalseNeighbourFraction(const std::vector<double>& x, size_t dim, size_t d
   std::string error;
   if (!options.IsValid(&error)) throw InputError(error);
   if (dim == 0 || delay == 0) throw InputError("FNN: dimension and delay must be ≥ 1");
-  return Fraction(x, dim, delay, SeriesSd(x), options);
+  std::vector<size_t> nn;
+  return Fraction(x, dim, delay, SeriesSd(x), options, &nn);
 }
 
 FnnResult FalseNearestNeighbours(const std::vector<double>& x, size_t delay,
@@ -84,13 +92,15 @@ FnnResult FalseNearestNeighbours(const std::vector<double>& x, size_t delay,
   if (delay == 0) throw InputError("FNN: delay must be ≥ 1");
   const double r_a = SeriesSd(x);
   FnnResult out;
+  std::vector<size_t> nn;
   for (size_t d = 1; d <= options.max_dim; ++d) {
-    out.fraction.push_back(Fraction(x, d, delay, r_a, options));
-    if (out.fraction.back() < options.threshold) {
+    out.fraction.push_back(Fraction(x, d, delay, r_a, options, &nn));
+    if (out.dim == 0 && out.fraction.back() < options.threshold) {
       out.dim = d;
-      return out;
+      if (options.stop_at_threshold) return out;
     }
   }
+  if (out.dim != 0) return out;
   throw InputError("FNN: the false-neighbour fraction stays above " +
                    std::to_string(options.threshold) + " up to d = " +
                    std::to_string(options.max_dim) + " (last " +

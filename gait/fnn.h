@@ -23,12 +23,15 @@ struct FnnOptions {
   double a_tol = 2.0;       // Kennel's A_tol
   double threshold = 0.01;  // false fraction accepted as "none left"
   size_t theiler = 0;       // temporal exclusion for the neighbour search
+  // false: compute every d up to max_dim (the whole curve) before choosing.
+  bool stop_at_threshold = true;
   bool IsValid(std::string* error) const;
 };
 
 struct FnnResult {
   size_t dim = 0;
-  std::vector<double> fraction;  // fraction[k] is for d = k + 1, up to the chosen d
+  std::vector<double> fraction;  // fraction[k] is for d = k + 1 (up to the chosen d,
+                                 // or max_dim without stop_at_threshold)
 };
 
 // Throws datasets::InputError on NaN, constant series, a series too short for

@@ -1,5 +1,6 @@
 #include "gait/rosenstein.h"
 
+#include <array>
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
@@ -14,6 +15,15 @@ namespace ankletune::gait {
 namespace {
 
 using datasets::InputError;
+
+// The element-wise loops below are compiled twice, for AVX2 and for the
+// x86-64 baseline, and picked at load time (GCC function multi-versioning).
+// Element-wise only, no reordered sums: both versions give identical bits.
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
+#define ANKLETUNE_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define ANKLETUNE_VECTOR_CLONES
+#endif
 
 // ln(v) for a positive normal double, ~1e-14 relative: exponent split plus
 // the atanh series of the mantissa in [√½, √2). The divergence curve takes
@@ -55,16 +65,84 @@ inline double LnPositiveNormal(double v) {
 // range; any offset where it would not is summed one log at a time). A pair
 // that touches a zero or subnormal distance is summed alone and counted per
 // offset.
+// Eight independent partial counts: one running sum would be a serial
+// chain of dependent adds (no reassociation without -ffast-math).
+ANKLETUNE_VECTOR_CLONES
+double CountTiny(const double* v, size_t n) {
+  double acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    for (size_t l = 0; l < 8; ++l) acc[l] += v[i + l] < DBL_MIN ? 1.0 : 0.0;
+  }
+  double tiny = 0.0;
+  for (; i < n; ++i) tiny += v[i] < DBL_MIN ? 1.0 : 0.0;
+  for (double a : acc) tiny += a;
+  return tiny;
+}
+
+// product[i] *= v[i] (or = v[i] when `first`).
+ANKLETUNE_VECTOR_CLONES
+void MultiplyInto(const double* v, size_t n, bool first, double* product) {
+  if (first) {
+    for (size_t i = 0; i < n; ++i) product[i] = v[i];
+  } else {
+    for (size_t i = 0; i < n; ++i) product[i] *= v[i];
+  }
+}
+
+ANKLETUNE_VECTOR_CLONES
+double CountOutOfRange(const double* v, size_t n) {
+  double acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  size_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    for (size_t l = 0; l < 8; ++l) {
+      acc[l] += (v[i + l] >= DBL_MIN && v[i + l] <= DBL_MAX) ? 0.0 : 1.0;
+    }
+  }
+  double out = 0.0;
+  for (; i < n; ++i) out += (v[i] >= DBL_MIN && v[i] <= DBL_MAX) ? 0.0 : 1.0;
+  for (double a : acc) out += a;
+  return out;
+}
+
+ANKLETUNE_VECTOR_CLONES
+void AddLogs(const double* v, size_t n, double* sum) {
+  for (size_t i = 0; i < n; ++i) sum[i] += LnPositiveNormal(v[i]);
+}
+
+// d2[i] = Σ_m (xj[i + mτ] − xk[i + mτ])², i < n, via sq (n + (d−1)τ long).
+ANKLETUNE_VECTOR_CLONES
+void PairDistances(const double* xj, const double* xk, size_t n, size_t d, size_t tau,
+                   double* sq, double* d2) {
+  const size_t len = n + (d - 1) * tau;
+  for (size_t t = 0; t < len; ++t) {
+    const double diff = xj[t] - xk[t];
+    sq[t] = diff * diff;
+  }
+  for (size_t i = 0; i < n; ++i) d2[i] = sq[i];
+  for (size_t m = 1; m < d; ++m) {
+    const double* shifted = sq + m * tau;
+    for (size_t i = 0; i < n; ++i) d2[i] += shifted[i];
+  }
+}
+
+// Σ over neighbour pairs (j, k) of ln ‖s(j+i) − s(k+i)‖², per offset i.
+// ln is the costly part, so the pairs are taken in blocks of kBlock and one
+// logarithm of the running product of their squared distances replaces
+// kBlock logarithms. The series is scaled to unit SD beforehand, so squared
+// distances sit near 1 and a product of 8 stays far inside double range; an
+// offset where it would not is recomputed pair by pair from the block's
+// (j, k). A pair that touches a zero or subnormal distance is summed alone
+// and counted per offset. Everything stays in L1: one product row, no block
+// of rows.
 class LogSum {
  public:
   static constexpr size_t kBlock = 8;
-  explicit LogSum(size_t n)
-      : n_(n), sum_(n, 0.0), partial_(n, 0.0), block_(kBlock * n), product_(n) {}
+  LogSum(const std::vector<double>& z, size_t n, size_t dim, size_t delay)
+      : z_(z), n_(n), dim_(dim), delay_(delay), sum_(n, 0.0), partial_(n, 0.0), product_(n) {}
 
-  void Add(const double* d2) {
-    double tiny = 0.0;
-    for (size_t i = 0; i < n_; ++i) tiny += d2[i] < DBL_MIN ? 1.0 : 0.0;
-    if (tiny != 0.0) {
+  void Add(size_t j, size_t k, const double* d2) {
+    if (CountTiny(d2, n_) != 0.0) {
       for (size_t i = 0; i < n_; ++i) {
         if (d2[i] > 0.0) {
           sum_[i] += std::log(d2[i]);
@@ -73,34 +151,34 @@ class LogSum {
       }
       return;
     }
-    std::memcpy(block_.data() + rows_ * n_, d2, n_ * sizeof(double));
-    if (++rows_ == kBlock) Flush();
+    MultiplyInto(d2, n_, pending_ == 0, product_.data());
+    pairs_[pending_] = {j, k};
+    if (++pending_ == kBlock) Flush();
   }
 
   void Flush() {
-    if (rows_ == 0) return;
-    for (size_t i = 0; i < n_; ++i) product_[i] = block_[i];
-    for (size_t r = 1; r < rows_; ++r) {
-      const double* row = block_.data() + r * n_;
-      for (size_t i = 0; i < n_; ++i) product_[i] *= row[i];
-    }
-    double out_of_range = 0.0;
-    for (size_t i = 0; i < n_; ++i) {
-      out_of_range += (product_[i] >= DBL_MIN && product_[i] <= DBL_MAX) ? 0.0 : 1.0;
-    }
-    if (out_of_range == 0.0) {
-      for (size_t i = 0; i < n_; ++i) sum_[i] += LnPositiveNormal(product_[i]);
+    if (pending_ == 0) return;
+    if (CountOutOfRange(product_.data(), n_) == 0.0) {
+      AddLogs(product_.data(), n_, sum_.data());
     } else {
       for (size_t i = 0; i < n_; ++i) {
-        if (product_[i] >= DBL_MIN && product_[i] <= DBL_MAX) {
-          sum_[i] += LnPositiveNormal(product_[i]);
-        } else {
-          for (size_t r = 0; r < rows_; ++r) sum_[i] += LnPositiveNormal(block_[r * n_ + i]);
+        const double p = product_[i];
+        if (p >= DBL_MIN && p <= DBL_MAX) {
+          sum_[i] += LnPositiveNormal(p);
+          continue;
+        }
+        for (size_t q = 0; q < pending_; ++q) {
+          double d2 = 0.0;
+          for (size_t m = 0; m < dim_; ++m) {
+            const double diff = z_[pairs_[q][0] + i + m * delay_] - z_[pairs_[q][1] + i + m * delay_];
+            d2 += diff * diff;
+          }
+          sum_[i] += LnPositiveNormal(d2);
         }
       }
     }
-    full_ += static_cast<double>(rows_);
-    rows_ = 0;
+    full_ += static_cast<double>(pending_);
+    pending_ = 0;
   }
 
   // Mean of ln d2 at offset i (after Flush); -inf if no pair contributed.
@@ -110,9 +188,11 @@ class LogSum {
   }
 
  private:
-  size_t n_;
-  std::vector<double> sum_, partial_, block_, product_;
-  size_t rows_ = 0;
+  const std::vector<double>& z_;
+  size_t n_, dim_, delay_;
+  std::vector<double> sum_, partial_, product_;
+  std::array<std::array<size_t, 2>, kBlock> pairs_{};
+  size_t pending_ = 0;
   double full_ = 0.0;
 };
 
@@ -189,31 +269,25 @@ DivergenceCurve RosensteinDivergence(const std::vector<double>& x,
   const size_t n_ref = e.n_points - m_track;
   const NeighbourIndex index(e, n_ref);
 
-  LogSum log_sum(m_track + 1);
+  LogSum log_sum(z, m_track + 1, d, tau);
   std::vector<double> sq(m_track + 1 + span);
   std::vector<double> d2(m_track + 1);
   DivergenceCurve out;
   out.samples_per_stride = options.samples_per_stride;
   out.n_reference_points = n_ref;
+  size_t hint = kNoNeighbour;
   for (size_t j = 0; j < n_ref; ++j) {
     double r2 = 0.0;
-    const size_t k = index.Nearest(e.point(j), j, exclusion, &r2);
+    // Neighbouring trajectories stay neighbours: k(j − 1) + 1 is a good
+    // first bound for k(j).
+    const size_t k = index.Nearest(e.point(j), j, exclusion, &r2, hint);
+    hint = k == kNoNeighbour ? kNoNeighbour : k + 1;
     if (k == kNoNeighbour || !(r2 > 0.0)) continue;
     ++out.n_pairs;
     // ‖s(j+i) − s(k+i)‖² = Σ_m (x(j+i+mτ) − x(k+i+mτ))²: one pass of squared
     // scalar differences, then d shifted sums.
-    const double* xj = z.data() + j;
-    const double* xk = z.data() + k;
-    for (size_t t = 0; t < sq.size(); ++t) {
-      const double diff = xj[t] - xk[t];
-      sq[t] = diff * diff;
-    }
-    for (size_t i = 0; i <= m_track; ++i) d2[i] = sq[i];
-    for (size_t m = 1; m < d; ++m) {
-      const double* shifted = sq.data() + m * tau;
-      for (size_t i = 0; i <= m_track; ++i) d2[i] += shifted[i];
-    }
-    log_sum.Add(d2.data());
+    PairDistances(z.data() + j, z.data() + k, m_track + 1, d, tau, sq.data(), d2.data());
+    log_sum.Add(j, k, d2.data());
   }
   if (out.n_pairs == 0) throw InputError("divergence: no neighbour pair with distance > 0");
   out.mean_log_distance.resize(m_track + 1);

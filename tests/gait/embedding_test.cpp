@@ -55,10 +55,13 @@ void ExpectSameAsBruteForce(const std::vector<double>& x, size_t dim, size_t del
   const NeighbourIndex index(e, n_indexed);
   size_t mismatches = 0;
   for (size_t q = 0; q < e.n_points; ++q) {
-    double tree2 = 0, brute2 = 0;
+    double tree2 = 0, brute2 = 0, hinted2 = 0;
     const size_t a = index.Nearest(e.point(q), q, exclusion, &tree2);
     const size_t b = BruteNearest(e, n_indexed, q, exclusion, &brute2);
-    if (a != b) ++mismatches;
+    // Any hint (good, bad, excluded, out of range) leaves the answer alone.
+    const size_t hint = (q * 7919) % (n_indexed + 5);
+    const size_t c = index.Nearest(e.point(q), q, exclusion, &hinted2, hint);
+    if (a != b || c != b) ++mismatches;
     if (a != kNoNeighbour) {
       // Same point, so the same squared distance up to summation order.
       EXPECT_NEAR(tree2, brute2, 1e-12 * (1.0 + brute2));

@@ -1,0 +1,158 @@
+// The session-level stability measures on a generated walking session with
+// known geometry: pendulum length against a direct computation on the raw
+// markers, margins against the CoP/XcoM definitions recomputed here, delay
+// and dimension in the paper's ranges, and explicit errors for missing data.
+#include "gait/stability.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "datasets/synth/session_generator.h"
+#include "gait/cycles.h"
+#include "gait/pipeline.h"
+
+namespace ankletune::gait {
+namespace {
+
+// Same filtered markers, same interpolation: only rounding differs.
+constexpr double kLengthTolerance_m = 1e-9;
+
+// What RunAnalysis does, from the generator's true events (the event
+// detectors are tested elsewhere).
+SessionAnalysis Analyse(const datasets::Session& s, const datasets::synth::GroundTruth& truth) {
+  SessionAnalysis a;
+  a.pre = Preprocess(s);
+  for (int side = 0; side < 2; ++side) {
+    a.events.foot_strike_s[side] = truth.foot_strike_s[side];
+    a.events.toe_off_s[side] = truth.toe_off_s[side];
+  }
+  for (int side = 0; side < 2; ++side) {
+    a.strides[side] = SegmentStrides(a.events, static_cast<datasets::Side>(side), StrideOptions{});
+  }
+  return a;
+}
+
+struct Generated {
+  datasets::synth::GeneratedSession g;
+  SessionAnalysis a;
+};
+
+const Generated& Walk() {
+  static Generated* w = [] {
+    datasets::synth::SessionGeneratorOptions o;
+    o.strides = 200;
+    o.seed = 5;
+    auto* out = new Generated{datasets::synth::GenerateSession(o), {}};
+    out->a = Analyse(out->g.session, out->g.truth);
+    return out;
+  }();
+  return *w;
+}
+
+TEST(Stability, PendulumLengthMatchesRawMarkers) {
+  const Generated& w = Walk();
+  const StabilityResult r = ComputeStability(w.a, [] {
+    StabilityOptions o;
+    o.compute_lyapunov = false;
+    return o;
+  }());
+  ASSERT_TRUE(r.l_m) << r.com_error;
+  // Independent: the filtered markers (the paper filters all kinematics,
+  // 4th order 5 Hz) interpolated here at each kept left strike.
+  const PreprocessedSession& pre = w.a.pre;
+  auto at = [&](const char* role, double t) {
+    const auto& pos = pre.MarkerForRole(role)->position_m;
+    const size_t i = static_cast<size_t>(std::floor(t * 100.0));
+    const double f = t * 100.0 - static_cast<double>(i);
+    return std::array<double, 3>{pos[i].x + f * (pos[i + 1].x - pos[i].x),
+                                 pos[i].y + f * (pos[i + 1].y - pos[i].y),
+                                 pos[i].z + f * (pos[i + 1].z - pos[i].z)};
+  };
+  ASSERT_DOUBLE_EQ(pre.marker_time_s[1] - pre.marker_time_s[0], 0.01);
+  ASSERT_DOUBLE_EQ(pre.marker_time_s[0], 0.0);
+  double sum = 0;
+  int n = 0;
+  for (const Stride& st : w.a.strides[0]) {
+    if (!st.kept) continue;
+    std::array<double, 3> c{0, 0, 0};
+    for (const char* role : {"LASI", "RASI", "LPSI", "RPSI"}) {
+      const auto p = at(role, st.start_s);
+      for (int k = 0; k < 3; ++k) c[k] += p[k] / 4;
+    }
+    const auto h = at("LHEE", st.start_s);
+    sum += std::sqrt((c[0] - h[0]) * (c[0] - h[0]) + (c[1] - h[1]) * (c[1] - h[1]) +
+                     (c[2] - h[2]) * (c[2] - h[2]));
+    ++n;
+  }
+  EXPECT_NEAR(*r.l_m, sum / n, kLengthTolerance_m);
+  EXPECT_EQ(r.l_strikes, 175u);
+  // Both feet have margins for every kept cycle, ML inside the step width.
+  for (int side = 0; side < 2; ++side) {
+    ASSERT_TRUE(r.mos[side]);
+    EXPECT_EQ(r.mos[side]->ml_m.size(), 175u);
+    for (double v : r.mos[side]->ml_m) {
+      EXPECT_GT(v, 0.0);
+      EXPECT_LT(v, 0.18);
+    }
+  }
+  EXPECT_EQ(r.mos[0]->lateral_sign, -1.0);  // the generator's left foot is at −x
+  EXPECT_EQ(r.mos[1]->lateral_sign, 1.0);
+}
+
+TEST(Stability, JsonFieldsAndLyapunovRanges) {
+  const Generated& w = Walk();
+  StabilityOptions o;
+  const nlohmann::json j = StabilityJson(ComputeStability(w.a, o), o);
+  ASSERT_TRUE(j["com"]["l_m"].is_number());
+  for (const char* side : {"left", "right"}) {
+    for (const char* f : {"ml_mm", "ap_mm", "ml_signed_mm"}) {
+      ASSERT_TRUE(j["mos"][side][f]["mean"].is_number()) << side << " " << f;
+      EXPECT_EQ(j["mos"][side][f]["values"].size(), 175u);
+    }
+  }
+  EXPECT_EQ(j["lyapunov"]["strides"], 175);
+  for (const char* d : {"ml", "ap", "vt"}) {
+    const nlohmann::json& l = j["lyapunov"][d];
+    ASSERT_TRUE(l.contains("lambda_s")) << d << ": " << l.dump();
+    EXPECT_EQ(l["n_windows"], 25) << d;
+    EXPECT_EQ(l["windows"].size(), 25u) << d;
+    for (const char* f : {"delay", "dim", "lambda_s", "lambda_l"}) {
+      EXPECT_TRUE(l[f]["mean"].is_number() && l[f]["sd"].is_number()) << d << " " << f;
+    }
+    // The generator's CoM is a smooth limit cycle with marker noise.
+    EXPECT_GE(l["dim"]["mean"].get<double>(), 2.0) << d;
+    EXPECT_LE(l["dim"]["mean"].get<double>(), 6.0) << d;
+    EXPECT_GT(l["lambda_s"]["mean"].get<double>(), 0.0) << d;
+  }
+  for (const char* d : {"ml", "ap", "vt"}) {
+    std::printf("%s: delay %s dim %s lambda_s %s lambda_l %s\n", d,
+                j["lyapunov"][d]["delay"].dump().c_str(), j["lyapunov"][d]["dim"].dump().c_str(),
+                j["lyapunov"][d]["lambda_s"].dump().c_str(), j["lyapunov"][d]["lambda_l"].dump().c_str());
+  }
+}
+
+TEST(Stability, MissingForceMatAndTooFewStridesAreReported) {
+  datasets::synth::SessionGeneratorOptions o;
+  o.strides = 40;
+  o.seed = 2;
+  o.include_force_mat = false;
+  const auto g = datasets::synth::GenerateSession(o);
+  SessionAnalysis a = Analyse(g.session, g.truth);
+  StabilityOptions so;
+  const nlohmann::json j = StabilityJson(ComputeStability(a, so), so);
+  EXPECT_TRUE(j["com"]["l_m"].is_number());
+  EXPECT_NE(j["mos"]["error"].get<std::string>().find("force"), std::string::npos);
+  // 40 − 25 dropped = 15 strides < the 30-stride minimum window.
+  for (const char* d : {"ml", "ap", "vt"}) {
+    ASSERT_TRUE(j["lyapunov"][d].contains("error")) << j["lyapunov"].dump();
+    EXPECT_NE(j["lyapunov"][d]["error"].get<std::string>().find("strides"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace ankletune::gait
