@@ -1,0 +1,373 @@
+// The public walking recordings (../shared/realdata), imported with the
+// shipped maps (datasets/example/maps) and analysed: each test asserts what
+// the recording physically implies, computed here independently where
+// possible, never a number copied from a run.
+//   - force-plate foot strikes (gait::DetectEvents and a plain threshold
+//     detector written here) agree with the recorded events within 2 frames;
+//   - the CoP of a single-foot contact lies inside the plate outline;
+//   - recorded events alternate between the feet;
+//   - the pendulum length l (CoM to heel at foot strike) is 0.8-1.1 m;
+//   - Moore: walking speed from the foot markers matches the belt speed
+//     within 5 %, ankle quasi-stiffness of each side over controlled
+//     dorsiflexion is that of a human ankle, and Lyapunov exponents come
+//     from fewer than 150 strides with the reduction stated, never padded.
+// Skips with a message when the recordings are absent.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "datasets/c3d_reader.h"
+#include "datasets/force_plate.h"
+#include "datasets/import.h"
+#include "datasets/units.h"
+#include "gait/com.h"
+#include "gait/events.h"
+#include "gait/lyapunov.h"
+#include "gait/stride_normalise.h"
+
+namespace ankletune {
+namespace {
+
+using datasets::EventKind;
+using datasets::Session;
+using datasets::Side;
+
+constexpr double kFrameTolerance = 2.0;      // frames, the issue's agreement
+constexpr double kSpeedTolerance = 0.05;     // relative
+constexpr double kThresholdN = 20.0;         // the in-test strike detector
+constexpr size_t kMinSwingFrames = 5;        // 50 ms of swing before a strike
+
+std::filesystem::path Real(const char* name) {
+  return std::filesystem::path(ANKLETUNE_REALDATA_DIR) / name;
+}
+std::filesystem::path Map(const char* name) {
+  return std::filesystem::path(ANKLETUNE_SOURCE_DIR) / "datasets/example/maps" / name;
+}
+
+struct Imported {
+  Session session;
+  datasets::ImportReport report;
+};
+
+Imported Import(const char* file, const char* map, datasets::ImportOptions options = {}) {
+  Imported out;
+  out.session = datasets::ImportRecording(Real(file), datasets::ReadImportMap(Map(map)),
+                                          &out.report, options);
+  return out;
+}
+
+#define SKIP_IF_ABSENT(file)                                                     \
+  if (!std::filesystem::exists(Real(file))) {                                     \
+    GTEST_SKIP() << "real recording absent: " << Real(file);                      \
+  }
+
+std::vector<double> Recorded(const Session& s, Side side, EventKind kind) {
+  std::vector<double> t;
+  for (const auto& e : s.recorded_events) {
+    if (e.side == side && e.kind == kind) t.push_back(e.time_s);
+  }
+  return t;
+}
+
+double Nearest(const std::vector<double>& v, double t) {
+  double best = 1e9;
+  for (double x : v) best = std::min(best, std::fabs(x - t));
+  return best;
+}
+
+// Onsets of the foot's vertical force: a frame >= threshold after a swing of
+// kMinSwingFrames frames below it (an unknown load, NaN, is not below); the
+// swing guard ignores the force bouncing around the threshold at toe-off.
+std::vector<double> ThresholdStrikes(const Session& s, Side side) {
+  const auto& f = side == Side::kLeft ? s.cop.left.force_vt_n : s.cop.right.force_vt_n;
+  std::vector<double> t;
+  for (size_t i = kMinSwingFrames; i < f.size(); ++i) {
+    if (!(f[i] >= kThresholdN)) continue;
+    bool swing = true;
+    for (size_t k = 1; k <= kMinSwingFrames; ++k) swing &= f[i - k] < kThresholdN;
+    if (swing) t.push_back(s.cop.time_s[i]);
+  }
+  return t;
+}
+
+// Every detected strike has a recorded strike of the same side within two
+// frames; returns how many were checked.
+size_t ExpectStrikesMatchRecorded(const Session& s, const std::vector<double> detected[2],
+                                  const char* what) {
+  const double tol = kFrameTolerance / s.meta.marker_rate_hz + 1e-9;
+  size_t n = 0;
+  for (int side = 0; side < 2; ++side) {
+    const auto rec = Recorded(s, side == 0 ? Side::kLeft : Side::kRight, EventKind::kFootStrike);
+    for (double t : detected[side]) {
+      EXPECT_LE(Nearest(rec, t), tol) << what << " side " << side << " strike at " << t << " s";
+      ++n;
+    }
+  }
+  return n;
+}
+
+void ExpectForcePlateStrikesMatch(const Session& s, size_t min_strikes) {
+  const gait::GaitEvents ev = gait::DetectEvents(s, gait::EventMethod::kForceMat);
+  EXPECT_GE(ExpectStrikesMatchRecorded(s, ev.foot_strike_s, "DetectEvents(force mat)"), min_strikes);
+  std::vector<double> simple[2] = {ThresholdStrikes(s, Side::kLeft), ThresholdStrikes(s, Side::kRight)};
+  EXPECT_GE(ExpectStrikesMatchRecorded(s, simple, "threshold detector"), min_strikes);
+}
+
+// Recorded events alternate: strikes L R L R ..., toe-offs likewise, and
+// each foot's strikes and toe-offs interleave.
+void ExpectEventsAlternate(const Session& s) {
+  for (EventKind kind : {EventKind::kFootStrike, EventKind::kToeOff}) {
+    std::vector<Side> sides;
+    for (const auto& e : s.recorded_events) {
+      if (e.kind == kind) sides.push_back(e.side);
+    }
+    ASSERT_GE(sides.size(), 2u);
+    for (size_t i = 1; i < sides.size(); ++i) {
+      EXPECT_NE(sides[i], sides[i - 1]) << datasets::ToString(kind) << " #" << i;
+    }
+  }
+  for (Side side : {Side::kLeft, Side::kRight}) {
+    std::vector<EventKind> kinds;
+    for (const auto& e : s.recorded_events) {
+      if (e.side == side) kinds.push_back(e.kind);
+    }
+    for (size_t i = 1; i < kinds.size(); ++i) {
+      EXPECT_NE(kinds[i], kinds[i - 1]) << datasets::ToString(side) << " event #" << i;
+    }
+  }
+}
+
+// eq. 1 CoM and l = mean |CoM - heel| at the recorded strikes of `side`.
+double PendulumLength(const Session& s, Side side) {
+  const auto pelvis = gait::PelvisMarkers([&](const char* r) { return s.MarkerForRole(r); });
+  const gait::ComTrack com = gait::ComFromPelvis(s.markers.time_s, pelvis, 1.0 / s.meta.marker_rate_hz);
+  const auto* heel = s.MarkerForRole(side == Side::kLeft ? "LHEE" : "RHEE");
+  EXPECT_NE(heel, nullptr);
+  return gait::PendulumLengthAtStrikes(com, *heel, Recorded(s, side, EventKind::kFootStrike)).l_m;
+}
+
+// Session coordinates of a lab point through the report's axes string.
+datasets::Vec3 ToSession(const datasets::Vec3& lab, const std::string& axes) {
+  // "ml=+x ap=+y vt=+z"
+  auto axis = [&](size_t at) { return datasets::ParseSignedAxis(axes.substr(at, 2), "axes"); };
+  const datasets::SignedAxis a[3] = {axis(3), axis(9), axis(15)};
+  auto c = [&](const datasets::SignedAxis& s) {
+    return s.sign * (s.lab_axis == 0 ? lab.x : s.lab_axis == 1 ? lab.y : lab.z);
+  };
+  return datasets::Vec3{c(a[0]), c(a[1]), c(a[2])};
+}
+
+// In single-foot contact (one foot loaded) the foot's CoP is inside the
+// outline of a plate.
+void ExpectSingleFootCopInsidePlates(const Imported& im, const char* file) {
+  const auto c3d = datasets::c3d::ReadC3d(Real(file));
+  auto plates = datasets::ReadForcePlateGeometry(c3d);
+  ASSERT_FALSE(plates.empty());
+  for (auto& p : plates) {
+    for (auto& corner : p.corners_m) corner = ToSession(corner, im.report.axes);
+  }
+  const Session& s = im.session;
+  size_t checked = 0;
+  for (size_t i = 0; i < s.cop.size(); ++i) {
+    const bool l = !std::isnan(s.cop.left.cop_ml_m[i]);
+    const bool r = !std::isnan(s.cop.right.cop_ml_m[i]);
+    if (l == r) continue;
+    const auto& foot = l ? s.cop.left : s.cop.right;
+    const datasets::Vec3 cop{foot.cop_ml_m[i], foot.cop_ap_m[i], 0.0};
+    bool inside = false;
+    for (const auto& p : plates) {
+      // Contains() works in the plate plane; the CoP has no height here.
+      datasets::Vec3 q = cop;
+      q.z = p.Centre().z;
+      inside |= p.Contains(q);
+    }
+    EXPECT_TRUE(inside) << "frame " << i << " CoP (" << cop.x << ", " << cop.y << ")";
+    ++checked;
+  }
+  EXPECT_GT(checked, 50u);
+}
+
+// --- PiG overground -----------------------------------------------------------
+
+TEST(RealDataPiG, ForcePlateStrikesMatchRecordedEvents) {
+  SKIP_IF_ABSENT("PiG_Motion3_FF.c3d");
+  const Imported im = Import("PiG_Motion3_FF.c3d", "pig_overground.toml");
+  ExpectForcePlateStrikesMatch(im.session, 3);  // three clean steps on plates
+}
+
+TEST(RealDataPiG, CopInsidePlatesEventsAlternateAndLegLength) {
+  SKIP_IF_ABSENT("PiG_Motion3_FF.c3d");
+  const Imported im = Import("PiG_Motion3_FF.c3d", "pig_overground.toml");
+  ExpectSingleFootCopInsidePlates(im, "PiG_Motion3_FF.c3d");
+  ExpectEventsAlternate(im.session);
+  const double l = PendulumLength(im.session, Side::kLeft);
+  EXPECT_GT(l, 0.8);
+  EXPECT_LT(l, 1.1);
+  // The lab's own measured leg length (PROCESSING) in the same range.
+  EXPECT_GT(im.session.meta.subject.leg_length_m, 0.8);
+  EXPECT_LT(im.session.meta.subject.leg_length_m, 1.1);
+}
+
+// --- gaitalytics treadmill ----------------------------------------------------
+
+TEST(RealDataTreadmill, ForcePlateStrikesMatchRecordedEvents) {
+  SKIP_IF_ABSENT("gaitalytics_treadmill_events.c3d");
+  const Imported im = Import("gaitalytics_treadmill_events.c3d", "gaitalytics_treadmill.toml");
+  ExpectForcePlateStrikesMatch(im.session, 4);
+}
+
+TEST(RealDataTreadmill, CopInsideBeltsEventsAlternateAndLegLength) {
+  SKIP_IF_ABSENT("gaitalytics_treadmill_events.c3d");
+  const Imported im = Import("gaitalytics_treadmill_events.c3d", "gaitalytics_treadmill.toml");
+  ExpectSingleFootCopInsidePlates(im, "gaitalytics_treadmill_events.c3d");
+  ExpectEventsAlternate(im.session);
+  for (Side side : {Side::kLeft, Side::kRight}) {
+    const double l = PendulumLength(im.session, side);
+    EXPECT_GT(l, 0.8) << datasets::ToString(side);
+    EXPECT_LT(l, 1.1) << datasets::ToString(side);
+  }
+}
+
+// --- Moore et al. treadmill CSV ------------------------------------------------
+
+TEST(RealDataMoore, ForcePlateStrikesMatchRecordedEvents) {
+  SKIP_IF_ABSENT("moore2013_UnpertPre_data.csv");
+  const Imported im = Import("moore2013_UnpertPre_data.csv", "moore2013_treadmill.toml");
+  ExpectForcePlateStrikesMatch(im.session, 80);
+  ExpectEventsAlternate(im.session);
+}
+
+TEST(RealDataMoore, MarkerWalkingSpeedMatchesBeltSpeed) {
+  SKIP_IF_ABSENT("moore2013_UnpertPre_data.csv");
+  const Imported im = Import("moore2013_UnpertPre_data.csv", "moore2013_treadmill.toml");
+  const Session& s = im.session;
+  EXPECT_EQ(im.report.speed_source, "median of the belt-speed columns");
+  // On a treadmill the foot in mid-stance travels backwards with the belt:
+  // AP displacement over the middle half of each stance / its duration.
+  std::vector<double> v;
+  for (Side side : {Side::kLeft, Side::kRight}) {
+    const auto* foot = s.MarkerForRole(side == Side::kLeft ? "LHEE" : "RHEE");
+    ASSERT_NE(foot, nullptr);
+    const auto hs = Recorded(s, side, EventKind::kFootStrike);
+    const auto to = Recorded(s, side, EventKind::kToeOff);
+    for (double strike : hs) {
+      const auto off = std::upper_bound(to.begin(), to.end(), strike);
+      if (off == to.end()) break;
+      const double a = strike + 0.25 * (*off - strike), b = strike + 0.75 * (*off - strike);
+      const auto ia = static_cast<size_t>(std::lround((a - s.markers.time_s[0]) * s.meta.marker_rate_hz));
+      const auto ib = static_cast<size_t>(std::lround((b - s.markers.time_s[0]) * s.meta.marker_rate_hz));
+      if (ib >= s.markers.size()) break;
+      v.push_back(-(foot->position_m[ib].y - foot->position_m[ia].y) /
+                  (s.markers.time_s[ib] - s.markers.time_s[ia]));
+    }
+  }
+  ASSERT_GE(v.size(), 60u);
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  const double marker_speed = v[v.size() / 2];
+  EXPECT_NEAR(marker_speed / s.meta.speed_m_per_s, 1.0, kSpeedTolerance)
+      << "markers " << marker_speed << " m/s, belts " << s.meta.speed_m_per_s << " m/s";
+  // The CoM (through the pelvis roles) to foot distance at strike is a leg.
+  const double l = PendulumLength(s, Side::kLeft);
+  EXPECT_GT(l, 0.8);
+  EXPECT_LT(l, 1.1);
+}
+
+// Quasi-stiffness over controlled dorsiflexion (from the plantarflexion peak
+// of loading response to the dorsiflexion peak of stance): least-squares
+// slope of moment on angle per stride, median over strides, N·m/deg.
+double MedianQuasiStiffness(const Session& s, Side side, size_t* strides) {
+  const auto hs = Recorded(s, side, EventKind::kFootStrike);
+  const auto to = Recorded(s, side, EventKind::kToeOff);
+  const auto& log = s.prosthesis;
+  std::vector<double> k;
+  for (double strike : hs) {
+    const auto off = std::upper_bound(to.begin(), to.end(), strike);
+    if (off == to.end()) break;
+    const auto i0 = static_cast<size_t>(std::lround((strike - log.time_s[0]) * s.meta.prosthesis_rate_hz));
+    const auto i1 = static_cast<size_t>(std::lround((*off - log.time_s[0]) * s.meta.prosthesis_rate_hz));
+    if (i1 >= log.size() || i1 <= i0 + 10) continue;
+    const size_t early = i0 + (i1 - i0) * 3 / 10;
+    const size_t a = static_cast<size_t>(
+        std::min_element(log.ankle_angle_rad.begin() + static_cast<long>(i0),
+                         log.ankle_angle_rad.begin() + static_cast<long>(early)) - log.ankle_angle_rad.begin());
+    const size_t b = static_cast<size_t>(
+        std::max_element(log.ankle_angle_rad.begin() + static_cast<long>(a),
+                         log.ankle_angle_rad.begin() + static_cast<long>(i1)) - log.ankle_angle_rad.begin());
+    if (b < a + 5) continue;
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    const double n = static_cast<double>(b - a + 1);
+    for (size_t i = a; i <= b; ++i) {
+      const double x = datasets::units::RadToDeg(log.ankle_angle_rad[i]);
+      const double y = log.ankle_moment_nm[i];
+      sx += x;
+      sy += y;
+      sxx += x * x;
+      sxy += x * y;
+    }
+    k.push_back((n * sxy - sx * sy) / (n * sxx - sx * sx));
+  }
+  *strides = k.size();
+  if (k.empty()) return std::nan("");
+  std::nth_element(k.begin(), k.begin() + static_cast<long>(k.size() / 2), k.end());
+  return k[k.size() / 2];
+}
+
+TEST(RealDataMoore, HumanAnkleQuasiStiffnessPerSide) {
+  SKIP_IF_ABSENT("moore2013_UnpertPre_data.csv");
+  double k[2];
+  for (Side side : {Side::kLeft, Side::kRight}) {
+    datasets::ImportOptions o;
+    o.ankle_side = side;
+    const Imported im = Import("moore2013_UnpertPre_data.csv", "moore2013_treadmill.toml", o);
+    ASSERT_EQ(im.session.meta.subject.prosthetic_side, side);
+    size_t n = 0;
+    k[side == Side::kLeft ? 0 : 1] = MedianQuasiStiffness(im.session, side, &n);
+    EXPECT_GE(n, 30u);
+    // A human ankle in controlled dorsiflexion stiffens by a few N·m per
+    // degree (the paper's TC reaches ≈ 5 N·m/deg); a sign or unit error in
+    // the import would give a negative slope or one 57× off.
+    EXPECT_GT(k[side == Side::kLeft ? 0 : 1], 1.0) << datasets::ToString(side);
+    EXPECT_LT(k[side == Side::kLeft ? 0 : 1], 15.0) << datasets::ToString(side);
+  }
+  // Healthy gait is near symmetric.
+  EXPECT_LT(std::max(k[0], k[1]) / std::min(k[0], k[1]), 2.0);
+}
+
+TEST(RealDataMoore, LyapunovFromFewerThan150Strides) {
+  SKIP_IF_ABSENT("moore2013_UnpertPre_data.csv");
+  const Imported im = Import("moore2013_UnpertPre_data.csv", "moore2013_treadmill.toml");
+  const Session& s = im.session;
+  const auto pelvis = gait::PelvisMarkers([&](const char* r) { return s.MarkerForRole(r); });
+  const gait::ComTrack raw = gait::ComFromPelvis(s.markers.time_s, pelvis, 1.0 / s.meta.marker_rate_hz);
+  const gait::ComTrack com = gait::FilteredCom(raw, 2, 10.0, s.meta.marker_rate_hz);
+  const auto strikes = Recorded(s, Side::kLeft, EventKind::kFootStrike);
+  const size_t n_strides = strikes.size() - 1;
+  ASSERT_LT(n_strides, 150u);  // the trial is 60 s: the paper's 150 are not there
+  gait::LyapunovOptions lo;
+  gait::WindowOptions wo;
+  const size_t ml = 0;
+  const std::vector<double> x =
+      gait::NormaliseStrides(com.time_s, com.velocity_m_per_s[ml], strikes,
+                             static_cast<size_t>(lo.samples_per_stride));
+  ASSERT_EQ(x.size(), n_strides * static_cast<size_t>(lo.samples_per_stride));
+  const gait::WindowedLyapunov w = gait::ComputeWindowedLyapunov(x, n_strides, lo, wo);
+  // Reduced, never padded: one window no longer than the strides available,
+  // and the result says so.
+  EXPECT_LE(w.window_strides, n_strides);
+  EXPECT_LT(w.window_strides, 150u);
+  EXPECT_FALSE(w.reduction.empty());
+  ASSERT_FALSE(w.windows.empty());
+  // Local divergence: positive short-term exponent, smaller long-term one.
+  EXPECT_GT(w.lambda_s.mean, 0.0);
+  EXPECT_LT(w.lambda_l.mean, w.lambda_s.mean);
+  std::printf("Moore ML CoM velocity: %zu strides (fewer than 150), window %zu strides, "
+              "lambda_S = %.3f /stride, lambda_L = %.3f /stride; %s\n",
+              n_strides, w.window_strides, w.lambda_s.mean, w.lambda_l.mean, w.reduction.c_str());
+}
+
+}  // namespace
+}  // namespace ankletune
