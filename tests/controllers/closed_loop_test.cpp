@@ -53,6 +53,8 @@ ParameterBlock FlatGaitParameters(double k_d_nm_per_deg) {
 
 struct TrialResult {
   double quasi_stiffness_nm_per_deg;
+  double mean_motor_position_m;  // over the fitted samples
+  double peak_moment_nm;
   double max_abs_command_m;
   uint32_t faults;
   bool finite;
@@ -73,7 +75,8 @@ TrialResult RunTrial(const ParameterBlock& params, ControllerMode mode, double c
   const double stance_s = kStanceFraction * kStridePeriodS;
   std::vector<double> angle_deg;
   std::vector<double> moment_nm;
-  TrialResult r{0.0, 0.0, 0u, true};
+  std::vector<double> motor_m;
+  TrialResult r{0.0, 0.0, 0.0, 0.0, 0u, true};
   double peak_seen = 0.0;
   for (int i = 0; i < steps; ++i) {
     const double t = i * h;
@@ -94,15 +97,20 @@ TrialResult RunTrial(const ParameterBlock& params, ControllerMode mode, double c
       peak_seen = std::fmax(peak_seen, m);
       angle_deg.push_back(plant.ankle_angle_rad() * 180.0 / kPi);
       moment_nm.push_back(m);
+      motor_m.push_back(plant.motor_position_m());
     }
   }
   std::vector<double> a, m;
+  double motor_sum = 0.0;
   for (size_t i = 0; i < angle_deg.size(); ++i) {
     if (moment_nm[i] >= 0.2 * peak_seen && moment_nm[i] <= 0.85 * peak_seen) {
       a.push_back(angle_deg[i]);
       m.push_back(moment_nm[i]);
+      motor_sum += motor_m[i];
     }
   }
+  r.mean_motor_position_m = motor_sum / static_cast<double>(a.size());
+  r.peak_moment_nm = peak_seen;
   EXPECT_GT(a.size(), 50u);
   r.quasi_stiffness_nm_per_deg = Slope(a, m);
   return r;
@@ -132,15 +140,30 @@ TEST(TibiaQuasiStiffness, ClearlyBelowAdmittance) {
   std::printf("TC quasi-stiffness %.3f N m/deg\n", r.quasi_stiffness_nm_per_deg);
   EXPECT_TRUE(r.finite);
   EXPECT_EQ(r.faults, 0u);
-  // The TC holds x_g, so the ankle shows the passive spring, k r^2 cos^2 q
-  // less the load term (sea_geometry.h): about 5 N m/deg, half the softest
-  // AC setting.
+  // The TC holds x_g, so the ankle shows the passive spring: the reference
+  // is the slope of the closed form M = k (x + r sin q) r cos q at the
+  // trial's motor position over the same 20-85 % moment range, computed
+  // here by bisection for q(M) and a least-squares fit.
   const SeaGeometry g;
-  const double passive_nm_per_deg =
-      static_cast<double>(g.spring_stiffness_n_per_m * g.lever_arm_m * g.lever_arm_m) * kPi / 180.0;
-  EXPECT_LT(r.quasi_stiffness_nm_per_deg, 0.6 * 10.0);
-  EXPECT_LT(r.quasi_stiffness_nm_per_deg, passive_nm_per_deg);
-  EXPECT_GT(r.quasi_stiffness_nm_per_deg, 0.7 * passive_nm_per_deg);
+  const double k = static_cast<double>(g.spring_stiffness_n_per_m);
+  const double rr = static_cast<double>(g.lever_arm_m);
+  const double x = r.mean_motor_position_m;
+  std::vector<double> qs, ms;
+  for (int i = 0; i <= 100; ++i) {
+    const double target = r.peak_moment_nm * (0.2 + 0.65 * i / 100.0);
+    double lo = -0.5, hi = 0.6;
+    for (int it = 0; it < 100; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      ((k * (x + rr * std::sin(mid)) * rr * std::cos(mid)) < target ? lo : hi) = mid;
+    }
+    qs.push_back(0.5 * (lo + hi) * 180.0 / kPi);
+    ms.push_back(target);
+  }
+  const double passive_nm_per_deg = Slope(qs, ms);
+  std::printf("passive spring slope at x = %.3f mm: %.3f N m/deg\n", x * 1e3, passive_nm_per_deg);
+  EXPECT_NEAR(r.quasi_stiffness_nm_per_deg, passive_nm_per_deg,
+              kQuasiStiffnessTolerance * passive_nm_per_deg);
+  EXPECT_LT(r.quasi_stiffness_nm_per_deg, 0.6 * 10.0);  // well below the softest AC
 }
 
 }  // namespace
