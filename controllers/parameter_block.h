@@ -42,8 +42,8 @@ struct ParameterBlock {
   uint32_t magic;
   uint16_t schema_version;
   uint16_t reserved;
-  uint32_t parameter_set_id;
-  uint32_t generation;
+  uint32_t parameter_set_id;  // which tuned set this is (host-assigned)
+  uint32_t generation;        // image counter from the host; not interpreted here
   AdmittanceConfig admittance;
   TibiaConfig tibia;
   SafetyLimits limits;
