@@ -43,8 +43,10 @@ double Slope(const std::vector<double>& x, const std::vector<double>& y) {
 // Parameters with a flat gait LUT (reference angle 0 everywhere): q_e is
 // then constant through stance and the moment-angle slope is the imposed
 // stiffness alone.
-ParameterBlock FlatGaitParameters(double k_d_nm_per_deg) {
+ParameterBlock FlatGaitParameters(double k_d_nm_per_deg,
+                                  Interpolation interp = Interpolation::kLinear) {
   ParameterBlock p = MakeDefaultParameterBlock();
+  p.interpolation = static_cast<uint8_t>(interp);
   for (float& v : p.gait_lut.values) v = 0.0f;
   p.admittance.k_d_nm_per_rad = static_cast<float>(k_d_nm_per_deg * 180.0 / kPi);
   SealParameterBlock(&p);
@@ -129,6 +131,15 @@ TEST_P(AdmittanceQuasiStiffness, MatchesDesiredStiffness) {
   EXPECT_TRUE(r.finite);
   EXPECT_EQ(r.faults, 0u);
   EXPECT_NEAR(r.quasi_stiffness_nm_per_deg, k_d, kQuasiStiffnessTolerance * k_d);
+}
+
+TEST(AdmittanceQuasiStiffnessCubic, MatchesDesiredStiffnessWithBicubicTables) {
+  const TrialResult r = RunTrial(FlatGaitParameters(15.0, Interpolation::kCubic),
+                                 ControllerMode::kAdmittance, 1000.0);
+  std::printf("AC K_d = 15.0 N m/deg, bicubic tables: quasi-stiffness %.3f N m/deg\n",
+              r.quasi_stiffness_nm_per_deg);
+  EXPECT_EQ(r.faults, 0u);
+  EXPECT_NEAR(r.quasi_stiffness_nm_per_deg, 15.0, kQuasiStiffnessTolerance * 15.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperStiffnesses, AdmittanceQuasiStiffness,
