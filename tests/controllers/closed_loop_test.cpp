@@ -57,6 +57,7 @@ struct TrialResult {
   double quasi_stiffness_nm_per_deg;
   double mean_motor_position_m;  // over the fitted samples
   double peak_moment_nm;
+  double max_moment_step_nm;  // largest sample-to-sample moment change
   double max_abs_command_m;
   uint32_t faults;
   bool finite;
@@ -66,8 +67,9 @@ struct TrialResult {
 // stance profile. The quasi-stiffness is the slope of spring moment vs
 // ankle angle while the moment rises through 20-85 % of its peak in the
 // last stride's loading phase.
-TrialResult RunTrial(const ParameterBlock& params, ControllerMode mode, double control_rate_hz) {
-  host::SeaPlant plant{host::SeaPlantConfig{}};
+TrialResult RunTrial(const ParameterBlock& params, ControllerMode mode, double control_rate_hz,
+                     const host::SeaPlantConfig& plant_config = host::SeaPlantConfig{}) {
+  host::SeaPlant plant{plant_config};
   plant.Reset(0.0);
   ProsthesisController ctl;
   EXPECT_EQ(ctl.Init(params, mode), ParameterFault::kNone);
@@ -75,10 +77,12 @@ TrialResult RunTrial(const ParameterBlock& params, ControllerMode mode, double c
   const double omega = 2.0 * kPi / kStridePeriodS;
   const int steps = static_cast<int>(kStrides * kStridePeriodS * control_rate_hz);
   const double stance_s = kStanceFraction * kStridePeriodS;
+  double ripple_nm = 0.0;  // largest moment change between two samples
+  double previous_m = 0.0;
   std::vector<double> angle_deg;
   std::vector<double> moment_nm;
   std::vector<double> motor_m;
-  TrialResult r{0.0, 0.0, 0.0, 0.0, 0u, true};
+  TrialResult r{0.0, 0.0, 0.0, 0.0, 0.0, 0u, true};
   double peak_seen = 0.0;
   for (int i = 0; i < steps; ++i) {
     const double t = i * h;
@@ -94,6 +98,8 @@ TrialResult RunTrial(const ParameterBlock& params, ControllerMode mode, double c
     r.max_abs_command_m = std::fmax(r.max_abs_command_m, std::fabs(out.motor_position_command_m));
     const double m_ext = host::StanceMomentProfile(t_stride, stance_s, kPeakMomentNm);
     plant.Advance(h, out.motor_position_command_m, m_ext);
+    if (i > 0) ripple_nm = std::fmax(ripple_nm, std::fabs(plant.spring_moment_nm() - previous_m));
+    previous_m = plant.spring_moment_nm();
     if (stride == kStrides - 1 && t_stride < 0.75 * stance_s) {
       const double m = plant.spring_moment_nm();
       peak_seen = std::fmax(peak_seen, m);
@@ -112,6 +118,7 @@ TrialResult RunTrial(const ParameterBlock& params, ControllerMode mode, double c
     }
   }
   r.mean_motor_position_m = motor_sum / static_cast<double>(a.size());
+  r.max_moment_step_nm = ripple_nm;
   r.peak_moment_nm = peak_seen;
   EXPECT_GT(a.size(), 50u);
   r.quasi_stiffness_nm_per_deg = Slope(a, m);
@@ -140,6 +147,30 @@ TEST(AdmittanceQuasiStiffnessCubic, MatchesDesiredStiffnessWithBicubicTables) {
               r.quasi_stiffness_nm_per_deg);
   EXPECT_EQ(r.faults, 0u);
   EXPECT_NEAR(r.quasi_stiffness_nm_per_deg, 15.0, kQuasiStiffnessTolerance * 15.0);
+}
+
+TEST(AdmittanceDamping, DampingBdStabilisesALightlyDampedLoad) {
+  // With little damping in the load (2 N m s/rad) the B_d = 0 loop at
+  // K_d = 20 N m/deg oscillates (sea_plant.h); a small imposed damping B_d
+  // restores a smooth stance with the desired quasi-stiffness.
+  host::SeaPlantConfig light;
+  light.joint_damping_nms_per_rad = 2.0;
+  ParameterBlock undamped = FlatGaitParameters(20.0);
+  ParameterBlock damped = FlatGaitParameters(20.0);
+  damped.admittance.b_d_nms_per_rad = 3.0f;
+  SealParameterBlock(&damped);
+  const TrialResult u = RunTrial(undamped, ControllerMode::kAdmittance, 1000.0, light);
+  const TrialResult d = RunTrial(damped, ControllerMode::kAdmittance, 1000.0, light);
+  std::printf("light load, K_d 20: B_d 0 -> max moment step %.2f N m, faults %u; "
+              "B_d 3 -> %.2f N m, quasi-stiffness %.3f N m/deg\n",
+              u.max_moment_step_nm, u.faults, d.max_moment_step_nm, d.quasi_stiffness_nm_per_deg);
+  // The load profile itself changes by at most ~0.5 N m per 1 ms sample
+  // (its fall: 70.8 N m x pi/2 over 0.22 s); twice that is still smooth.
+  constexpr double kSmoothMomentStepNm = 1.0;
+  EXPECT_TRUE(u.faults != 0u || u.max_moment_step_nm > kSmoothMomentStepNm);
+  EXPECT_EQ(d.faults, 0u);
+  EXPECT_LT(d.max_moment_step_nm, kSmoothMomentStepNm);
+  EXPECT_NEAR(d.quasi_stiffness_nm_per_deg, 20.0, kQuasiStiffnessTolerance * 20.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperStiffnesses, AdmittanceQuasiStiffness,
