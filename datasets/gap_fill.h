@@ -3,9 +3,10 @@
 // A gap is a run of frames where a marker is missing (any of x, y, z NaN).
 // A gap of at most max_gap_frames frames with recorded samples on both sides
 // is filled by cubic (Lagrange) interpolation in time through the two
-// nearest recorded frames before and the two after it (one per side when
-// only one exists, giving a lower degree); a cubic trajectory is reproduced
-// exactly. Longer gaps, and gaps touching the start or end of the recording,
+// nearest recorded frames before and the two after it, looked for within
+// max_gap_frames frames of the gap (one per side when only one exists there,
+// giving a lower degree); a cubic trajectory is reproduced exactly. Support
+// frames are always recorded ones, never values filled a moment earlier. Longer gaps, and gaps touching the start or end of the recording,
 // stay NaN and are reported so later analysis can exclude the strides they
 // touch. Nothing is ever zero-filled or extrapolated.
 //
