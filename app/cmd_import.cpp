@@ -12,6 +12,7 @@
 #include "app/command.h"
 #include "datasets/atomic_file.h"
 #include "datasets/column_map.h"
+#include "datasets/content_hash.h"
 #include "datasets/import.h"
 #include "datasets/input_error.h"
 #include "datasets/session_io.h"
@@ -32,7 +33,9 @@ nlohmann::json ReportJson(const datasets::ImportReport& r, const ImportArgs& a) 
   nlohmann::json j;
   j["tool"] = std::string("ankletune ") + ANKLETUNE_VERSION;
   j["input"] = a.input;
+  j["input_fnv1a64"] = datasets::HashFileFnv1a64(a.input);
   j["map"] = a.map;
+  j["map_fnv1a64"] = datasets::HashFileFnv1a64(a.map);
   j["session"] = a.out;
   j["axes"] = r.axes;
   j["axes_detected"] = r.axes_detected;
@@ -76,6 +79,14 @@ void Setup(CLI::App& root) {
     datasets::ImportReport report;
     const datasets::Session session = datasets::ImportRecording(args->input, map, &report, options);
     datasets::WriteSession(args->out, session);
+    // The written session must read back as it will be read for analysis;
+    // say so plainly when the reader refuses part of it.
+    std::string read_back_error;
+    try {
+      datasets::ReadSession(args->out);
+    } catch (const datasets::InputError& e) {
+      read_back_error = e.what();
+    }
     if (!args->report.empty()) {
       datasets::WriteFileAtomic(args->report, ReportJson(report, *args).dump(2) + "\n");
     }
@@ -84,6 +95,10 @@ void Setup(CLI::App& root) {
                   args->input.c_str(), args->out.c_str(), session.markers.size(),
                   session.meta.marker_rate_hz, session.recorded_events.size());
       std::fputs(report.Summary().c_str(), stdout);
+    }
+    if (!read_back_error.empty()) {
+      std::fprintf(stderr, "ankletune import: warning: %s does not read back: %s\n",
+                   args->out.c_str(), read_back_error.c_str());
     }
   });
 }

@@ -172,7 +172,7 @@ std::vector<ForcePlateTrack> ComputeForcePlates(const c3d::File& file,
     t.force_n.resize(frames);
     t.vertical_force_n.resize(frames);
     t.cop_m.resize(frames);
-    std::vector<Vec3> moment(frames);
+    std::vector<Vec3> moment(frames), force_plate(frames);  // plate axes
     for (size_t i = 0; i < frames; ++i) {
       double w[6] = {0, 0, 0, 0, 0, 0};
       for (size_t s = 0; s < spf; ++s) {
@@ -199,8 +199,8 @@ std::vector<ForcePlateTrack> ComputeForcePlates(const c3d::File& file,
         }
       }
       for (double& v : w) v /= static_cast<double>(spf == 0 ? 1 : spf);
-      const Vec3 f_plate{w[0], w[1], w[2]};
-      t.force_n[i] = fr.ToLab(f_plate);
+      force_plate[i] = Vec3{w[0], w[1], w[2]};
+      t.force_n[i] = fr.ToLab(force_plate[i]);
       moment[i] = Vec3{w[3], w[4], w[5]};
     }
     // Which sign is the reaction on the subject: the larger loads must push up.
@@ -213,12 +213,11 @@ std::vector<ForcePlateTrack> ComputeForcePlates(const c3d::File& file,
     for (size_t i = 0; i < frames; ++i) {
       t.vertical_force_n[i] = Dot(t.force_n[i], up);
       if (!(t.vertical_force_n[i] >= options.min_vertical_force_n)) continue;
-      // CoP from the plate-frame wrench; the flip does not change it.
-      const double fx = 0.0 + (t.sign_flipped ? -1.0 : 1.0) * Dot(t.force_n[i], fr.x);
-      const double fy = (t.sign_flipped ? -1.0 : 1.0) * Dot(t.force_n[i], fr.y);
-      const double fz = (t.sign_flipped ? -1.0 : 1.0) * Dot(t.force_n[i], fr.z);
-      const double xp = (h * fx - moment[i].y) / fz;
-      const double yp = (h * fy + moment[i].x) / fz;
+      // CoP from the plate-frame wrench as measured (a sign flip of the
+      // whole wrench leaves it unchanged).
+      const Vec3& f = force_plate[i];
+      const double xp = (h * f.x - moment[i].y) / f.z;
+      const double yp = (h * f.y + moment[i].x) / f.z;
       t.cop_m[i] = Add(o_lab, fr.ToLab(Vec3{xp, yp, h}));
     }
     tracks.push_back(std::move(t));

@@ -169,6 +169,31 @@ TEST(C3dDecFloat, DecodesKnownBitPatterns) {
   EXPECT_FLOAT_EQ(ParseC3d(bytes, "dec.c3d").header.frame_rate_hz, -0.75f);
 }
 
+TEST(C3dLabels, SplitLabelsUnsignedAnalogAndBytes) {
+  C3dSpec s = SmallSpec(C3dProc::kIntel, false);
+  // Labels split over LABELS and LABELS2 (files with more than 255 points).
+  for (auto& p : s.params) {
+    if (p.group_id == 1 && p.name == "LABELS") p.strings = {"A"};
+    if (p.group_id == 1 && p.name == "LABELS") p.dims = {4, 1};
+  }
+  s.params.push_back(Chars(1, "LABELS2", 4, {"B"}));
+  // ANALOG:FORMAT UNSIGNED: raw words are 0..65535 (offset 32768 typical).
+  s.params.push_back(Chars(2, "FORMAT", 8, {"UNSIGNED"}));
+  s.params.push_back(Num(4, "FLAGS", 1, {3}, {1, -2, 7}));
+  for (auto& p : s.params) {
+    if (p.group_id == 2 && p.name == "OFFSET") p.numbers = {-32768, 0};  // 32768 unsigned
+  }
+  s.frames[0][8] = -32768 + 100;  // ch0 sample 0 raw word 0x8064 = 32868 unsigned
+  const File f = ParseC3d(s.Build(), "split.c3d");
+  ASSERT_EQ(f.point_labels.size(), 2u);
+  EXPECT_EQ(f.point_labels[1], "B");
+  EXPECT_NEAR(f.Analog(0, 0), (32868.0 - 32768.0) * 0.25 * 2.0, kFloatTolerance);
+  const Parameter* flags = f.Find("SUBJECTS", "FLAGS");
+  ASSERT_NE(flags, nullptr);
+  EXPECT_EQ(flags->type, DataType::kByte);
+  EXPECT_EQ(flags->numbers, (std::vector<double>{1, -2, 7}));
+}
+
 std::string ErrorOf(const std::string& bytes) {
   try {
     ParseC3d(bytes, "bad.c3d");

@@ -183,10 +183,9 @@ TEST(ForcePlate, Type3KistlerSensorLoadsWeightedMean) {
 }
 
 TEST(ForcePlate, Type3ShearMovesCopBySurfaceHeight) {
-  // Shear Fx with the surface h = 45 mm above the sensor plane: the sensors
-  // see a moment My = h·Fx... expressed through fz pairs. Build the sensor
-  // loads of a force F at surface point P from statics in the test and check
-  // P comes back.
+  // A force F with shear at surface point P, 45 mm above the sensor plane:
+  // the sensor loads that carry F and the moment P × F about the sensor
+  // origin follow from statics here; the CoP must come back as P.
   const double a = 200.0, b = 150.0, h = 45.0;
   const V f{30.0, 0.0, -500.0};
   const V p{50.0, -20.0, -h};  // surface point relative to the sensor origin
