@@ -70,6 +70,16 @@ TEST(ValidateTest, SweepSummaryCountsNaNRows) {
   EXPECT_TRUE(Contains(summary, "motor position 10.000..29.000 mm")) << summary;
 }
 
+TEST(ValidateTest, BundledExamplesAreAccepted) {
+  const fs::path examples = fs::path(ANKLETUNE_SOURCE_DIR) / "datasets" / "example";
+  const std::string session = ValidatePath(examples / "session_example");
+  EXPECT_TRUE(Contains(session, "session_example: OK")) << session;
+  const fs::path sweep = examples / "calibration_sweep.csv";
+  if (!fs::exists(sweep)) GTEST_SKIP() << sweep << " not there yet (made by ident/)";
+  const std::string summary = ValidatePath(sweep);
+  EXPECT_TRUE(Contains(summary, "calibration_sweep.csv: OK")) << summary;
+}
+
 TEST(ValidateTest, ErrorsArePrecise) {
   ScratchDir tmp;
   EXPECT_INPUT_ERROR(ValidatePath(tmp.path() / "absent"), "absent: no such file or directory");
