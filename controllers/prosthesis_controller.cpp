@@ -49,10 +49,12 @@ void ProsthesisController::ApplyPendingIfSafe() {
 ControlOutput ProsthesisController::Step(const SensorSample& in, float period_s) {
   ControlOutput out{};
   if (!state_.initialised) {
-    // No parameters yet: echo the measured position, report it.
+    // No parameters yet: echo the measured position (inside the hard
+    // envelope), report it.
     out.faults = FaultBit(Fault::kNotInitialised);
-    out.motor_position_command_m =
-        std::isfinite(in.motor_position_m) ? in.motor_position_m : 0.0f;
+    const float x = in.motor_position_m;
+    const bool x_ok = std::isfinite(x) && x >= kHardMotorPositionMinM && x <= kHardMotorPositionMaxM;
+    out.motor_position_command_m = x_ok ? x : 0.0f;
     return out;
   }
   ApplyPendingIfSafe();

@@ -81,6 +81,8 @@ TEST(ProsthesisController, StepBeforeInitReportsNotInitialised) {
   EXPECT_EQ(o.faults, FaultBit(Fault::kNotInitialised));
   EXPECT_EQ(o.motor_position_command_m, 0.003f);
   EXPECT_TRUE(AllFinite(o));
+  EXPECT_EQ(ctl.Step(SensorSample{0.0f, 1e30f, 0.0f}, kPeriodS).motor_position_command_m, 0.0f);
+  EXPECT_EQ(ctl.Step(SensorSample{0.0f, kNaN, 0.0f}, kPeriodS).motor_position_command_m, 0.0f);
 }
 
 TEST(ProsthesisController, NanGyroLatchesFaultHoldsAndFallsBackToTibia) {
