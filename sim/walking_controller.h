@@ -1,0 +1,122 @@
+// The intact side's walking controller: a SIMBICON-style state machine
+// (Yin, Loken & van de Panne, "SIMBICON: Simple Biped Locomotion Control",
+// SIGGRAPH 2007) in 3-D, with foot placement from the centre of mass.
+//
+// Each step is a double-support phase (the trailing foot pushes off) and a
+// swing phase that ends at the swing foot's strike. Laws, per control tick:
+// - Trunk: the pelvis/trunk orientation is held in the world frame by the
+//   stance hip, tau_stance = -tau_torso - tau_swing (SIMBICON eq. 2), with
+//   tau_torso = Kp (theta_d - theta) - Kd omega about pitch and roll
+//   (least squares over the two hip axes; yaw is held by foot friction).
+// - Swing foot: a smooth ankle trajectory from lift-off to a landing point
+//   set by SIMBICON's balance feedback in the sagittal and coronal planes,
+//     y_land = y_com + d0_y + c_v (v_y - v_des)        (speed)
+//     x_land = x_com + side * w0 + c_vx v_x + c_px x_com  (lateral balance)
+//   mapped to hip/knee targets by leg_ik.h and tracked by joint PD.
+// - A slow integral on the stride-mean speed adapts d0_y so the walker keeps
+//   the belt speed.
+// - Right ankle: a biological ankle model, a stance spring-damper about a
+//   neutral angle that shifts to plantarflexion in push-off, and a swing PD
+//   that keeps the foot level with the toes slightly up for heel strike.
+// The left (prosthetic) ankle is left to the caller. Seeded Gaussian noise on
+// the per-step targets (step length, width, swing time, trunk lean) gives
+// stride-to-stride variability.
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <mujoco/mujoco.h>
+
+#include "sim/walker_model.h"
+
+namespace ankletune::sim {
+
+struct WalkingOptions {
+  double speed_m_per_s = 0.65;
+  double swing_time_s = 0.48;
+  double double_support_s = 0.16;
+  double step_half_width_m = 0.08;     // w0
+  double placement_speed_gain_s = 0.5;   // c_v
+  double lateral_velocity_gain_s = 0.3; // c_vx
+  double lateral_position_gain = 0.3;    // c_px
+  double speed_integral_gain = 0.08;     // d0_y change per (m/s error · step)
+  double clearance_m = 0.07;   // lowest foot point above the belt at mid-swing
+  double trunk_lean_rad = 0.05;
+  double noise_scale = 1.0;   // 0 gives a deterministic, noise-free walker
+  bool IsValid(std::string* error) const;
+};
+
+struct FootLoad {
+  double force_n = 0.0;  // vertical contact force on the foot
+  double cop_x_m = 0.0;  // valid when force_n > 0
+  double cop_y_m = 0.0;
+};
+
+class WalkingController {
+ public:
+  WalkingController(const mjModel* model, const WalkerGeometry& geometry,
+                    const WalkingOptions& options, std::uint64_t seed);
+
+  // Writes d->ctrl for every joint but the left ankle, from the state after
+  // mj_step1 (positions, velocities, subtree CoM velocity) and the foot loads
+  // of the last constraint solve. feet[0] = left, feet[1] = right.
+  void Step(const mjModel* model, mjData* data, const FootLoad feet[2]);
+
+  // Puts the walker in left mid-stance: left foot flat under the hip, right
+  // foot lifted behind in early swing, pelvis moving forward at the target
+  // speed. Sets the state machine to match. Calls mj_forward.
+  void SetInitialPose(const mjModel* model, mjData* data);
+
+  // The dorsiflexion-positive moment the biological ankle model would apply
+  // to the left ankle at the last Step() (the prosthesis is ramped in from
+  // it during the warm-up).
+  double left_bio_ankle_nm() const { return left_bio_ankle_nm_; }
+
+  int steps_taken() const { return steps_; }
+  // True while the side's foot is in stance or double support.
+  bool InStance(int side_index) const;
+
+ private:
+  struct LegIds {
+    int jnt[4];       // hip_add, hip_flex, knee, ankle
+    int qadr[4];
+    int vadr[4];
+    int act[4];
+    int foot_body;
+    int contact_geoms[3];  // heel, medial toe, lateral toe
+    int belt_body;
+  };
+  enum class Phase { kDoubleSupport, kSwing };
+
+  void BeginStep(const mjData* d);
+  void StartSwing(const mjData* d);
+
+  WalkingOptions opt_;
+  WalkerGeometry geom_;
+  LegIds leg_[2];
+  int pelvis_body_ = 0;
+  int root_qadr_ = 0;
+  int root_vadr_ = 0;
+  Phase phase_ = Phase::kDoubleSupport;
+  int stance_ = 0;             // 0 left, 1 right
+  double phase_start_s_ = 0.0;
+  double swing_start_[3] = {0, 0, 0};
+  double swing_start_sole_z_ = 0.0;
+  int steps_ = 0;
+  double left_bio_ankle_nm_ = 0.0;
+  // Per-step noisy targets.
+  double step_d0_y_m_ = 0.12;
+  double noisy_d0_y_m_ = 0.12;
+  double noisy_width_m_ = 0.08;
+  double noisy_swing_s_ = 0.48;
+  double noisy_lean_rad_ = 0.05;
+  double stride_distance_start_y_ = 0.0;
+  double step_start_time_s_ = 0.0;
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+};
+
+}  // namespace ankletune::sim

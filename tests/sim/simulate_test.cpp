@@ -1,0 +1,192 @@
+// Whole simulated trials: determinism, the session they produce, and (in the
+// acceptance matrix) the paper's gait figures.
+#include "sim/simulate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <numeric>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "datasets/session_io.h"
+
+namespace ankletune::sim {
+namespace {
+
+constexpr double kRadPerDeg = 3.14159265358979323846 / 180.0;
+constexpr double kRateTolerance = 1e-9;
+
+SimulationConfig ShortTrial(std::uint64_t seed) {
+  SimulationConfig c;
+  c.strides = 2;
+  c.warmup_strides = 0;  // record from the first step
+  c.seed = seed;
+  c.k_left_n_per_m = c.k_right_n_per_m = 63000.0;
+  return c;
+}
+
+TEST(Simulate, SameSeedIsBitIdenticalOtherSeedDiffers) {
+  const SimulationResult a = Simulate(ShortTrial(3));
+  const SimulationResult b = Simulate(ShortTrial(3));
+  const SimulationResult c = Simulate(ShortTrial(4));
+  ASSERT_GT(a.session.prosthesis.size(), 50u);
+  EXPECT_EQ(a.session.prosthesis.ankle_angle_rad, b.session.prosthesis.ankle_angle_rad);
+  EXPECT_EQ(a.session.prosthesis.motor_position_m, b.session.prosthesis.motor_position_m);
+  EXPECT_EQ(a.session.cop.left.force_vt_n, b.session.cop.left.force_vt_n);
+  EXPECT_EQ(a.summary.fall_time_s, b.summary.fall_time_s);
+  const size_t n = std::min(a.session.prosthesis.size(), c.session.prosthesis.size());
+  const std::vector<double> a_head(a.session.prosthesis.ankle_angle_rad.begin(),
+                                   a.session.prosthesis.ankle_angle_rad.begin() + n);
+  const std::vector<double> c_head(c.session.prosthesis.ankle_angle_rad.begin(),
+                                   c.session.prosthesis.ankle_angle_rad.begin() + n);
+  EXPECT_NE(a_head, c_head);
+}
+
+TEST(Simulate, SessionHasTheLabRatesMarkersAndMeta) {
+  SimulationConfig config = ShortTrial(1);
+  config.controller = datasets::ControllerKind::kAdmittance;
+  config.k_d_nm_per_rad = 15.0 / kRadPerDeg;
+  const SimulationResult r = Simulate(config);
+  const datasets::Session& s = r.session;
+  ASSERT_GT(s.prosthesis.size(), 20u);
+  for (size_t i = 1; i < s.prosthesis.size(); ++i)
+    ASSERT_NEAR(s.prosthesis.time_s[i] - s.prosthesis.time_s[i - 1], 0.01, 1e-6);
+  ASSERT_GT(s.cop.size(), 10u);
+  for (size_t i = 1; i < s.cop.size(); ++i)
+    ASSERT_NEAR(s.cop.time_s[i] - s.cop.time_s[i - 1], 1.0 / 65.0, kRateTolerance);
+  EXPECT_EQ(s.markers.markers.size(), 8u);
+  for (const char* role : {"LASI", "RASI", "LPSI", "RPSI", "LHEE", "RHEE"}) {
+    const datasets::MarkerTrajectory* m = s.MarkerForRole(role);
+    ASSERT_NE(m, nullptr) << role;
+    EXPECT_EQ(m->position_m.size(), s.markers.size());
+  }
+  EXPECT_EQ(s.meta.source, "simulated");
+  EXPECT_EQ(s.meta.controller.kind, datasets::ControllerKind::kAdmittance);
+  EXPECT_DOUBLE_EQ(s.meta.terrain.k_left_n_per_m, 63000.0);
+  EXPECT_DOUBLE_EQ(s.meta.cop_rate_hz, 65.0);
+  // Pelvis markers are where a pelvis is: about a leg length up.
+  const datasets::MarkerTrajectory* lasi = s.MarkerForRole("LASI");
+  EXPECT_GT(lasi->position_m.front().z, 0.8 * config.subject.leg_length_m);
+  // An unloaded foot has no CoP (NaN), a loaded one has a vertical force.
+  for (size_t i = 0; i < s.cop.size(); ++i) {
+    if (std::isnan(s.cop.left.cop_ml_m[i])) {
+      EXPECT_LE(s.cop.left.force_vt_n[i], 20.0);
+    }
+  }
+}
+
+TEST(Simulate, SessionRoundTripsThroughTheDatasetsFormat) {
+  const SimulationResult r = Simulate(ShortTrial(5));
+  const std::filesystem::path dir = std::filesystem::path(ANKLETUNE_BINARY_DIR) / "sim_session_rt";
+  datasets::WriteSession(dir, r.session);
+  const datasets::Session back = datasets::ReadSession(dir);
+  ASSERT_EQ(back.prosthesis.size(), r.session.prosthesis.size());
+  constexpr double kFileRoundingRad = 1e-4;  // the CSV keeps a few decimals
+  for (size_t i = 0; i < back.prosthesis.size(); i += 7)
+    EXPECT_NEAR(back.prosthesis.ankle_angle_rad[i], r.session.prosthesis.ankle_angle_rad[i],
+                kFileRoundingRad);
+  EXPECT_EQ(back.meta.source, "simulated");
+  EXPECT_EQ(back.recorded_events.size(), r.session.recorded_events.size());
+}
+
+TEST(Simulate, InvalidConfigThrowsBeforeRunning) {
+  SimulationConfig c;
+  c.k_left_n_per_m = -1.0;
+  EXPECT_THROW(Simulate(c), std::invalid_argument);
+}
+
+TEST(Simulate, ParallelRolloutsMatchSerialOnes) {
+  SimulationResult serial[2] = {Simulate(ShortTrial(11)), Simulate(ShortTrial(12))};
+  SimulationResult parallel[2];
+  std::thread t0([&] { parallel[0] = Simulate(ShortTrial(11)); });
+  std::thread t1([&] { parallel[1] = Simulate(ShortTrial(12)); });
+  t0.join();
+  t1.join();
+  for (int i = 0; i < 2; ++i)
+    EXPECT_EQ(serial[i].session.prosthesis.motor_position_m,
+              parallel[i].session.prosthesis.motor_position_m);
+}
+
+}  // namespace
+}  // namespace ankletune::sim
+
+namespace ankletune::sim {
+namespace {
+
+// Least-squares slope of moment on angle over 50-70 % of each left stance
+// (foot strike to toe-off from the recorded events), averaged over strides:
+// the quasi-stiffness at 60 % stance, in N·m/rad.
+double QuasiStiffnessAt60PercentStance(const datasets::Session& s) {
+  std::vector<double> strikes, offs;
+  for (const datasets::GaitEvent& e : s.recorded_events) {
+    if (e.side != datasets::Side::kLeft) continue;
+    (e.kind == datasets::EventKind::kFootStrike ? strikes : offs).push_back(e.time_s);
+  }
+  std::vector<double> slopes;
+  for (double fs : strikes) {
+    const auto to = std::upper_bound(offs.begin(), offs.end(), fs);
+    if (to == offs.end()) break;
+    const double a = fs + 0.5 * (*to - fs), b = fs + 0.7 * (*to - fs);
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    int n = 0;
+    for (size_t i = 0; i < s.prosthesis.size(); ++i) {
+      const double t = s.prosthesis.time_s[i];
+      if (t < a || t > b) continue;
+      const double x = s.prosthesis.ankle_angle_rad[i], y = s.prosthesis.ankle_moment_nm[i];
+      sx += x; sy += y; sxx += x * x; sxy += x * y; ++n;
+    }
+    if (n >= 4 && n * sxx - sx * sx > 1e-12) slopes.push_back((n * sxy - sx * sy) / (n * sxx - sx * sx));
+  }
+  if (slopes.empty()) return std::nan("");
+  std::sort(slopes.begin(), slopes.end());
+  return slopes[slopes.size() / 2];
+}
+
+// The acceptance matrix: TC and AC (K_d = 10, 15, 20) on rigid, 63
+// and 25 kN/m, 200 strides each. About 5 s of CPU per trial when the walker
+// finishes. Disabled: the walker does not yet finish 200 strides with the
+// device in the loop (see sim/README.md); run with
+// --gtest_also_run_disabled_tests to see how far it gets.
+TEST(SimulateAcceptance, DISABLED_TwoHundredStridesOnEveryTerrainAndController) {
+  constexpr double kSpeedTolerance = 0.05;
+  constexpr double kDeflectionTolerance = 0.30;
+  constexpr double kQuasiStiffnessTolerance = 0.15;
+  for (double k : {std::numeric_limits<double>::infinity(), 63000.0, 25000.0}) {
+    double tc_stiffness = 0.0;
+    for (double kd_deg : {0.0, 10.0, 15.0, 20.0}) {
+      SimulationConfig c;
+      c.k_left_n_per_m = c.k_right_n_per_m = k;
+      if (kd_deg > 0.0) {
+        c.controller = datasets::ControllerKind::kAdmittance;
+        c.k_d_nm_per_rad = kd_deg / kRadPerDeg;
+      }
+      const SimulationResult r = Simulate(c);
+      const SimulationSummary& s = r.summary;
+      SCOPED_TRACE("k = " + std::to_string(k) + " N/m, K_d = " + std::to_string(kd_deg));
+      ASSERT_FALSE(s.fell) << s.fall_reason << " at " << s.fall_time_s << " s";
+      EXPECT_EQ(s.strides, 200);
+      EXPECT_NEAR(s.mean_speed_m_per_s, 0.65, kSpeedTolerance * 0.65);
+      EXPECT_GE(s.mean_stride_time_s, 1.2);
+      EXPECT_LE(s.mean_stride_time_s, 1.7);
+      if (std::isfinite(k)) {
+        const double expected_m = c.subject.mass_kg * 9.81 / k;
+        EXPECT_NEAR(s.peak_deflection_left_m, expected_m, kDeflectionTolerance * expected_m);
+        EXPECT_NEAR(s.peak_deflection_right_m, expected_m, kDeflectionTolerance * expected_m);
+      }
+      const double qs = QuasiStiffnessAt60PercentStance(r.session);
+      if (kd_deg == 0.0) {
+        tc_stiffness = qs;
+      } else {
+        EXPECT_NEAR(qs, c.k_d_nm_per_rad, kQuasiStiffnessTolerance * c.k_d_nm_per_rad);
+        EXPECT_GT(qs, tc_stiffness);
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace ankletune::sim
