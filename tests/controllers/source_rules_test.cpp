@@ -5,9 +5,7 @@
 #include <dirent.h>
 
 #include <fstream>
-#include <regex>
 #include <set>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -31,45 +29,51 @@ std::vector<std::string> ControllerSources() {
   return files;
 }
 
-std::string Read(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
 TEST(SourceRules, OnlyStandardAndOwnHeaders) {
   const std::set<std::string> standard = {
       "algorithm", "array",   "atomic",  "cassert",   "cfloat",      "climits", "cmath",
       "cstddef",   "cstdint", "cstdio",  "cstdlib",   "cstring",     "initializer_list",
       "limits",    "type_traits", "utility", "iterator", "numeric",    "new"};
-  const std::regex include_re(R"re(#\s*include\s*([<"])([^>"]+)[>"])re");
   const std::vector<std::string> files = ControllerSources();
   ASSERT_GT(files.size(), 10u);
+  int includes_seen = 0;
   for (const std::string& path : files) {
-    const std::string text = Read(path);
-    for (std::sregex_iterator it(text.begin(), text.end(), include_re), end; it != end; ++it) {
-      const std::string kind = (*it)[1];
-      const std::string header = (*it)[2];
-      if (kind == "\"") {
+    std::ifstream f(path);
+    std::string line;
+    while (std::getline(f, line)) {
+      const size_t hash = line.find_first_not_of(" \t");
+      if (hash == std::string::npos || line[hash] != '#') continue;
+      const size_t word = line.find_first_not_of(" \t", hash + 1);
+      if (word == std::string::npos || line.compare(word, 7, "include") != 0) continue;
+      const size_t open = line.find_first_of("<\"", word + 7);
+      ASSERT_NE(open, std::string::npos) << path << ": " << line;
+      const char close = line[open] == '<' ? '>' : '"';
+      const size_t end = line.find(close, open + 1);
+      ASSERT_NE(end, std::string::npos) << path << ": " << line;
+      const std::string header = line.substr(open + 1, end - open - 1);
+      ++includes_seen;
+      if (close == '"') {
         EXPECT_EQ(header.rfind("controllers/", 0), 0u) << path << " includes \"" << header << "\"";
       } else {
         EXPECT_TRUE(standard.count(header) == 1) << path << " includes <" << header << ">";
       }
     }
   }
+  EXPECT_GT(includes_seen, 30);  // the parser found the folder's includes
 }
 
 TEST(SourceRules, NoForbiddenTokens) {
-  // Same pattern as the documented grep: throw|malloc|new |Eigen|ceres.
-  const std::regex forbidden(R"(throw|malloc|new |Eigen|ceres)");
+  // Same alternatives as the folder's grep -E pattern.
+  const char* const forbidden[] = {"throw", "malloc", "new ", "Eigen", "ceres"};
   for (const std::string& path : ControllerSources()) {
     std::ifstream f(path);
     std::string line;
     int n = 0;
     while (std::getline(f, line)) {
       ++n;
-      EXPECT_FALSE(std::regex_search(line, forbidden)) << path << ":" << n << ": " << line;
+      for (const char* token : forbidden) {
+        EXPECT_EQ(line.find(token), std::string::npos) << path << ":" << n << ": " << line;
+      }
     }
   }
 }
