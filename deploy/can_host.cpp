@@ -99,6 +99,10 @@ bool CanHostOptions::IsValid(std::string* error) const {
   if (block_segments < 1 || block_segments > c::kCanMaxSeq) {
     return fail("block_segments " + std::to_string(block_segments) + " outside 1..127");
   }
+  if (first_block_segments < 1 || first_block_segments > block_segments) {
+    return fail("first_block_segments " + std::to_string(first_block_segments) +
+                " outside 1..block_segments");
+  }
   if (response_timeout_us <= 0 || commit_timeout_us <= 0) return fail("timeouts must be > 0");
   if (command_retries < 1 || max_transfers < 1) return fail("retries must be >= 1");
   if (firmware_min > firmware_max) return fail("firmware_min > firmware_max");
@@ -258,7 +262,7 @@ CanHost::Outcome CanHost::Transfer(const std::vector<uint8_t>& stream, uint32_t 
   // Block length adapts to the bus: halves when a block came through less
   // than half, doubles back after a clean one (every loss costs the rest of
   // its block, since the device takes segments in order only).
-  uint32_t blk = max_blk;
+  uint32_t blk = std::min<uint32_t>(max_blk, static_cast<uint32_t>(options_.first_block_segments));
 
   uint32_t pos = 0;
   bool verify_only = false;

@@ -41,7 +41,8 @@ struct PushProgress {
 struct CanHostOptions {
   uint8_t node = 1;                         // 1..127
   bool fd = false;                          // CAN FD, 63-byte segments
-  int block_segments = 32;                  // segments per BLOCK_END (<= device's)
+  int block_segments = 127;                 // most segments per BLOCK_END (<= device's)
+  int first_block_segments = 32;            // start length; adapts within [4, block_segments]
   int64_t response_timeout_us = 20'000;     // per command attempt
   int command_retries = 12;                 // attempts per command before giving up
   int max_transfers = 6;                    // complete restarts of a push
