@@ -40,6 +40,12 @@ class BenchDevice final : public c::CanDeviceHooks {
   void ApplyImage(const uint8_t*, uint32_t) override {}
 };
 
+// The protocol names images by their trailing CRC-32 seal.
+void Seal(std::vector<uint8_t>* image) {
+  const uint32_t id = c::CanImageId(image->data(), static_cast<uint32_t>(image->size()));
+  c::PutU32(image->data() + image->size() - 4, id);
+}
+
 struct Bound {
   double stuffed_ms = 0;
   double unstuffed_ms = 0;
@@ -49,7 +55,7 @@ struct Bound {
 Bound LowerBound(const std::vector<uint8_t>& image, bool fd, const d::CanBitTiming& timing) {
   std::vector<uint8_t> stream(c::kCanEnvelopeBytes + image.size());
   c::CanEnvelope e{1, 0, 0xFFFFFFFF, 1, static_cast<uint32_t>(image.size()),
-                   c::Crc32(image.data(), image.size())};
+                   c::CanImageId(image.data(), static_cast<uint32_t>(image.size()))};
   c::EncodeEnvelope(e, stream.data());
   std::memcpy(stream.data() + c::kCanEnvelopeBytes, image.data(), image.size());
   const uint32_t seg = fd ? c::kCanFdSegmentBytes : c::kCanClassicSegmentBytes;
@@ -74,6 +80,7 @@ Bound LowerBound(const std::vector<uint8_t>& image, bool fd, const d::CanBitTimi
 void PushOnce(benchmark::State& state, size_t image_bytes, bool fd) {
   std::vector<uint8_t> image(image_bytes);
   for (size_t i = 0; i < image.size(); ++i) image[i] = static_cast<uint8_t>(i * 131 + 7);
+  Seal(&image);
   d::LoopbackOptions bus_options;  // 1 Mbit/s, device turnaround 20 us, no faults
   const Bound bound = LowerBound(image, fd, bus_options.timing);
   double sim_ms = 0;
@@ -85,6 +92,7 @@ void PushOnce(benchmark::State& state, size_t image_bytes, bool fd) {
     state.PauseTiming();
     auto rx = std::make_unique<c::CanReceiver>(config, &hooks);
     std::vector<uint8_t> first(image_bytes, 0);
+    Seal(&first);
     rx->InstallActive(first.data(), static_cast<uint32_t>(first.size()), 0);
     d::LoopbackBus bus(rx.get(), bus_options);
     d::CanHostOptions o;

@@ -6,6 +6,14 @@
 
 namespace ankletune::controllers {
 
+uint32_t CanImageId(const uint8_t* image, uint32_t size) {
+  return size < 4 ? 0 : Crc32(image, size - 4);
+}
+
+bool CanImageSealed(const uint8_t* image, uint32_t size) {
+  return size >= 4 && GetU32(image + size - 4) == CanImageId(image, size);
+}
+
 const char* CanAbortReason(uint32_t code) {
   if (code >= static_cast<uint32_t>(CanAbortCode::kValidationBase) &&
       code < static_cast<uint32_t>(CanAbortCode::kValidationBase) + 0x100) {
@@ -17,7 +25,7 @@ const char* CanAbortReason(uint32_t code) {
     case CanAbortCode::kBadCommand: return "unknown command specifier";
     case CanAbortCode::kBadBlockSize: return "unsupported segment size";
     case CanAbortCode::kBadSequence: return "end of transfer before all bytes arrived";
-    case CanAbortCode::kCrcMismatch: return "image CRC-32 mismatch";
+    case CanAbortCode::kCrcMismatch: return "image CRC-32 mismatch (seal, envelope or END)";
     case CanAbortCode::kTooLarge: return "image larger than the device slot";
     case CanAbortCode::kProtocolVersion: return "protocol version not supported";
     case CanAbortCode::kNoTransfer: return "no transfer in progress";

@@ -82,7 +82,7 @@ enum class CanAbortCode : uint32_t {
   kBadCommand = 0x05040001,         // unknown command specifier
   kBadBlockSize = 0x05040002,       // segment size not 7 (classic) / 63 (FD)
   kBadSequence = 0x05040003,        // END before all bytes arrived and verified
-  kCrcMismatch = 0x05040004,        // image CRC-32 differs from envelope/END
+  kCrcMismatch = 0x05040004,        // image seal broken or id differs from envelope/END
   kTooLarge = 0x05040005,           // image larger than a slot
   kProtocolVersion = 0x05040006,    // host speaks another protocol version
   kNoTransfer = 0x05040007,         // BLOCK_END/END with no transfer in progress
@@ -96,6 +96,14 @@ enum class CanAbortCode : uint32_t {
   kValidationBase = 0x08000100,     // + ParameterFault: device validator refused
 };
 
+// Images end with their own seal: a little-endian CRC-32 of every byte
+// before it (the ParameterBlock's crc32 field). The protocol names an image
+// by that seal ("image id": END, COMMIT, ROLLBACK, READ and the envelope
+// carry it). Not the CRC-32 of the whole image: over data followed by its
+// own CRC-32 that is the same constant (0x2144DF1C) for every sealed image.
+uint32_t CanImageId(const uint8_t* image, uint32_t size);  // Crc32 of bytes [0, size - 4)
+bool CanImageSealed(const uint8_t* image, uint32_t size);  // size >= 4, trailing u32 == id
+
 // Human-readable reason for an abort code (static string, never null).
 const char* CanAbortReason(uint32_t code);
 
@@ -105,7 +113,7 @@ const char* CanAbortReason(uint32_t code);
 //   4  schema id (u16)           20  image length (bytes)
 //   6  envelope bytes (u16 = 32) 24  image CRC-32
 //   8  firmware min (u32)        28  CRC-32 of bytes 0..27
-//  12  firmware max (u32)
+//  12  firmware max (u32)           (24: image id, see CanImageId)
 inline constexpr uint32_t kCanEnvelopeMagic = 0x53505441;  // "ATPS" little-endian
 inline constexpr uint16_t kCanEnvelopeBytes = 32;
 
@@ -115,7 +123,7 @@ struct CanEnvelope {
   uint32_t firmware_max;
   uint32_t generation;
   uint32_t image_length;
-  uint32_t image_crc32;
+  uint32_t image_crc32;  // image id (CanImageId)
 };
 
 // Writes the 32 envelope bytes (computes the header CRC).

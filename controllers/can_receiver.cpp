@@ -21,12 +21,12 @@ CanReceiver::CanReceiver(const CanReceiverConfig& config, CanDeviceHooks* hooks)
 }
 
 bool CanReceiver::InstallActive(const uint8_t* image, uint32_t size, uint32_t generation) {
-  if (!config_ok_ || size > kCanSlotCapacityBytes) return false;
+  if (!config_ok_ || size > kCanSlotCapacityBytes || !CanImageSealed(image, size)) return false;
   if (hooks_->ValidateImage(image, size) != 0) return false;
   CanSlot& s = slots_[0];
   for (uint32_t i = 0; i < size; ++i) s.image[i] = image[i];
   s.size = size;
-  s.crc32 = Crc32(s.image, size);
+  s.crc32 = CanImageId(s.image, size);
   s.generation = generation;
   s.state = CanSlotState::kActive;
   slots_[1].state = CanSlotState::kEmpty;
@@ -280,9 +280,9 @@ void CanReceiver::OnEnd(const CanFrame& frame) {
     return;
   }
   const uint32_t size = envelope_.image_length;
-  const uint32_t actual = Crc32(staging.image, size);
+  const uint32_t actual = CanImageId(staging.image, size);
   receiving_ = false;
-  if (actual != envelope_.image_crc32 || actual != crc) {
+  if (!CanImageSealed(staging.image, size) || actual != envelope_.image_crc32 || actual != crc) {
     staging.state = CanSlotState::kEmpty;
     Abort(Code(CanAbortCode::kCrcMismatch));
     return;
@@ -305,7 +305,7 @@ bool CanReceiver::TryActivatePending() {
   CanSlot& target = slots_[pending_slot_];
   pending_slot_ = -1;
   // Storage may have decayed since staging: check again before use.
-  if (Crc32(target.image, target.size) != target.crc32 ||
+  if (!CanImageSealed(target.image, target.size) || CanImageId(target.image, target.size) != target.crc32 ||
       hooks_->ValidateImage(target.image, target.size) != 0) {
     target.state = CanSlotState::kEmpty;
     return false;

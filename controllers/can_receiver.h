@@ -88,7 +88,8 @@ class CanReceiver {
   CanReceiver(const CanReceiverConfig& config, CanDeviceHooks* hooks);
 
   // Boot: puts a (factory or stored) image into slot 0 as the active set.
-  // Returns false if it is too large or the hooks refuse it.
+  // Returns false if it is too large, not sealed (CanImageSealed) or the
+  // hooks refuse it.
   bool InstallActive(const uint8_t* image, uint32_t size, uint32_t generation);
 
   void HandleFrame(const CanFrame& frame, uint32_t now_ms);

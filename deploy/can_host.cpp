@@ -446,7 +446,10 @@ PushResult CanHost::Push(const std::vector<uint8_t>& image, uint16_t schema_id,
     throw std::invalid_argument("CanHost::Push: image of " + std::to_string(image.size()) +
                                 " bytes");
   }
-  const uint32_t crc = c::Crc32(image.data(), image.size());
+  if (!c::CanImageSealed(image.data(), static_cast<uint32_t>(image.size()))) {
+    throw std::invalid_argument("CanHost::Push: the image does not end with its own CRC-32 seal");
+  }
+  const uint32_t crc = c::CanImageId(image.data(), static_cast<uint32_t>(image.size()));
   try {
     result.before = ReadStatus();
   } catch (const NoAnswerError& e) {

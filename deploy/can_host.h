@@ -91,6 +91,8 @@ class CanHost {
 
   // Throws NoAnswerError.
   DeviceStatus ReadStatus();
+  // `image` must end with its seal (controllers::CanImageSealed), as a
+  // ParameterBlock does; throws std::invalid_argument otherwise.
   PushResult Push(const std::vector<uint8_t>& image, uint16_t schema_id, uint32_t generation);
   PushResult Rollback();
 

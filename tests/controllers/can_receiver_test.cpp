@@ -46,16 +46,26 @@ class FakeHooks final : public CanDeviceHooks {
   std::vector<uint8_t> applied;
 };
 
+// Images end with their seal: CRC-32 of the bytes before it, little-endian.
+void Seal(std::vector<uint8_t>* v) {
+  const uint32_t crc = RefCrc(*v, v->size() - 4);
+  for (int i = 0; i < 4; ++i) (*v)[v->size() - 4 + i] = static_cast<uint8_t>(crc >> (8 * i));
+}
+
+// The image id the protocol uses: the seal.
+uint32_t Id(const std::vector<uint8_t>& v) { return RefCrc(v, v.size() - 4); }
+
 std::vector<uint8_t> Image(uint8_t seed) {
   std::vector<uint8_t> v(kImageBytes);
   for (uint32_t i = 0; i < kImageBytes; ++i) v[i] = static_cast<uint8_t>(seed + 3 * i);
+  Seal(&v);
   return v;
 }
 
 std::vector<uint8_t> Stream(const std::vector<uint8_t>& image, uint16_t schema, uint32_t gen) {
   std::vector<uint8_t> s(kCanEnvelopeBytes + image.size());
   CanEnvelope e{schema, 0x00010000, 0x0001FFFF, gen, static_cast<uint32_t>(image.size()),
-                RefCrc(image, image.size())};
+                Id(image)};
   EncodeEnvelope(e, s.data());
   std::copy(image.begin(), image.end(), s.begin() + kCanEnvelopeBytes);
   return s;
@@ -103,7 +113,7 @@ class ReceiverTest : public ::testing::Test {
                     now);
     Drain();
     const std::vector<uint8_t> image(s.begin() + kCanEnvelopeBytes, s.end());
-    rx->HandleFrame(MakeEnd(kNode, false, token, RefCrc(image, image.size())), now);
+    rx->HandleFrame(MakeEnd(kNode, false, token, Id(image)), now);
     return One();
   }
   FakeHooks hooks;
@@ -133,7 +143,7 @@ TEST_F(ReceiverTest, CompleteTransferStagesThenCommitsAtSafeInstant) {
   rx->HandleFrame(MakeBlockEnd(kNode, false, 7, static_cast<uint16_t>(n), RefCrc(s, s.size())), 2);
   ack = One();
   EXPECT_EQ(ack.data[2], n);
-  const uint32_t image_crc = RefCrc(image, image.size());
+  const uint32_t image_crc = Id(image);
   rx->HandleFrame(MakeEnd(kNode, false, 7, image_crc), 3);
   ack = One();
   EXPECT_EQ(ack.data[0], 0x91);
@@ -226,7 +236,7 @@ TEST_F(ReceiverTest, EnvelopeChecksRefuseWrongSchemaAndFirmware) {
 
   // Firmware range [0x00020000, 0x0002FFFF] excludes 0x00010203.
   s = Stream(Image(2), kSchema, 1);
-  CanEnvelope e{kSchema, 0x00020000, 0x0002FFFF, 1, kImageBytes, RefCrc(Image(2), kImageBytes)};
+  CanEnvelope e{kSchema, 0x00020000, 0x0002FFFF, 1, kImageBytes, Id(Image(2))};
   EncodeEnvelope(e, s.data());
   rx->HandleFrame(MakeInitiate(kNode, false, 2, static_cast<uint32_t>(s.size())), 0);
   Drain();
@@ -246,6 +256,7 @@ TEST_F(ReceiverTest, EnvelopeChecksRefuseWrongSchemaAndFirmware) {
 TEST_F(ReceiverTest, ValidatorRefusalAndCrcMismatchKeepTheActiveSet) {
   std::vector<uint8_t> image = Image(2);
   image[0] = 0xFF;  // FakeHooks refuses it
+  Seal(&image);
   CanFrame end = Transfer(Stream(image, kSchema, 1), 4);
   EXPECT_EQ(end.data[0], 0x80);
   EXPECT_EQ(GetU32(end.data + 4), static_cast<uint32_t>(CanAbortCode::kValidationBase) + 4);
@@ -264,15 +275,15 @@ TEST_F(ReceiverTest, ValidatorRefusalAndCrcMismatchKeepTheActiveSet) {
   SendSegments(s, 0, n, 0);
   rx->HandleFrame(MakeBlockEnd(kNode, false, 5, static_cast<uint16_t>(n), RefCrc(s, s.size())), 0);
   Drain();
-  rx->HandleFrame(MakeEnd(kNode, false, 5, RefCrc(image, kImageBytes)), 0);
+  rx->HandleFrame(MakeEnd(kNode, false, 5, Id(image)), 0);
   EXPECT_EQ(GetU32(One().data + 4), static_cast<uint32_t>(CanAbortCode::kCrcMismatch));
-  rx->HandleFrame(MakeCommit(kNode, false, RefCrc(image, kImageBytes)), 0);
+  rx->HandleFrame(MakeCommit(kNode, false, Id(image)), 0);
   EXPECT_EQ(GetU32(One().data + 4), static_cast<uint32_t>(CanAbortCode::kNothingStaged));
 }
 
 TEST_F(ReceiverTest, RollbackRestoresPreviousUntilANewPushBegins) {
   const std::vector<uint8_t> image = Image(5);
-  const uint32_t crc = RefCrc(image, kImageBytes);
+  const uint32_t crc = Id(image);
   hooks.safe = true;
   ASSERT_EQ(Transfer(Stream(image, kSchema, 2), 1).data[0], 0x91);
   rx->HandleFrame(MakeCommit(kNode, false, crc), 0);
@@ -281,7 +292,7 @@ TEST_F(ReceiverTest, RollbackRestoresPreviousUntilANewPushBegins) {
   // ROLLBACK names the set it restores: a wrong CRC is refused.
   rx->HandleFrame(MakeRollback(kNode, false, crc ^ 1u), 0);
   EXPECT_EQ(GetU32(One().data + 4), static_cast<uint32_t>(CanAbortCode::kNoPrevious));
-  rx->HandleFrame(MakeRollback(kNode, false, RefCrc(base, kImageBytes)), 0);
+  rx->HandleFrame(MakeRollback(kNode, false, Id(base)), 0);
   EXPECT_EQ(One().data[1], kCanCommitApplied);
   EXPECT_EQ(hooks.applied, base);
   EXPECT_EQ(rx->active_index(), 0);
@@ -300,7 +311,7 @@ TEST_F(ReceiverTest, RollbackRestoresPreviousUntilANewPushBegins) {
 
 TEST_F(ReceiverTest, PowerCycleLosesTransferAndPendingCommitKeepsSlots) {
   const std::vector<uint8_t> image = Image(6);
-  const uint32_t crc = RefCrc(image, kImageBytes);
+  const uint32_t crc = Id(image);
   ASSERT_EQ(Transfer(Stream(image, kSchema, 3), 1).data[0], 0x91);
   rx->HandleFrame(MakeCommit(kNode, false, crc), 0);
   EXPECT_EQ(One().data[1], kCanCommitPending);

@@ -118,7 +118,9 @@ TEST(LoopbackPush, CleanBusAppliesAtASafeInstant) {
   // The swap happened inside a swing window.
   EXPECT_EQ(r.after.active_generation, 1u);
   EXPECT_TRUE(r.after.previous_valid());
-  EXPECT_EQ(r.after.previous_crc32, c::Crc32(first_bytes.data(), first_bytes.size()));
+  EXPECT_EQ(r.after.previous_crc32, first.crc32);  // images are named by their seal
+  EXPECT_EQ(r.after.active_crc32, next.crc32);
+  EXPECT_NE(next.crc32, first.crc32);
   // Without faults every segment is sent exactly once.
   const uint32_t stream = static_cast<uint32_t>(next_bytes.size()) + c::kCanEnvelopeBytes;
   EXPECT_EQ(r.segments_sent, (stream + 6) / 7);
@@ -165,7 +167,7 @@ TEST(LoopbackPush, SilentNodeIsReportedAsNoAnswer) {
   o.node = 9;  // nobody listens there
   o.command_retries = 2;
   CanHost host(&rig->bus, o);
-  const PushResult r = host.Push(std::vector<uint8_t>(64, 1), 1, 1);
+  const PushResult r = host.Push(Bytes(c::MakeDefaultParameterBlock()), 1, 1);
   EXPECT_EQ(r.verdict, PushVerdict::kNotApplied);
   EXPECT_NE(r.message.find("no answer from node 9"), std::string::npos) << r.message;
 }
