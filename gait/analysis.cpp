@@ -13,6 +13,7 @@
 #include "ankletune_version.h"
 #include "datasets/input_error.h"
 #include "datasets/units.h"
+#include "gait/stability.h"
 
 namespace ankletune::gait {
 namespace {
@@ -367,6 +368,7 @@ json AnalyzeSession(const datasets::Session& session, const AnalysisOptions& opt
 
   // ---- STABILITY: the stability measures (gait/stability.h) append their
   // ---- com / mos / lyapunov fields here, from the same SessionAnalysis `a`.
+  AppendStability(a, &out);
   return out;
 }
 
