@@ -1,0 +1,118 @@
+// `ankletune analyze SESSION_DIR --out DIR [--events forcemat|markers|prosthesis]
+//  [--drop-first N] [--keep N] [--bootstrap N]`: gait events, strides,
+// prosthetic-ankle mean curves, quasi-stiffness and phase portraits of one
+// session (gait/analysis.h, ident/quasi_stiffness.h). Writes DIR/analysis.json
+// (fields in gait/README.md) and the curve CSVs through an AtomicDirectory:
+// DIR appears complete or not at all.
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "app/command.h"
+#include "datasets/atomic_file.h"
+#include "datasets/content_hash.h"
+#include "datasets/input_error.h"
+#include "datasets/session_io.h"
+#include "gait/analysis.h"
+#include "ident/quasi_stiffness.h"
+
+namespace ankletune::app {
+namespace {
+
+struct AnalyzeArgs {
+  std::string session;
+  std::string out;
+  std::string events;  // empty = automatic
+  size_t drop_first = 25;
+  size_t keep = 175;
+  size_t bootstrap = 200;
+};
+
+void Run(const AnalyzeArgs& a) {
+  const std::filesystem::path dir(a.session);
+  if (!std::filesystem::is_directory(dir)) {
+    throw datasets::InputError(a.session + ": not a session directory");
+  }
+  const datasets::Session session = datasets::ReadSession(dir);
+
+  gait::AnalysisOptions options;
+  if (!a.events.empty()) options.events = gait::ParseEventMethod(a.events);
+  options.strides.drop_first = a.drop_first;
+  options.strides.keep = a.keep;
+  ident::QuasiStiffnessOptions qs;
+  qs.bootstrap_samples = a.bootstrap;
+  options.quasi_stiffness = ident::MakeQuasiStiffnessEstimator(qs);
+  std::string why;
+  if (!options.IsValid(&why)) throw datasets::InputError(why);
+
+  nlohmann::json analysis = gait::AnalyzeSession(session, options);
+  nlohmann::json inputs;
+  inputs["session_dir"] = std::filesystem::absolute(dir).lexically_normal().string();
+  for (const char* file :
+       {"session.toml", "prosthesis.csv", "markers.csv", "cop.csv", "events.csv"}) {
+    if (std::filesystem::exists(dir / file)) {
+      inputs["fnv1a64"][file] = datasets::HashFileFnv1a64(dir / file);
+    }
+  }
+  analysis["inputs"] = inputs;
+  analysis["options"] = {{"events", a.events.empty() ? "auto" : a.events},
+                         {"drop_first", a.drop_first},
+                         {"keep", a.keep},
+                         {"bootstrap", a.bootstrap}};
+
+  datasets::AtomicDirectory out(a.out);
+  datasets::WriteFileAtomic(out.staging() / "analysis.json", analysis.dump(2) + "\n");
+  std::string files = "analysis.json";
+  for (const auto& [name, content] : gait::AnalysisCsvs(analysis)) {
+    datasets::WriteFileAtomic(out.staging() / name, content);
+    files += " " + name;
+  }
+  out.Commit();
+
+  const std::string side = analysis["session"]["prosthetic_side"];
+  const auto& summary = analysis["strides"]["summary"][side];
+  std::printf("wrote %s: %s\n", a.out.c_str(), files.c_str());
+  std::printf("events: %s; %s (prosthetic) side: %zu strides detected, %zu kept (%zu asked)\n",
+              analysis["events"]["method"].get<std::string>().c_str(), side.c_str(),
+              summary["detected"].get<size_t>(), summary["kept"].get<size_t>(),
+              summary["asked"].get<size_t>());
+  const auto& q = analysis["quasi_stiffness"];
+  if (q.value("computed", false) && q["at_60pct_stance_nm_per_deg"].is_number()) {
+    std::printf("quasi-stiffness: %.2f N·m/deg at 60 %% stance [%.2f, %.2f], mean 20-85 %% %.2f\n",
+                q["at_60pct_stance_nm_per_deg"].get<double>(),
+                q["at_60pct_stance_ci_nm_per_deg"][0].is_number()
+                    ? q["at_60pct_stance_ci_nm_per_deg"][0].get<double>() : 0.0,
+                q["at_60pct_stance_ci_nm_per_deg"][1].is_number()
+                    ? q["at_60pct_stance_ci_nm_per_deg"][1].get<double>() : 0.0,
+                q["mean_20_85_nm_per_deg"].get<double>());
+  }
+  for (const auto& w : analysis["warnings"]) {
+    std::fprintf(stderr, "ankletune analyze: warning: %s\n", w.get<std::string>().c_str());
+  }
+}
+
+void Setup(CLI::App& root) {
+  auto args = std::make_shared<AnalyzeArgs>();
+  CLI::App* cmd = root.add_subcommand(
+      "analyze", "Gait events, strides, quasi-stiffness and phase portraits of one session");
+  cmd->add_option("session", args->session, "session directory (datasets/ format)")->required();
+  cmd->add_option("--out", args->out, "output directory (replaced atomically)")->required();
+  cmd->add_option("--events", args->events,
+                  "event source: forcemat, markers or prosthesis (default: forcemat if "
+                  "present, else markers, else prosthesis)");
+  cmd->add_option("--drop-first", args->drop_first, "strides dropped at the start (transients)")
+      ->capture_default_str();
+  cmd->add_option("--keep", args->keep, "strides kept after those")->capture_default_str();
+  cmd->add_option("--bootstrap", args->bootstrap, "bootstrap resamples for the CI")
+      ->capture_default_str();
+  cmd->callback([args] { Run(*args); });
+}
+
+static CommandRegistrar reg("analyze", &Setup);
+
+}  // namespace
+}  // namespace ankletune::app
