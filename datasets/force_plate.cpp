@@ -150,6 +150,11 @@ std::vector<ForcePlateTrack> ComputeForcePlates(const c3d::File& file,
   (options.lab_up_axis == 0 ? up.x : options.lab_up_axis == 1 ? up.y : up.z) = options.lab_up_sign;
   const size_t frames = file.frame_count;
   const size_t spf = file.analog_samples_per_frame;
+  size_t zero_first = 0, zero_last = 0;
+  if (const c3d::Parameter* z = file.Find("FORCE_PLATFORM", "ZERO"); z && z->numbers.size() >= 2) {
+    zero_first = static_cast<size_t>(std::max(0.0, z->AsUnsigned(0)));
+    zero_last = static_cast<size_t>(std::max(0.0, z->AsUnsigned(1)));
+  }
   std::vector<ForcePlateTrack> tracks;
   for (size_t p = 0; p < geometry.size(); ++p) {
     ForcePlateTrack t;
@@ -173,11 +178,26 @@ std::vector<ForcePlateTrack> ComputeForcePlates(const c3d::File& file,
     t.vertical_force_n.resize(frames);
     t.cop_m.resize(frames);
     std::vector<Vec3> moment(frames), force_plate(frames);  // plate axes
+    // FORCE_PLATFORM:ZERO = (first, last) 1-based frames whose mean is each
+    // channel's baseline; last < first (e.g. the common "1 0") disables it.
+    std::vector<double> baseline(g.channels.size(), 0.0);
+    if (zero_first >= 1 && zero_last >= zero_first && zero_last <= frames && spf > 0) {
+      for (size_t k = 0; k < g.channels.size(); ++k) {
+        double sum = 0.0;
+        size_t n = 0;
+        for (size_t sample = (zero_first - 1) * spf; sample < zero_last * spf; ++sample, ++n) {
+          sum += file.Analog(sample, static_cast<size_t>(g.channels[k]));
+        }
+        baseline[k] = sum / static_cast<double>(n);
+      }
+    }
     for (size_t i = 0; i < frames; ++i) {
       double w[6] = {0, 0, 0, 0, 0, 0};
       for (size_t s = 0; s < spf; ++s) {
         const size_t sample = i * spf + s;
-        auto a = [&](size_t k) { return file.Analog(sample, static_cast<size_t>(g.channels[k])); };
+        auto a = [&](size_t k) {
+          return file.Analog(sample, static_cast<size_t>(g.channels[k])) - baseline[k];
+        };
         if (g.type == 2) {
           for (size_t k = 0; k < 6; ++k) w[k] += a(k) * (k < 3 ? 1.0 : m_scale);
         } else if (g.type == 4) {

@@ -15,6 +15,8 @@
 //   CHANNEL (6|8,n)  1-based ANALOG channels of each plate.
 //   CAL_MATRIX (6,6,n) type 4: [F; M] = C · raw, C(i, j) stored at
 //                    i + 6 j (first index fastest).
+//   ZERO (2)         1-based first and last frame whose mean is subtracted
+//                    from every plate channel; last < first disables it.
 // Types: 2 = Fx Fy Fz Mx My Mz about O; 4 = six raw channels through
 // CAL_MATRIX; 3 = Kistler fx12 fx34 fy14 fy23 fz1 fz2 fz3 fz4, with
 //   Fx = fx12 + fx34, Fy = fy14 + fy23, Fz = fz1 + fz2 + fz3 + fz4,

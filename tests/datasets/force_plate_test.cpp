@@ -127,6 +127,23 @@ TEST(ForcePlate, Type2PointLoadGivesItsCopInTheLabFrame) {
   EXPECT_NEAR(t2.vertical_force_n[0], 700.0, kForceTolerance_n);
 }
 
+TEST(ForcePlate, ZeroBaselineIsSubtracted) {
+  // Frames 1-2 carry only a channel offset (+15 N on Fz, +300 N·mm on Mx);
+  // FORCE_PLATFORM:ZERO = (1, 2) removes it from the loaded frame 3.
+  const V o{0.0, 0.0, 40.0};
+  const std::vector<double> drift = {0.0, 0.0, 15.0, 300.0, 0.0, 0.0};
+  auto loaded = Type2Channels({0.0, 0.0, -500.0}, {100.0, 50.0, 0.0}, o);
+  for (size_t k = 0; k < 6; ++k) loaded[k] += drift[k];
+  auto spec = PlateSpec(2, 6, {o.x, o.y, o.z}, {drift, drift, loaded});
+  spec.params.push_back(Num(3, "ZERO", 2, {2}, {1, 2}));
+  const auto t = ComputeForcePlates(c3d::ParseC3d(spec.Build(), "zero.c3d"))[0];
+  const V e = LabOf(100.0, 50.0);
+  EXPECT_NEAR(t.vertical_force_n[2], 500.0, kForceTolerance_n);
+  EXPECT_NEAR(t.cop_m[2].x, e.x, kCopTolerance_m);
+  EXPECT_NEAR(t.cop_m[2].y, e.y, kCopTolerance_m);
+  EXPECT_NEAR(t.vertical_force_n[0], 0.0, kForceTolerance_n);
+}
+
 TEST(ForcePlate, Type4CalibrationMatrix) {
   // C (stored column-major, C(i,j) at i + 6j): diagonal gains with cross
   // talk from Fz into Mx and from Fx into Fy. raw is chosen; the wrench is
