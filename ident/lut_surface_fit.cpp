@@ -105,20 +105,51 @@ class BandedNormal {
   std::vector<double> g_;
 };
 
+// One row of the smoothness penalty: sum_u coef[u] c(i + di_u, j + dj_u).
+struct PenaltyRow {
+  int i, j;
+  const int (*offsets)[2];
+  const double* coef;
+  int count;
+  double weight;
+};
+
 constexpr int kSecondDiffX[3][2] = {{-1, 0}, {0, 0}, {1, 0}};
 constexpr int kSecondDiffY[3][2] = {{0, -1}, {0, 0}, {0, 1}};
 constexpr int kTwist[4][2] = {{0, 0}, {1, 0}, {0, 1}, {1, 1}};
 constexpr double kSecondDiffCoef[3] = {1.0, -2.0, 1.0};
 constexpr double kTwistCoef[4] = {1.0, -1.0, -1.0, 1.0};
+constexpr int kThirdDiffX[4][2] = {{-1, 0}, {0, 0}, {1, 0}, {2, 0}};
+constexpr int kThirdDiffY[4][2] = {{0, -1}, {0, 0}, {0, 1}, {0, 2}};
+constexpr double kThirdDiffCoef[4] = {-1.0, 3.0, -3.0, 1.0};
 
-BandedNormal SmoothnessPenalty(int nx, int ny) {
+// Order 2: thin-plate-like S_xx^2 + 2 S_xy^2 + S_yy^2 on control points
+// (null space: planes). Order 3 (Eilers & Marx 1996, P-splines with d = 3):
+// third differences along each axis, whose null space holds every
+// biquadratic, so a smooth surface is not flattened at the domain edges
+// where data sit on one side only.
+std::vector<PenaltyRow> PenaltyRows(int nx, int ny, int order) {
+  std::vector<PenaltyRow> rows;
+  if (order == 2) {
+    for (int i = 1; i + 1 < nx; ++i)
+      for (int j = 0; j < ny; ++j) rows.push_back({i, j, kSecondDiffX, kSecondDiffCoef, 3, 1.0});
+    for (int i = 0; i < nx; ++i)
+      for (int j = 1; j + 1 < ny; ++j) rows.push_back({i, j, kSecondDiffY, kSecondDiffCoef, 3, 1.0});
+    for (int i = 0; i + 1 < nx; ++i)
+      for (int j = 0; j + 1 < ny; ++j) rows.push_back({i, j, kTwist, kTwistCoef, 4, kTwistWeight});
+  } else {
+    for (int i = 1; i + 2 < nx; ++i)
+      for (int j = 0; j < ny; ++j) rows.push_back({i, j, kThirdDiffX, kThirdDiffCoef, 4, 1.0});
+    for (int i = 0; i < nx; ++i)
+      for (int j = 1; j + 2 < ny; ++j) rows.push_back({i, j, kThirdDiffY, kThirdDiffCoef, 4, 1.0});
+  }
+  return rows;
+}
+
+BandedNormal SmoothnessPenalty(int nx, int ny, int order) {
   BandedNormal p(nx, ny);
-  for (int i = 1; i + 1 < nx; ++i)
-    for (int j = 0; j < ny; ++j) p.AddDifference(i, j, kSecondDiffX, kSecondDiffCoef, 3, 1.0);
-  for (int i = 0; i < nx; ++i)
-    for (int j = 1; j + 1 < ny; ++j) p.AddDifference(i, j, kSecondDiffY, kSecondDiffCoef, 3, 1.0);
-  for (int i = 0; i + 1 < nx; ++i)
-    for (int j = 0; j + 1 < ny; ++j) p.AddDifference(i, j, kTwist, kTwistCoef, 4, kTwistWeight);
+  for (const PenaltyRow& r : PenaltyRows(nx, ny, order))
+    p.AddDifference(r.i, r.j, r.offsets, r.coef, r.count, r.weight);
   return p;
 }
 
@@ -287,6 +318,7 @@ bool SurfaceFitOptions::IsValid(std::string* error) const {
     if (!(w >= 0.0)) return fail("smoothness weights must be >= 0");
   if (cv_folds < 2) return fail("cv_folds must be >= 2");
   if (cv_block_samples < 1) return fail("cv_block_samples must be >= 1");
+  if (penalty_order != 2 && penalty_order != 3) return fail("penalty_order must be 2 or 3");
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
   if (num_threads < 1) return fail("num_threads must be >= 1");
   return true;
@@ -319,7 +351,7 @@ SurfaceFitResult FitSurface(const std::vector<double>& x, const std::vector<doub
   std::vector<SplineStencil> stencils(n);
   for (size_t i = 0; i < n; ++i) stencils[i] = layout.Stencil(x[i], y[i]);
 
-  const BandedNormal penalty = SmoothnessPenalty(nx, ny);
+  const BandedNormal penalty = SmoothnessPenalty(nx, ny, options.penalty_order);
   const double per_cp = static_cast<double>(n) / ncp;
   Solver solver;
   Eigen::VectorXd c(ncp);
@@ -375,10 +407,14 @@ SurfaceFitResult FitSurface(const std::vector<double>& x, const std::vector<doub
     for (const auto& f : folds) total.Axpy(1.0, f);
     std::vector<char> inlier(n);
     for (size_t i = 0; i < n; ++i) inlier[i] = std::abs(r[i]) <= kOutlierScale * scale;
+    // The table is used uniformly over its domain, so held-out errors are
+    // weighted by the inverse sample density of their knot cell: sparse
+    // edges of the sweep count as much as its dense middle.
+    std::vector<double> cell_count(static_cast<size_t>(ncp), 0.0);
+    for (size_t i = 0; i < n; ++i) cell_count[stencils[i].first_index] += 1.0;
     double best = std::numeric_limits<double>::infinity();
     for (double cand : options.smoothness_weights) {
-      double sse = 0.0;
-      size_t count = 0;
+      double sse = 0.0, count = 0.0;
       for (int f = 0; f < k; ++f) {
         BandedNormal train = total;
         train.Axpy(-1.0, folds[f]);
@@ -391,11 +427,12 @@ SurfaceFitResult FitSurface(const std::vector<double>& x, const std::vector<doub
         for (size_t i = 0; i < n; ++i) {
           if (block_fold[i / block] != f || !inlier[i]) continue;
           const double e = BsplineSurface::Apply(stencils[i], ny, cf.data()) - m[i];
-          sse += e * e;
-          ++count;
+          const double wd = 1.0 / cell_count[stencils[i].first_index];
+          sse += wd * e * e;
+          count += wd;
         }
       }
-      const double cv = count > 0 ? std::sqrt(sse / count) : std::numeric_limits<double>::infinity();
+      const double cv = count > 0.0 ? std::sqrt(sse / count) : std::numeric_limits<double>::infinity();
       result.cv_curve.push_back({cand, cv});
       char line[128];
       std::snprintf(line, sizeof line, "cv: smoothness %.3g -> held-out rms %.4f N·m", cand, cv);
@@ -462,13 +499,8 @@ SurfaceFitResult FitSurface(const std::vector<double>& x, const std::vector<doub
     problem.AddResidualBlock(new DifferenceResidual(coef, count, k), nullptr, b);
   };
   if (lambda > 0.0) {
-    for (int i = 1; i + 1 < nx; ++i)
-      for (int j = 0; j < ny; ++j) add_difference(i, j, kSecondDiffX, kSecondDiffCoef, 3, sqrt_lambda);
-    for (int i = 0; i < nx; ++i)
-      for (int j = 1; j + 1 < ny; ++j) add_difference(i, j, kSecondDiffY, kSecondDiffCoef, 3, sqrt_lambda);
-    for (int i = 0; i + 1 < nx; ++i)
-      for (int j = 0; j + 1 < ny; ++j)
-        add_difference(i, j, kTwist, kTwistCoef, 4, sqrt_lambda * std::sqrt(kTwistWeight));
+    for (const PenaltyRow& row : PenaltyRows(nx, ny, options.penalty_order))
+      add_difference(row.i, row.j, row.offsets, row.coef, row.count, sqrt_lambda * std::sqrt(row.weight));
   }
   if (options.enforce_monotone_x) {
     const double delta = options.min_slope_x * layout.knot_step_x();

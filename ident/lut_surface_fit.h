@@ -2,7 +2,7 @@
 // scattered samples: the numerical core of the LUT1 fit (issue 4).
 //
 //   minimise  sum_i rho((S(x_i, q_i) - M_i)^2)                    data, robust
-//           + lambda * (N / n_cp) * sum (second differences of c)^2    smoothness
+//           + lambda * (N / n_cp) * sum (third differences of c)^2     smoothness
 //           + w_mono * sum max(0, delta - (c[i+1][j] - c[i][j]))^2    dS/dx > 0
 //
 // over the control points c of a cubic BsplineSurface (Ceres parameters, one
@@ -46,8 +46,12 @@ struct SurfaceFitOptions {
   RobustLoss loss = RobustLoss::kHuber;
   // Candidate smoothness weights for cross-validation (dimensionless, see the
   // objective above). A value >= 0 in fixed_smoothness_weight skips CV.
-  std::vector<double> smoothness_weights = {1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 1e-1, 1.0, 10.0};
+  std::vector<double> smoothness_weights = {1e-4, 1e-3, 1e-2, 1e-1, 1.0, 10.0, 100.0};
   double fixed_smoothness_weight = -1.0;
+  // Difference order of the smoothness penalty: 2 (second differences and
+  // twist, null space planes) or 3 (third differences, null space
+  // biquadratics: no flattening at the domain edges).
+  int penalty_order = 3;
   int cv_folds = 5;
   int cv_block_samples = 50;
   // Smallest control-point slope dS/dx the monotonicity penalty allows.

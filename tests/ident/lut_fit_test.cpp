@@ -33,7 +33,7 @@ constexpr double kMinSeCoverage = 0.90;      // issue 4 acceptance
 constexpr double kSeInterval = 1.96;         // 95 % normal interval
 constexpr double kGapToleranceNm = 0.1;
 constexpr double kNodeFloatToleranceNm = 1e-4;  // float rounding of ~100 N·m
-constexpr double kDeviceInterpToleranceNm = 0.02;  // Keys cubic vs the spline between nodes
+constexpr double kDeviceInterpToleranceNm = 0.005;  // Keys cubic vs the spline between nodes
 
 double Node(const controllers::LutAxis& a, int i) { return static_cast<double>(AxisNode(a, i)); }
 
