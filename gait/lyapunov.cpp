@@ -134,6 +134,36 @@ WindowedLyapunov ComputeWindowedLyapunov(const std::vector<double>& x, size_t n_
   }
   out.window_strides = win;
 
+  LyapunovOptions window_options = options;
+  bool delay_auto = !options.delay, dim_auto = !options.dim;
+  if (!windows.embedding_per_window && (delay_auto || dim_auto)) try {
+    const size_t begin = first_stride * sps;
+    const size_t end = (first_stride + (n_win - 1) * windows.step_strides + win) * sps;
+    const std::vector<double> covered(x.begin() + static_cast<long>(begin),
+                                      x.begin() + static_cast<long>(end));
+    if (delay_auto) {
+      AmiOptions ami = options.ami;
+      if (ami.max_lag == 0) {
+        ami.max_lag = std::min(covered.size() / 4, static_cast<size_t>(std::lround(2.0 * sps_d)));
+      }
+      AmiDelay a = FirstMinimumDelay(covered, ami);
+      window_options.delay = a.delay;
+      out.ami = std::move(a.ami);
+    }
+    if (dim_auto) {
+      FnnResult f = FalseNearestNeighbours(covered, *window_options.delay, options.fnn);
+      window_options.dim = f.dim;
+      out.fnn_fraction = std::move(f.fraction);
+    }
+  } catch (const InputError& e) {
+    // E.g. a NaN in one window: let each window choose (and fail) alone.
+    window_options = options;
+    out.ami.clear();
+    out.fnn_fraction.clear();
+    out.reduction += std::string(out.reduction.empty() ? "" : "; ") +
+                     "τ and d chosen per window (" + e.what() + ")";
+  }
+
   std::vector<LyapunovResult> results(n_win);
   std::vector<std::string> failures(n_win);
   auto run = [&](size_t w) {
@@ -141,7 +171,9 @@ WindowedLyapunov ComputeWindowedLyapunov(const std::vector<double>& x, size_t n_
     const std::vector<double> segment(x.begin() + static_cast<long>(start),
                                       x.begin() + static_cast<long>(start + win * sps));
     try {
-      results[w] = ComputeLyapunov(segment, options);
+      results[w] = ComputeLyapunov(segment, window_options);
+      results[w].delay_auto = delay_auto;
+      results[w].dim_auto = dim_auto;
     } catch (const std::exception& e) {
       failures[w] = e.what();
     }

@@ -6,8 +6,9 @@
 // nearest neighbours (gait/fnn.h) unless fixed, Rosenstein's divergence curve
 // (gait/rosenstein.h), λ_S = slope over 0-1 stride, λ_L over 4-10 strides.
 // Windows: 25 overlapping windows of 150 strides (step 1 stride) out of 175
-// (Bruijn et al. 2009); each window picks its own τ and d; λ reported as
-// mean ± SD over windows.
+// (Bruijn et al. 2009); τ and d are chosen once per trial on the strides the
+// windows cover (or per window, WindowOptions::embedding_per_window); λ
+// reported as mean ± SD over windows.
 //
 // Example:
 //   LyapunovOptions o;            // 100 samples/stride, auto τ and d
@@ -65,6 +66,11 @@ struct WindowOptions {
   // if it has at least this many strides; below that it is an error.
   size_t min_window_strides = 30;
   unsigned threads = 2;
+  // false (default): τ and d are chosen once per trial, on all the strides
+  // the windows cover, and every window embeds with them (windows stay
+  // comparable, and AMI/FNN run once instead of 25 times); true: each window
+  // chooses its own.
+  bool embedding_per_window = false;
   bool IsValid(std::string* error) const;
   size_t strides_needed() const { return window_strides + (n_windows - 1) * step_strides; }
 };
@@ -77,6 +83,7 @@ struct WindowedLyapunov {
   size_t n_strides = 0;                  // strides in the input
   std::string reduction;                 // empty, or why fewer/shorter windows
   MeanSd delay, dim, lambda_s, lambda_l;
+  std::vector<double> ami, fnn_fraction;  // of the per-trial choice, if searched
 };
 
 // `x` holds n_strides × samples_per_stride samples (stride-normalised). Uses

@@ -10,7 +10,8 @@
 //   lyapunov  CoM from the unfiltered pelvis markers, 2nd-order 10 Hz
 //             low-pass, first difference, normalised to samples_per_stride per
 //             stride over the longest run of consecutive kept prosthetic-side
-//             strides, then 25 windows of 150 strides (gait/lyapunov.h).
+//             strides, then 25 windows of 150 strides (gait/lyapunov.h), τ and
+//             d chosen once per trial and direction.
 // Each part that cannot be computed (no force mat, a missing marker, too few
 // strides) carries an "error" field instead of numbers; the others still run.
 //

@@ -117,6 +117,7 @@ TEST(Lyapunov, WindowsUseTheLastStridesAndThreadsAgree) {
   w.window_strides = 30;
   w.n_windows = 5;
   w.threads = 1;
+  w.embedding_per_window = true;
   const WindowedLyapunov one = ComputeWindowedLyapunov(x, 50, o, w);
   w.threads = 2;
   const WindowedLyapunov two = ComputeWindowedLyapunov(x, 50, o, w);
@@ -127,6 +128,48 @@ TEST(Lyapunov, WindowsUseTheLastStridesAndThreadsAgree) {
   // The first window equals the series analysed on its own.
   const std::vector<double> first(x.begin() + 16 * 50, x.begin() + 46 * 50);
   EXPECT_DOUBLE_EQ(ComputeLyapunov(first, o).lambda_s, one.windows[0].lambda_s);
+}
+
+TEST(Lyapunov, EmbeddingChosenOncePerTrialByDefault) {
+  const std::vector<double> x =
+      testing::GaitLikeVelocity(50, 50, {0.01, 0.10, 0.01, 0.035}, 0.02, 0.002, 9);
+  LyapunovOptions o;
+  o.samples_per_stride = 50;
+  o.tracked_strides = 5;
+  o.long_from = 2;
+  o.long_to = 5;
+  WindowOptions w;
+  w.window_strides = 30;
+  w.n_windows = 5;
+  const WindowedLyapunov r = ComputeWindowedLyapunov(x, 50, o, w);
+  ASSERT_EQ(r.windows.size(), 5u);
+  EXPECT_EQ(r.delay.sd, 0.0);
+  EXPECT_EQ(r.dim.sd, 0.0);
+  EXPECT_FALSE(r.ami.empty());
+  EXPECT_TRUE(r.windows[0].delay_auto);
+  // The choice is the one AMI and FNN make on the 34 strides the windows cover.
+  const std::vector<double> covered(x.begin() + 16 * 50, x.end());
+  const size_t tau = FirstMinimumDelay(covered, [] {
+                       AmiOptions a;
+                       a.max_lag = 100;
+                       return a;
+                     }()).delay;
+  EXPECT_EQ(r.windows[0].delay, tau);
+  EXPECT_EQ(r.windows[0].dim, FalseNearestNeighbours(covered, tau, FnnOptions{}).dim);
+  // And each window equals the series analysed alone with that embedding.
+  LyapunovOptions fixed = o;
+  fixed.delay = r.windows[2].delay;
+  fixed.dim = r.windows[2].dim;
+  const std::vector<double> third(x.begin() + 18 * 50, x.begin() + 48 * 50);
+  EXPECT_DOUBLE_EQ(ComputeLyapunov(third, fixed).lambda_l, r.windows[2].lambda_l);
+
+  // A NaN in one window: the per-trial choice falls back to per window, the
+  // other windows still give numbers.
+  std::vector<double> holed = x;
+  holed[49 * 50 + 3] = std::nan("");
+  const WindowedLyapunov h = ComputeWindowedLyapunov(holed, 50, o, w);
+  EXPECT_EQ(h.windows.size(), 4u);
+  EXPECT_NE(h.reduction.find("per window"), std::string::npos);
 }
 
 }  // namespace

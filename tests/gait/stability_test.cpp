@@ -8,7 +8,6 @@
 
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <vector>
 
@@ -128,11 +127,6 @@ TEST(Stability, JsonFieldsAndLyapunovRanges) {
     EXPECT_GE(l["dim"]["mean"].get<double>(), 2.0) << d;
     EXPECT_LE(l["dim"]["mean"].get<double>(), 6.0) << d;
     EXPECT_GT(l["lambda_s"]["mean"].get<double>(), 0.0) << d;
-  }
-  for (const char* d : {"ml", "ap", "vt"}) {
-    std::printf("%s: delay %s dim %s lambda_s %s lambda_l %s\n", d,
-                j["lyapunov"][d]["delay"].dump().c_str(), j["lyapunov"][d]["dim"].dump().c_str(),
-                j["lyapunov"][d]["lambda_s"].dump().c_str(), j["lyapunov"][d]["lambda_l"].dump().c_str());
   }
 }
 
