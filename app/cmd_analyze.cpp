@@ -1,5 +1,5 @@
 // `ankletune analyze SESSION_DIR --out DIR [--events forcemat|markers|prosthesis]
-//  [--drop-first N] [--keep N] [--bootstrap N]`: gait events, strides,
+//  [--drop-first N] [--keep N] [--bootstrap N] [--no-stability]`: gait events, strides,
 // prosthetic-ankle mean curves, quasi-stiffness and phase portraits of one
 // session (gait/analysis.h, ident/quasi_stiffness.h). Writes DIR/analysis.json
 // (fields in gait/README.md) and the curve CSVs through an AtomicDirectory:
@@ -30,6 +30,7 @@ struct AnalyzeArgs {
   size_t drop_first = 25;
   size_t keep = 175;
   size_t bootstrap = 200;
+  bool no_stability = false;
 };
 
 void Run(const AnalyzeArgs& a) {
@@ -46,6 +47,7 @@ void Run(const AnalyzeArgs& a) {
   ident::QuasiStiffnessOptions qs;
   qs.bootstrap_samples = a.bootstrap;
   options.quasi_stiffness = ident::MakeQuasiStiffnessEstimator(qs);
+  options.stability = !a.no_stability;
   std::string why;
   if (!options.IsValid(&why)) throw datasets::InputError(why);
 
@@ -62,7 +64,8 @@ void Run(const AnalyzeArgs& a) {
   analysis["options"] = {{"events", a.events.empty() ? "auto" : a.events},
                          {"drop_first", a.drop_first},
                          {"keep", a.keep},
-                         {"bootstrap", a.bootstrap}};
+                         {"bootstrap", a.bootstrap},
+                         {"stability", !a.no_stability}};
 
   datasets::AtomicDirectory out(a.out);
   datasets::WriteFileAtomic(out.staging() / "analysis.json", analysis.dump(2) + "\n");
@@ -109,6 +112,8 @@ void Setup(CLI::App& root) {
   cmd->add_option("--keep", args->keep, "strides kept after those")->capture_default_str();
   cmd->add_option("--bootstrap", args->bootstrap, "bootstrap resamples for the CI")
       ->capture_default_str();
+  cmd->add_flag("--no-stability", args->no_stability,
+                "skip the com / mos / Lyapunov fields (the slow part of a long session)");
   cmd->callback([args] { Run(*args); });
 }
 

@@ -368,7 +368,11 @@ json AnalyzeSession(const datasets::Session& session, const AnalysisOptions& opt
 
   // ---- STABILITY: the stability measures (gait/stability.h) append their
   // ---- com / mos / lyapunov fields here, from the same SessionAnalysis `a`.
-  AppendStability(a, &out);
+  if (options.stability) {
+    AppendStability(a, &out);
+  } else {
+    out["stability"] = {{"computed", false}, {"reason", "skipped (AnalysisOptions::stability)"}};
+  }
   return out;
 }
 

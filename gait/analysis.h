@@ -47,6 +47,10 @@ struct AnalysisOptions {
   // Fewest kept strides on the prosthetic side before the analysis fails.
   size_t min_kept_strides = 5;
   QuasiStiffnessEstimator quasi_stiffness;
+  // Append the stability fields (com, mos, lyapunov; gait/stability.h).
+  // Lyapunov exponents dominate the cost of a long session; false skips
+  // them all and analysis.json says so.
+  bool stability = true;
   bool IsValid(std::string* error) const;
 };
 

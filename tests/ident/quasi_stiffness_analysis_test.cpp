@@ -24,6 +24,7 @@ gait::AnalysisOptions Options() {
   QuasiStiffnessOptions q;
   q.bootstrap_samples = 100;
   o.quasi_stiffness = MakeQuasiStiffnessEstimator(q);
+  o.stability = false;  // not under test here, and the costliest part
   return o;
 }
 
