@@ -28,7 +28,10 @@ constexpr std::array<const char*, 2> kMosKinds = {"ml_mm", "ap_mm"};
 std::string Number(double v, int digits) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
+  std::string s = buf;
+  // "-0.00" reads as a sign that is not there.
+  if (s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos) s.erase(0, 1);
+  return s;
 }
 
 // Window values of one exponent (0: λ_S, 1: λ_L) in one direction; empty if

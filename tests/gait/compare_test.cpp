@@ -125,6 +125,7 @@ TEST(Compare, BaselineMatchingAndTables) {
   EXPECT_NE(md.find("## Margins of stability, 63 kN/m: MOS_ML"), std::string::npos);
   EXPECT_NE(md.find("| AC 15 Nm/deg | **"), std::string::npos);  // improved λ_S in bold
   EXPECT_NE(md.find("(*)"), std::string::npos);
+  EXPECT_EQ(md.find("-0.00"), std::string::npos);
   const std::string csv = CompareCsv(d);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 + 2);  // header, rows, averages
 }
