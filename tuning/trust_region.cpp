@@ -89,6 +89,9 @@ std::vector<Vec> UnitPoints(const ParameterSpace& space, const std::vector<Evalu
 struct SubProblem {
   QuadraticModel objective;
   std::vector<QuadraticModel> metric_models;
+  // A constraint whose metric no evaluation reports (or too few do) cannot
+  // be modelled yet; it is inactive rather than blocking the objective.
+  std::vector<bool> active;
   bool ok = false;
 };
 
@@ -102,9 +105,7 @@ SubProblem FitModels(const ParameterSpace& space, const std::vector<Evaluation>&
   for (const auto& c : constraints) {
     QuadraticModel m;
     pts = UnitPoints(space, evals, &values, c.metric);
-    if (!m.Fit(pts, values, center, radius)) {
-      sp.ok = false;
-    }
+    sp.active.push_back(m.Fit(pts, values, center, radius));
     sp.metric_models.push_back(m);
   }
   return sp;
@@ -119,6 +120,7 @@ SmoothNlpResult SolveSubProblem(const SubProblem& sp,
                    [&](const Vec& u) { return sp.objective.Gradient(u); }};
   std::vector<SmoothFunction> g;
   for (size_t j = 0; j < constraints.size(); ++j) {
+    if (!sp.active[j]) continue;
     const QuadraticModel& m = sp.metric_models[j];
     if (std::isfinite(constraints[j].upper)) {
       const double ub = constraints[j].upper;

@@ -1,0 +1,215 @@
+#include "tuning/tune_job.h"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "datasets/atomic_file.h"
+#include "datasets/input_error.h"
+
+namespace ankletune::tuning {
+namespace {
+namespace fs = std::filesystem;
+
+constexpr const char* kSyntheticJob = R"(
+source = "synthetic"
+evaluations = 40
+seeds_per_evaluation = 1
+terrains = ["63"]
+[variables.K_d_nm_per_deg]
+lower = 5
+upper = 25
+start = 15
+[variables.K]
+lower = 0.1
+upper = 0.9
+start = 0.45
+[variables.B_d_nms_per_deg]
+lower = 0
+upper = 0.05
+start = 0
+[synthetic]
+optimum = [12.5, 0.3, 0.03]
+noise_sd = 0.002
+)";
+
+std::string ErrorOf(const std::string& text) {
+  try {
+    ParseTuneJob(text, "job.toml");
+  } catch (const datasets::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(TuneJobTest, ParsesAFullJob) {
+  const TuneJob job = ParseTuneJob(kSyntheticJob, "dir/job.toml");
+  EXPECT_EQ(job.source, GaitSourceKind::kSynthetic);
+  ASSERT_EQ(job.variables.size(), 3u);
+  EXPECT_EQ(job.variables[0].name, "K_d_nm_per_deg");
+  EXPECT_DOUBLE_EQ(job.variables[1].start, 0.45);
+  EXPECT_EQ(job.terrains, std::vector<std::string>{"63"});
+}
+
+TEST(TuneJobTest, BadJobsAreRefusedNamingTheKey) {
+  EXPECT_NE(ErrorOf(std::string(kSyntheticJob) + "\nbogus = 1\n").find("bogus: unknown key"),
+            std::string::npos);
+  std::string empty_bounds = kSyntheticJob;
+  empty_bounds.replace(empty_bounds.find("upper = 25"), 10, "upper = 5");
+  EXPECT_NE(ErrorOf(empty_bounds).find("variables.K_d_nm_per_deg.lower/upper: empty bounds"),
+            std::string::npos)
+      << ErrorOf(empty_bounds);
+  EXPECT_NE(ErrorOf("source = \"simulated\"\n[weights]\nlambda_s_ml = 0\nlambda_s_ap = 0\n"
+                    "lambda_s_vt = 0\nlambda_l_ml = 0\nlambda_l_ap = 0\nlambda_l_vt = 0\n"
+                    "mos_ml_deficit = 0\nmos_ap_deficit = 0\n"
+                    "[variables.K]\nlower = 0.1\nupper = 0.9\n")
+                .find("all stability weights are zero"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("source = \"logged\"\n[logged]\nsessions = [\"/no/such/session\"]\n"
+                    "[variables.K]\nlower = 0.1\nupper = 0.9\n")
+                .find("is not a session directory"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("source = \"simulated\"\n[variables.K_d_nm_per_deg]\nlower = 1\nupper = 90\n")
+                .find("device range"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("source = \"simulated\"\n").find("variables"), std::string::npos);
+  EXPECT_NE(ErrorOf("source = \"magic\"\n").find("not one of"), std::string::npos);
+  EXPECT_NE(ErrorOf("terrains = [\"soft\"]\n").find("'soft'"), std::string::npos);
+  EXPECT_NE(ErrorOf("evaluations = [\n").find("job.toml:"), std::string::npos);
+}
+
+TEST(TuneJobTest, SyntheticJobFindsTheKnownOptimum) {
+  const TuneJob job = ParseTuneJob(kSyntheticJob, "job.toml");
+  const fs::path out = fs::temp_directory_path() / "ankletune_tune_synth";
+  fs::remove_all(out);
+  TuneRunOptions opt;
+  opt.out_dir = out;
+  opt.threads = 2;
+  const nlohmann::json r = RunTuneJob(job, opt);
+  const double kd = r["optimum"]["K_d_nm_per_deg"].get<double>();
+  const double k = r["optimum"]["K"].get<double>();
+  const double bd = r["optimum"]["B_d_nms_per_deg"].get<double>();
+  EXPECT_NEAR(kd, 12.5, 0.01 * 20);
+  EXPECT_NEAR(k, 0.3, 0.01 * 0.8);
+  EXPECT_NEAR(bd, 0.03, 0.01 * 0.05);
+  EXPECT_TRUE(fs::exists(out / "result.json"));
+  EXPECT_LE(r["runs"][0]["evaluations"].get<int>(), 40);
+}
+
+// A fake gait source with a known best K_d per terrain; the TC baseline is
+// worse everywhere. Checks the whole rollout job: baselines, re-measurement
+// on fresh seeds, tuned cost below TC and the paper's AC settings.
+GaitMetrics FakeRollout(const ControllerSetting& s, const std::string& terrain, uint64_t seed) {
+  const double best_kd = terrain == "25" ? 11.0 : 17.0;
+  const double noise = 0.002 * std::sin(static_cast<double>(seed) * 12.9898);
+  GaitMetrics m;
+  const double z = s.admittance ? (s.k_d_nm_per_deg - best_kd) / 20.0 : 0.6;
+  const double b = s.admittance ? s.b_d_nms_per_deg / 0.05 - 0.2 : 0.5;
+  for (const char* d : {"ml", "ap", "vt"}) {
+    m[std::string("lambda_s_") + d] = 7.0 * (1.0 + z * z + 0.3 * b * b) + noise;
+    m[std::string("lambda_l_") + d] = 0.3 * (1.0 + 0.5 * z * z) + noise;
+  }
+  m["mos_ml_left_mm"] = 20.0 * (1.0 - z * z);
+  m["mos_ml_right_mm"] = 20.0 * (1.0 - z * z);
+  return m;
+}
+
+TEST(TuneJobTest, RolloutJobBeatsBaselineAndPaperSettingsOnFreshSeeds) {
+  const std::string text = R"(
+source = "simulated"
+evaluations = 30
+seeds_per_evaluation = 2
+fresh_seeds = 2
+terrains = ["63", "25"]
+[variables.K_d_nm_per_deg]
+lower = 5
+upper = 25
+start = 15
+[variables.B_d_nms_per_deg]
+lower = 0
+upper = 0.05
+start = 0
+[weights]
+regularisation = 0
+)";
+  const TuneJob job = ParseTuneJob(text, "job.toml");
+  const fs::path out = fs::temp_directory_path() / "ankletune_tune_fake";
+  fs::remove_all(out);
+  TuneRunOptions opt;
+  opt.out_dir = out;
+  opt.threads = 2;
+  opt.rollout = FakeRollout;
+  const nlohmann::json r = RunTuneJob(job, opt);
+  ASSERT_EQ(r["runs"].size(), 2u);
+  const double expected_kd[2] = {17.0, 11.0};
+  for (int i = 0; i < 2; ++i) {
+    const auto& run = r["runs"][i];
+    EXPECT_NEAR(run["optimum"]["K_d_nm_per_deg"].get<double>(), expected_kd[i], 0.4);
+    const auto& c = run["cost"];
+    for (const char* other : {"tc", "ac10", "ac15", "ac20"}) {
+      EXPECT_LT(c["tuned"].get<double>(), c[other].get<double>()) << other;
+    }
+  }
+}
+
+// kill -9 in the middle of a job, then --resume: same result as a job that
+// ran through, and the finished evaluations are not repeated.
+TEST(TuneJobTest, KilledJobResumesToTheSameResult) {
+  const fs::path bin = fs::path(ANKLETUNE_BINARY_DIR) / "app" / "ankletune";
+  if (!fs::exists(bin)) GTEST_SKIP() << "ankletune binary not built at " << bin;
+  const fs::path dir = fs::temp_directory_path() / "ankletune_tune_kill";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  // Slow evaluations so the kill lands mid-job: a larger budget.
+  std::string text = std::string(kSyntheticJob) + "evaluation_delay_s = 0.02\n";
+  datasets::WriteFileAtomic(dir / "job.toml", text);
+
+  auto run = [&](const fs::path& out, bool resume) {
+    std::string cmd = bin.string() + " tune " + (dir / "job.toml").string() + " --out " +
+                      out.string() + " -q" + (resume ? " --resume" : "") + " > /dev/null 2>&1";
+    return std::system(cmd.c_str());
+  };
+  ASSERT_EQ(run(dir / "whole", false), 0);
+  const auto whole = nlohmann::json::parse(datasets::ReadFile(dir / "whole" / "result.json"));
+
+  // Start, wait until some evaluations are checkpointed, kill -9.
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl(bin.c_str(), bin.c_str(), "tune", (dir / "job.toml").c_str(), "--out",
+          (dir / "killed").c_str(), "-q", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const fs::path evals = dir / "killed" / "evaluations";
+  for (int i = 0; i < 2000; ++i) {
+    size_t n = 0;
+    if (fs::exists(evals)) {
+      for (const auto& e : fs::directory_iterator(evals)) n += e.path().extension() == ".json";
+    }
+    if (n >= 5) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const bool finished_before_kill = fs::exists(dir / "killed" / "result.json");
+  ASSERT_NE(run(dir / "killed", false), 0) << "a second run without --resume must refuse";
+  ASSERT_EQ(run(dir / "killed", true), 0);
+  const auto resumed = nlohmann::json::parse(datasets::ReadFile(dir / "killed" / "result.json"));
+  EXPECT_EQ(resumed["optimum"], whole["optimum"]);
+  if (!finished_before_kill) {
+    EXPECT_GT(resumed["runs"][0]["reused_evaluations"].get<int>(), 0);
+  }
+}
+
+}  // namespace
+}  // namespace ankletune::tuning

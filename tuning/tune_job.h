@@ -1,0 +1,113 @@
+// A tuning job: what `ankletune tune JOB.toml` reads, runs and writes.
+//
+// Job file (TOML; every key is checked, unknown keys are errors):
+//
+//   source = "simulated"          # simulated | logged | synthetic
+//   evaluations = 40              # budget per optimisation
+//   wall_time_s = 1200            # stop (with the best point) after this
+//   seeds_per_evaluation = 3      # common random numbers across candidates
+//   fresh_seeds = 3               # re-measurement of the result on new seeds
+//   share_across_terrains = false # one parameter set for all terrains
+//   terrains = ["63", "25"]       # kN/m, or "rigid"
+//   [subject]   id, mass_kg, leg_length_m
+//   [variables.K_d_nm_per_deg]  lower, upper, start   (also K, B_d_nms_per_deg)
+//   [weights]   lambda_s_ml … lambda_l_vt, mos_ml_deficit, mos_ap_deficit,
+//               quasi_stiffness_tracking, regularisation, fall_penalty
+//   [constraints] mos_ml_at_least_tc (bool), peak_motor_power_w_max,
+//               ankle_angle_min_deg, ankle_angle_max_deg
+//   [simulation] strides, speed_m_per_s             (source = simulated)
+//   [logged]    sessions = [dirs…]                  (source = logged)
+//   [synthetic] optimum = […], noise_sd, evaluation_delay_s  (source = synthetic:
+//               a noisy bowl with a known optimum, for checks and demos)
+//
+// Paths in the job are relative to the job file's directory.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <limits>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "tuning/stability_cost.h"
+#include "tuning/trust_region.h"
+
+namespace ankletune::tuning {
+
+enum class GaitSourceKind { kSimulated, kLogged, kSynthetic };
+
+struct TuningVariable {
+  std::string name;   // K_d_nm_per_deg | K | B_d_nms_per_deg
+  double lower = 0, upper = 0, start = 0;
+};
+
+struct TuneJob {
+  std::filesystem::path job_file;
+  GaitSourceKind source = GaitSourceKind::kSimulated;
+  int evaluations = 40;
+  double wall_time_s = std::numeric_limits<double>::infinity();
+  int seeds_per_evaluation = 3;
+  int fresh_seeds = 3;
+  bool share_across_terrains = false;
+  std::vector<std::string> terrains{"63", "25"};
+  std::string subject_id = "S1";
+  double mass_kg = 59.0;
+  double leg_length_m = 0.9;
+  std::vector<TuningVariable> variables;
+  StabilityWeights weights;
+  bool mos_ml_at_least_tc = false;
+  double peak_motor_power_w_max = 250.0;
+  double ankle_angle_min_deg = -std::numeric_limits<double>::infinity();
+  double ankle_angle_max_deg = std::numeric_limits<double>::infinity();
+  int strides = 200;
+  double speed_m_per_s = 0.65;
+  std::vector<std::filesystem::path> logged_sessions;
+  std::vector<double> synthetic_optimum;
+  double synthetic_noise_sd = 0.0;
+  double synthetic_delay_s = 0.0;   // makes each evaluation take this long
+};
+
+// Reads and validates a job file; throws datasets::InputError naming the
+// file, the key and the allowed values.
+TuneJob ReadTuneJob(const std::filesystem::path& path);
+TuneJob ParseTuneJob(const std::string& toml_text, const std::filesystem::path& origin);
+
+// The controller a rollout runs.
+struct ControllerSetting {
+  bool admittance = true;          // false: the tibia controller (baseline)
+  double k_d_nm_per_deg = 15.0;
+  double feedback_gain_k = 0.45;
+  double b_d_nms_per_deg = 0.0;
+};
+
+// One gait rollout (a simulation, or an analysis of a logged trial) reduced
+// to metrics. Thread-safe; deterministic in its arguments.
+using RolloutFunction = std::function<GaitMetrics(const ControllerSetting&,
+                                                  const std::string& terrain, uint64_t seed)>;
+
+struct TuneProgress {
+  std::string terrain;
+  TrustRegionProgress search;
+};
+
+struct TuneRunOptions {
+  std::filesystem::path out_dir;
+  int threads = 1;
+  bool resume = false;
+  std::function<void(const TuneProgress&)> progress;
+  // Overrides the simulated source (tests; a cluster later). Required when
+  // the job's source is simulated and no simulator is linked in.
+  RolloutFunction rollout;
+};
+
+// Runs the job and writes out_dir/result.json and out_dir/evaluations/.
+// Returns result.json's content. Throws InputError for bad inputs.
+nlohmann::json RunTuneJob(const TuneJob& job, const TuneRunOptions& options);
+
+// Maps a parameter vector (job.variables order) to a controller setting.
+ControllerSetting SettingFromVector(const TuneJob& job, const std::vector<double>& x);
+
+}  // namespace ankletune::tuning
