@@ -118,7 +118,9 @@ TEST(Compare, BaselineMatchingAndTables) {
   const nlohmann::json c = CompareTrials({other}, {tc1});
   EXPECT_EQ(c["trials"][1]["baseline"], tc1.path);
 
-  const Trial ac1 = MakeTrial("S1", "AC 15 Nm/deg", 6.5, 30.0, 3);
+  Trial ac1 = MakeTrial("S1", "AC 15 Nm/deg", 6.5, 30.0, 3);
+  // λ_L a hair below zero must print as 0.00, not -0.00.
+  for (auto& w : ac1.stability.lyapunov[0].result->windows) w.lambda_l = -0.001;
   const nlohmann::json d = CompareTrials({ac1}, {tc1});
   const std::string md = CompareMarkdown(d);
   EXPECT_NE(md.find("## Maximum Lyapunov exponents, 63 kN/m: λ_S"), std::string::npos);
@@ -126,6 +128,7 @@ TEST(Compare, BaselineMatchingAndTables) {
   EXPECT_NE(md.find("| AC 15 Nm/deg | **"), std::string::npos);  // improved λ_S in bold
   EXPECT_NE(md.find("(*)"), std::string::npos);
   EXPECT_EQ(md.find("-0.00"), std::string::npos);
+  EXPECT_NE(md.find("**0.00 ± 0.00**"), std::string::npos);
   const std::string csv = CompareCsv(d);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 + 2);  // header, rows, averages
 }
