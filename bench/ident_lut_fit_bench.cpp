@@ -45,7 +45,7 @@ void BM_FitLut(benchmark::State& state) {
   state.counters["rms_nm"] = rms;
 }
 BENCHMARK(BM_FitLut)->Arg(10000)->Arg(100000)->Arg(200000)->Arg(1000000)
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+    ->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()->Iterations(1);
 
 }  // namespace
 

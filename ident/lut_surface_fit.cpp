@@ -517,8 +517,10 @@ SurfaceFitResult FitSurface(const std::vector<double>& x, const std::vector<doub
   solver_options.max_num_iterations = options.max_iterations;
   solver_options.minimizer_progress_to_stdout = options.verbose;
   solver_options.logging_type = options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
-  solver_options.function_tolerance = 1e-10;
-  solver_options.parameter_tolerance = 1e-10;
+  // The start is the IRLS solution of the same objective: one or two steps
+  // settle the exact loss and the monotonicity penalty.
+  solver_options.function_tolerance = 1e-8;
+  solver_options.parameter_tolerance = 1e-8;
   ceres::Solver::Summary summary;
   ceres::Solve(solver_options, &problem, &summary);
   result.ceres_iterations = static_cast<int>(summary.iterations.size());
