@@ -285,7 +285,14 @@ ImportMap ParseImportMap(const std::string& toml_text, const std::string& name) 
 
   if (const toml::node* n = root.get("cop")) {
     const toml::table& t = p.Table(*n, "cop");
-    p.OnlyKeys(t, "cop", {"left", "right"});
+    p.OnlyKeys(t, "cop", {"left", "right", "max_distance_to_foot_m"});
+    if (const toml::node* v = t.get("max_distance_to_foot_m")) {
+      const double d = p.Number(*v, "cop.max_distance_to_foot_m");
+      if (!(d > 0.0 && d <= 1.0)) {
+        p.Fail(v, "cop.max_distance_to_foot_m", std::to_string(d) + ", expected in (0, 1] m");
+      }
+      m.max_cop_to_foot_m = d;
+    }
     for (int s = 0; s < 2; ++s) {
       const char* side = s == 0 ? "left" : "right";
       const toml::node* v = t.get(side);

@@ -15,6 +15,8 @@
 //   [plates]
 //   min_vertical_force_n = 20.0
 //   feet = ["auto", "auto", "auto"] # per plate: auto | left | right | none
+//   [cop]
+//   max_distance_to_foot_m = 0.2    # CSV: drop CoP samples not under the foot
 //   [cop.left]                      # CSV: CoP and force columns per foot
 //   x = "LeftCOP_x"; y = ...; z = ...; unit = "m"
 //   force_x = "LeftGRF_x"; force_y = "LeftGRF_y"; force_z = "LeftGRF_z"
@@ -115,6 +117,10 @@ struct ImportMap {
   double time_to_s = 1.0;
   std::vector<std::string> speed_columns;
   CsvCopColumns cop[2];                // indexed by Side
+  // CSV: a foot's CoP farther than this (horizontally) from its heel-toe
+  // markers is not that foot's CoP (a combined or corrupt sample): NaN,
+  // counted in the report. Unset: kept.
+  std::optional<double> max_cop_to_foot_m;
   std::optional<CsvAnkleColumns> ankle[2];
 
   EventSource events = EventSource::kRecorded;

@@ -638,6 +638,38 @@ Session ImportCsvTable(const CsvTable& t, const ImportMap& map, const std::files
       feet[f]->cop_ap_m[i] = loaded ? p.y : kNaN;
     }
   }
+  if (any_cop && map.max_cop_to_foot_m) {
+    // A foot's CoP lies under that foot; farther samples are combined or
+    // corrupt CoPs of the other belt or both feet.
+    const char* heels[2] = {"LHEE", "RHEE"};
+    const char* toes[2] = {"LTOE", "RTOE"};
+    for (int f = 0; f < 2; ++f) {
+      if (!map.cop[f].present()) continue;
+      const MarkerTrajectory* heel = RoleMarker(s.markers, roles, heels[f]);
+      const MarkerTrajectory* toe = RoleMarker(s.markers, roles, toes[f]);
+      if (!heel) {
+        report->notes.push_back(std::string("cop.max_distance_to_foot_m: no ") + heels[f] +
+                                " marker, " + (f == 0 ? "left" : "right") + " CoP kept unchecked");
+        continue;
+      }
+      size_t dropped = 0, loaded = 0;
+      for (size_t i = 0; i < n; ++i) {
+        if (std::isnan(feet[f]->cop_ml_m[i])) continue;
+        ++loaded;
+        const double d = DistanceToSegment(feet[f]->cop_ml_m[i], feet[f]->cop_ap_m[i],
+                                           heel->position_m[i], toe ? toe->position_m[i] : Vec3{});
+        if (!(d <= *map.max_cop_to_foot_m)) {
+          feet[f]->cop_ml_m[i] = feet[f]->cop_ap_m[i] = kNaN;
+          ++dropped;
+        }
+      }
+      std::ostringstream msg;
+      msg << (f == 0 ? "left" : "right") << " CoP: " << dropped << " of " << loaded
+          << " loaded samples farther than " << *map.max_cop_to_foot_m
+          << " m from the foot markers dropped (NaN)";
+      report->notes.push_back(msg.str());
+    }
+  }
   if (any_cop) {
     s.cop.time_s = time;
     for (FootCop* f : feet) {

@@ -146,6 +146,9 @@ TEST(ImportMap, ErrorsNameLineColumnAndKey) {
   e = ErrorOf("[markers.LHEE]\nx = \"a\"\ny = \"b\"\nz = \"c\"\nunit = \"cm\"\n");
   EXPECT_NE(e.find("markers.LHEE.unit: 'cm'"), std::string::npos) << e;
 
+  e = ErrorOf("[cop]\nmax_distance_to_foot_m = 3\n");
+  EXPECT_NE(e.find("cop.max_distance_to_foot_m"), std::string::npos) << e;
+
   e = ErrorOf("format = \"c3d\"\n[plates\n");
   EXPECT_NE(e.find("map.toml:2:"), std::string::npos) << e;  // TOML syntax error
 }

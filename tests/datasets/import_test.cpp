@@ -280,6 +280,18 @@ left_toe_off = "lto"
   EXPECT_EQ(s.recorded_events[1].kind, EventKind::kToeOff);
   EXPECT_NEAR(s.meta.speed_m_per_s, 0.8, 1e-12);
 
+  // CoP samples not under the foot are dropped when the map asks: the CoP
+  // is hypot(0.02, 0.005) = 0.0206 m from the heel here.
+  ImportMap near = map;
+  near.max_cop_to_foot_m = 0.03;
+  EXPECT_NEAR(ImportRecording(dir / "trial.csv", near).cop.left.cop_ap_m[3], 0.096, 1e-12);
+  near.max_cop_to_foot_m = 0.02;
+  ImportReport near_report;
+  EXPECT_TRUE(std::isnan(ImportRecording(dir / "trial.csv", near, &near_report).cop.left.cop_ap_m[3]));
+  bool noted = false;
+  for (const auto& n : near_report.notes) noted |= n.find("left CoP: 25 of 25 loaded samples") == 0;
+  EXPECT_TRUE(noted);
+
   // A column the map names but the table lacks.
   ImportMap bad = map;
   bad.csv_markers["LHEE"].lab_xyz[1] = "hy_missing";

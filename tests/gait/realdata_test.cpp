@@ -24,9 +24,11 @@
 #include "datasets/force_plate.h"
 #include "datasets/import.h"
 #include "datasets/units.h"
+#include "gait/analysis.h"
 #include "gait/com.h"
 #include "gait/events.h"
 #include "gait/lyapunov.h"
+#include "gait/stability.h"
 #include "gait/stride_normalise.h"
 
 namespace ankletune {
@@ -367,6 +369,63 @@ TEST(RealDataMoore, LyapunovFromFewerThan150Strides) {
   std::printf("Moore ML CoM velocity: %zu strides (fewer than 150), window %zu strides, "
               "lambda_S = %.3f /stride, lambda_L = %.3f /stride; %s\n",
               n_strides, w.window_strides, w.lambda_s.mean, w.lambda_l.mean, w.reduction.c_str());
+}
+
+
+// The library pipeline (gait/analysis.h + gait/stability.h) on the imported
+// Moore session: l, CoM/XcoM and MOS per step, Lyapunov with the reduction
+// to the strides the 60 s trial holds.
+TEST(RealDataMoore, StabilityMeasuresPerStep) {
+  SKIP_IF_ABSENT("moore2013_UnpertPre_data.csv");
+  const Imported im = Import("moore2013_UnpertPre_data.csv", "moore2013_treadmill.toml");
+  gait::AnalysisOptions options;
+  options.events = gait::EventMethod::kForceMat;
+  options.strides.drop_first = 0;  // 60 s: every stride counts
+  const gait::SessionAnalysis analysis = gait::RunAnalysis(im.session, options);
+  EXPECT_GE(analysis.report[0].kept, 30u);
+  EXPECT_LT(analysis.report[0].kept, 150u);
+  const gait::StabilityResult st = gait::ComputeStability(analysis);
+  ASSERT_TRUE(st.l_m.has_value()) << st.com_error;
+  EXPECT_GT(*st.l_m, 0.8);
+  EXPECT_LT(*st.l_m, 1.1);
+  // The recording's right-belt CoP column is not under the right foot (see
+  // the map): the import drops nearly all of it and says so; MOS per step is
+  // checked on the left side, whose CoP is clean.
+  bool right_dropped = false;
+  for (const auto& note : im.report.notes) {
+    right_dropped |= note.rfind("right CoP: ", 0) == 0 && note.find(" dropped") != std::string::npos;
+  }
+  EXPECT_TRUE(right_dropped);
+  size_t right_loaded = 0;
+  for (double v : im.session.cop.right.cop_ml_m) right_loaded += !std::isnan(v);
+  EXPECT_LT(right_loaded, im.session.cop.size() / 20);
+  for (int side = 0; side < 1; ++side) {
+    ASSERT_TRUE(st.mos[static_cast<size_t>(side)].has_value()) << st.mos_error;
+    const auto& m = *st.mos[static_cast<size_t>(side)];
+    EXPECT_GE(m.ml_m.size(), 30u);
+    for (size_t k = 0; k < m.ml_m.size(); ++k) {
+      // ML margin: a distance within the base of support's reach (< 0.25 m);
+      // AP margin: the CoP ranges over the foot ahead of and behind the
+      // XcoM, so it is positive and below a step length.
+      EXPECT_GE(m.ml_m[k], 0.0);
+      EXPECT_LT(m.ml_m[k], 0.25);
+      EXPECT_GT(m.ap_m[k], 0.0);
+      EXPECT_LT(m.ap_m[k], 1.0);
+    }
+  }
+  // Lyapunov: every direction computed from the strides there are, the
+  // reduction stated.
+  for (size_t d = 0; d < 3; ++d) {
+    const auto& ly = st.lyapunov[d];
+    ASSERT_TRUE(ly.result.has_value()) << gait::kDirectionNames[d] << ": " << ly.error << st.lyapunov_error;
+    EXPECT_LT(ly.result->window_strides, 150u);
+    EXPECT_LE(ly.result->window_strides, ly.result->n_strides);
+    EXPECT_FALSE(ly.result->reduction.empty());
+    EXPECT_GT(ly.result->lambda_s.mean, ly.result->lambda_l.mean);
+    std::printf("Moore %s: %zu strides (< 150: %s), lambda_S %.3f, lambda_L %.3f /stride\n",
+                gait::kDirectionNames[d], ly.result->n_strides, ly.result->reduction.c_str(),
+                ly.result->lambda_s.mean, ly.result->lambda_l.mean);
+  }
 }
 
 }  // namespace
