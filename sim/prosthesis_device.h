@@ -63,6 +63,10 @@ class ProsthesisDevice {
   // rate; returns the spring moment (plantarflexion positive) to apply.
   double Step(double dt_s, double ankle_angle_rad, double tibia_rate_rad_per_s);
 
+  // The operator's acknowledgement of latched faults (controllers/ keeps
+  // admittance mode on the TC fallback until then).
+  void ClearFaults() { controller_.ClearFaults(); faults_ = 0; }
+
   const DeviceSample& last() const { return last_; }
   double motor_position_m() const { return x_m_; }
   double peak_power_w() const { return peak_power_w_; }

@@ -141,6 +141,10 @@ SimulationResult Simulate(const SimulationConfig& config, const ProgressCallback
     summary.fell_in_warmup = !recording;
   };
   auto start_recording = [&]() {
+    // The device is now fully in charge: faults latched while it was being
+    // ramped in (the biological ankle may leave its plausibility range) are
+    // acknowledged, as the operator would before a trial.
+    device.ClearFaults();
     recording = true;
     t0 = d->time;
     com_y0 = d->subtree_com[3 * pelvis + 1];

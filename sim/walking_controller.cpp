@@ -17,6 +17,7 @@ constexpr double kStrikeForceN = 40.0;
 constexpr double kMinSwingFraction = 0.7;  // of the planned swing time
 constexpr double kMaxSwingFraction = 2.0;
 constexpr double kMinStepWidthM = 0.10;
+constexpr double kSpeedFilterS = 0.7;  // about half a stride
 constexpr double kMaxStepWidthM = 0.40;
 
 // Joint PD gains (N·m/rad, N·m·s/rad).
@@ -111,6 +112,7 @@ WalkingController::WalkingController(const mjModel* m, const WalkerGeometry& geo
   noisy_width_m_ = opt_.step_half_width_m;
   noisy_swing_s_ = opt_.swing_time_s;
   noisy_lean_rad_ = opt_.trunk_lean_rad;
+  filtered_speed_m_per_s_ = opt_.speed_m_per_s;
 }
 
 void WalkingController::SetInitialPose(const mjModel* m, mjData* d) {
@@ -177,7 +179,6 @@ void WalkingController::StartSwing(const mjData* d) {
 }
 
 void WalkingController::Step(const mjModel* m, mjData* d, const FootLoad feet[2]) {
-  (void)m;
   const double t = d->time;
   const int sw = 1 - stance_;
   if (phase_ == Phase::kDoubleSupport) {
@@ -208,7 +209,12 @@ void WalkingController::Step(const mjModel* m, mjData* d, const FootLoad feet[2]
   const double up[3] = {R[2], R[5], R[8]};
   const double pitch_fwd = std::atan2(up[1], up[2]);
   const double roll = std::atan2(up[0], up[2]);
-  const double torso[3] = {kTorsoKp * (pitch_fwd - noisy_lean_rad_) - kTorsoKd * w[0],
+  // SIMBICON's speed control: lean the trunk forward when slow.
+  filtered_speed_m_per_s_ += (vcom[1] - filtered_speed_m_per_s_) * (m->opt.timestep / kSpeedFilterS);
+  const double lean_rad = std::clamp(
+      noisy_lean_rad_ + opt_.lean_speed_gain_rad_s_per_m * (opt_.speed_m_per_s - filtered_speed_m_per_s_),
+      -0.05, 0.3);
+  const double torso[3] = {kTorsoKp * (pitch_fwd - lean_rad) - kTorsoKd * w[0],
                            -kTorsoRollKp * roll - kTorsoRollKd * w[1],
                            0.0};  // yaw: held by the stance foot's friction
 

@@ -14,7 +14,8 @@
 //     x_land = x_com + side * w0 + c_vx v_x + c_px x_com  (lateral balance)
 //   mapped to hip/knee targets by leg_ik.h and tracked by joint PD.
 // - A slow integral on the stride-mean speed adapts d0_y so the walker keeps
-//   the belt speed.
+//   the belt speed, and the trunk leans forward in proportion to a speed
+//   deficit (SIMBICON's speed control).
 // - Right ankle: a biological ankle model, a stance spring-damper about a
 //   neutral angle that shifts to plantarflexion in push-off, and a swing PD
 //   that keeps the foot level with the toes slightly up for heel strike.
@@ -39,12 +40,13 @@ struct WalkingOptions {
   double swing_time_s = 0.48;
   double double_support_s = 0.16;
   double step_half_width_m = 0.08;     // w0
-  double placement_speed_gain_s = 0.5;   // c_v
+  double placement_speed_gain_s = 0.4;   // c_v
   double lateral_velocity_gain_s = 0.3; // c_vx
   double lateral_position_gain = 0.3;    // c_px
   double speed_integral_gain = 0.08;     // d0_y change per (m/s error · step)
-  double clearance_m = 0.07;   // lowest foot point above the belt at mid-swing
+  double clearance_m = 0.09;   // lowest foot point above the belt at mid-swing
   double trunk_lean_rad = 0.05;
+  double lean_speed_gain_rad_s_per_m = 0.3;  // extra lean per m/s below the speed
   double noise_scale = 1.0;   // 0 gives a deterministic, noise-free walker
   bool IsValid(std::string* error) const;
 };
@@ -115,6 +117,7 @@ class WalkingController {
   double noisy_lean_rad_ = 0.05;
   double stride_distance_start_y_ = 0.0;
   double step_start_time_s_ = 0.0;
+  double filtered_speed_m_per_s_ = 0.0;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
 };
