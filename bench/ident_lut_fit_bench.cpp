@@ -6,6 +6,8 @@
 // outliers of 20 N·m, 1 N·m hysteresis).
 #include <benchmark/benchmark.h>
 
+#include <cstdio>
+
 #include "controllers/sea_geometry.h"
 #include "datasets/synth/sweep_generator.h"
 #include "ident/lut_fit.h"
@@ -39,10 +41,11 @@ void BM_FitLut(benchmark::State& state) {
   for (auto _ : state) {
     const ankletune::ident::LutFitResult r = ankletune::ident::FitLut(sweeps, options);
     rms = r.report.rms_nm;
-    benchmark::DoNotOptimize(rms);
+    benchmark::DoNotOptimize(r.lut1.values[0]);
   }
   state.counters["samples"] = static_cast<double>(state.range(0));
-  state.counters["rms_nm"] = rms;
+  state.counters["rms_mnm"] = benchmark::Counter(1e3 * rms);  // inlier residual RMS, mN·m
+  std::fprintf(stderr, "%lld samples: inlier rms %.4f N·m\n", static_cast<long long>(state.range(0)), rms);
 }
 BENCHMARK(BM_FitLut)->Arg(10000)->Arg(100000)->Arg(200000)->Arg(1000000)
     ->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime()->Iterations(1);
