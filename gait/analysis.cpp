@@ -263,6 +263,23 @@ json AnalyzeSession(const datasets::Session& session, const AnalysisOptions& opt
                              {"mean_diff_ms", 1e3 * r.mean_diff_s}});
       }
     }
+    // Events recorded with the session (events.csv: C3D imports,
+    // simulations) are the reference a lab trusts: compare against them too.
+    if (!session.recorded_events.empty()) {
+      const GaitEvents recorded = FromRecorded(session.recorded_events);
+      for (const EventAgreement& r : CompareEvents(a.method, a.events, a.method, recorded)) {
+        agreement.push_back({{"reference", ToString(r.a)},
+                             {"other", "recorded"},
+                             {"side", r.side},
+                             {"kind", r.kind},
+                             {"n_reference", r.n_a},
+                             {"n_other", r.n_b},
+                             {"matched", r.matched},
+                             {"median_abs_diff_ms", 1e3 * r.median_abs_diff_s},
+                             {"max_abs_diff_ms", 1e3 * r.max_abs_diff_s},
+                             {"mean_diff_ms", 1e3 * r.mean_diff_s}});
+      }
+    }
     if (options.events && *options.events == EventMethod::kProsthesisLog) {
       out["warnings"].push_back(
           "--events prosthesis finds events on the prosthetic side only; the other side has no "

@@ -109,6 +109,7 @@ TEST(QuasiStiffnessAnalysis, ProsthesisEventsAgreeWithForceMat) {
   datasets::synth::SessionGeneratorOptions g;
   g.strides = 60;
   g.seed = 8;
+  g.record_events = true;
   const auto gen = datasets::synth::GenerateSession(g);
   gait::AnalysisOptions o = Options();
   o.events = gait::EventMethod::kProsthesisLog;
@@ -116,14 +117,20 @@ TEST(QuasiStiffnessAnalysis, ProsthesisEventsAgreeWithForceMat) {
   const nlohmann::json an = gait::AnalyzeSession(gen.session, o);
   ExpectStiffness(an["quasi_stiffness"],
                   datasets::units::NmPerRadToNmPerDeg(gen.truth.quasi_stiffness_nm_per_rad));
-  bool compared = false;
+  bool compared = false, recorded = false;
   for (const auto& row : an["event_agreement"]) {
+    if (row["other"] == "recorded" && row["side"] == "left") {
+      recorded = true;
+      EXPECT_LE(row["median_abs_diff_ms"].get<double>(), 10.0) << row.dump();
+      EXPECT_GE(row["matched"].get<size_t>() + 1, row["n_reference"].get<size_t>());
+    }
     if (row["other"] == "forcemat" && row["side"] == "left") {
       compared = true;
       EXPECT_LE(row["median_abs_diff_ms"].get<double>(), 10.0) << row.dump();
     }
   }
   EXPECT_TRUE(compared);
+  EXPECT_TRUE(recorded);
 }
 
 }  // namespace
