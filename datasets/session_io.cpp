@@ -133,9 +133,15 @@ bool SessionReadOptions::IsValid(std::string* error) const {
 }
 
 ProsthesisLog ReadProsthesisCsv(const fs::path& path, double expected_rate_hz,
-                                const SessionReadOptions& options) {
+                                const SessionReadOptions& options, bool device_log) {
   CsvReadOptions csv;
-  csv.allow_empty_cells = false;  // the device logs every sample
+  if (device_log) {
+    csv.allow_empty_cells = false;  // the device logs every sample
+  } else {
+    // A biological ankle (controller kind "none", e.g. an imported lab
+    // trial) has angle and moment but no motor or gyro: those may be empty.
+    csv.columns_requiring_values = {"time_s", "ankle_angle_deg", "ankle_moment_nm"};
+  }
   const CsvTable t = ReadCsv(path, csv);
   ProsthesisLog log;
   const auto& time = RequireColumn(t, {"time", "s"});
@@ -291,7 +297,8 @@ Session ReadSession(const fs::path& dir, const SessionReadOptions& options) {
 
   const fs::path prosthesis = dir / "prosthesis.csv";
   if (fs::exists(prosthesis)) {
-    s.prosthesis = ReadProsthesisCsv(prosthesis, s.meta.prosthesis_rate_hz, options);
+    s.prosthesis = ReadProsthesisCsv(prosthesis, s.meta.prosthesis_rate_hz, options,
+                                     s.meta.controller.kind != ControllerKind::kNone);
   } else if (s.meta.controller.kind != ControllerKind::kNone) {
     throw InputError(prosthesis.string() + ": missing file (required when session.toml "
                      "[controller] kind is \"" + ToString(s.meta.controller.kind) +

@@ -66,7 +66,8 @@ std::string FormatSessionMeta(const SessionMeta& meta);
 // <= 0 to skip it).
 ProsthesisLog ReadProsthesisCsv(const std::filesystem::path& path,
                                 double expected_rate_hz,
-                                const SessionReadOptions& options = {});
+                                const SessionReadOptions& options = {},
+                                bool device_log = true);
 MarkerSet ReadMarkersCsv(const std::filesystem::path& path, double expected_rate_hz,
                          const SessionReadOptions& options = {});
 CopTrack ReadCopCsv(const std::filesystem::path& path, double expected_rate_hz,

@@ -208,6 +208,31 @@ TEST_F(SessionValidationTest, EmptyCellWhereTheDeviceLogsEverySample) {
                      "empty cell");
 }
 
+// A biological ankle (controller "none", e.g. an imported lab trial) logs
+// angle and moment but no motor position or gyro: those cells may be empty
+// and read as NaN; angle and moment may not.
+TEST_F(SessionValidationTest, EmptyMotorAndGyroCellsAllowedWithoutAProsthesis) {
+  const std::string line4 = Line(File("prosthesis.csv"), 4);
+  std::vector<std::string> cells;
+  size_t start = 0;
+  for (size_t comma; (comma = line4.find(',', start)) != std::string::npos; start = comma + 1) {
+    cells.push_back(line4.substr(start, comma - start));
+  }
+  cells.push_back(line4.substr(start));
+  ASSERT_EQ(cells.size(), 5u);
+  const std::string no_device = cells[0] + "," + cells[1] + ",," + cells[3] + ",";
+  ReplaceInFile(File("prosthesis.csv"), line4, no_device);
+  EXPECT_INPUT_ERROR(ReadSession(dir_), "prosthesis.csv:4:", "empty cell");
+  ReplaceInFile(File("session.toml"), "kind = 'tibia'", "kind = 'none'");
+  const Session s = ReadSession(dir_);
+  EXPECT_TRUE(std::isnan(s.prosthesis.motor_position_m[2]));
+  EXPECT_TRUE(std::isnan(s.prosthesis.tibia_gyro_rad_per_s[2]));
+  EXPECT_FALSE(std::isnan(s.prosthesis.ankle_angle_rad[2]));
+  const std::string no_angle = cells[0] + ",,," + cells[3] + ",";
+  ReplaceInFile(File("prosthesis.csv"), no_device, no_angle);
+  EXPECT_INPUT_ERROR(ReadSession(dir_), "prosthesis.csv:4: column 'ankle_angle_deg'");
+}
+
 TEST_F(SessionValidationTest, NonIncreasingTimeStamps) {
   // Line 12 holds t = 0.10 s; make it 0.05 s (before line 11's 0.09 s).
   ReplaceInFile(File("markers.csv"), "\n0.100000,", "\n0.050000,");
