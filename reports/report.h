@@ -1,0 +1,46 @@
+// `ankletune report`: figures (through gnuplot, reports/gnuplot.h) and the
+// paper's tables (reports/tables.h) for a set of result directories,
+// written as DIR/report.html (self-contained: SVG inline, PNG as data URIs,
+// no network), DIR/report.md and DIR/figures/<name>.{svg,png}, all through
+// one AtomicDirectory. Figures follow the paper's conventions: solid stance,
+// dashed swing, markers at foot strike and at 20 % and 85 % of stance (the
+// window of the quasi-stiffness, Methods), one colour per controller across
+// all figures. A figure whose inputs are missing is skipped with a note.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "reports/gnuplot.h"
+#include "reports/result_set.h"
+
+namespace ankletune::reports {
+
+struct ReportOptions {
+  double alpha = 0.01;            // * = p < alpha (paper: 0.01)
+  std::string gnuplot = "gnuplot";
+  std::string title = "ankletune report";
+  bool IsValid(std::string* error) const;
+};
+
+struct ReportContent {
+  std::vector<Figure> figures;
+  std::vector<std::string> notes;       // skipped figures and why
+  std::string markdown;                 // tables (report.md)
+  std::string tables_html;
+};
+
+// Colour of a controller label, stable across figures: the i-th label of
+// the sorted set of all labels gets palette entry i.
+std::string ControllerColour(const std::string& controller, const std::vector<std::string>& all);
+
+// Figures and tables for the results (no files written).
+ReportContent BuildReport(const std::vector<ResultDir>& results, const ReportOptions& options = {});
+
+// Builds and writes the report into `out` (replaced atomically). Throws
+// datasets::InputError for bad options, std::runtime_error if gnuplot fails.
+void WriteReport(const std::vector<ResultDir>& results, const std::filesystem::path& out,
+                 const ReportOptions& options = {});
+
+}  // namespace ankletune::reports

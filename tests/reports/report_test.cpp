@@ -1,0 +1,188 @@
+#include "reports/report.h"
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "datasets/atomic_file.h"
+#include "datasets/input_error.h"
+#include "tests/reports/report_fixture.h"
+
+namespace ankletune::reports {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path Root() {
+  static const fs::path root = [] {
+    const fs::path r = fs::temp_directory_path() / "ankletune_reports_report";
+    fs::remove_all(r);
+    fs::create_directories(r);
+    return r;
+  }();
+  return root;
+}
+
+// lut.json + fit_report.json with a plane M = 2 x + 0.5 y on a 4 x 3 grid.
+fs::path WriteLutDir() {
+  const fs::path d = Root() / "lut";
+  fs::create_directories(d);
+  nlohmann::json lut;
+  lut["lut1"]["x"] = {0.0, 1.0, 2.0, 3.0};
+  lut["lut1"]["y"] = {-10.0, 0.0, 10.0};
+  for (double x : {0.0, 1.0, 2.0, 3.0})
+    for (double y : {-10.0, 0.0, 10.0}) {
+      lut["lut1"]["moment_nm"].push_back(2.0 * x + 0.5 * y);
+      lut["lut1"]["std_err_nm"].push_back(0.1 + 0.01 * x);
+      lut["lut1"]["covered"].push_back(x < 3.0);
+    }
+  datasets::WriteFileAtomic(d / "lut.json", lut.dump());
+  nlohmann::json fit;
+  fit["cv_curve"] = nlohmann::json::parse(R"([{"weight": 1, "cv_rms_nm": 0.6}, {"weight": 10, "cv_rms_nm": 0.5}, {"weight": 100, "cv_rms_nm": 0.55}])");
+  fit["inversion_max_err_nm"] = 0.006;
+  datasets::WriteFileAtomic(d / "fit_report.json", fit.dump());
+  return d;
+}
+
+// A result.json: a search over a bowl J = (K_d - 15)^2 / 100 + (K - 1.5)^2.
+fs::path WriteTuningDir() {
+  const fs::path d = Root() / "tune";
+  fs::create_directories(d);
+  nlohmann::json run;
+  int i = 0;
+  for (double kd : {10.0, 15.0, 20.0})
+    for (double k : {1.0, 1.5, 2.0}) {
+      const double j = (kd - 15) * (kd - 15) / 100 + (k - 1.5) * (k - 1.5) + 1e-3;
+      run["history"].push_back({{"index", i++}, {"K_d_nm_per_deg", kd}, {"K", k}, {"cost", j}, {"ok", true}});
+    }
+  run["optimum"] = {{"K_d_nm_per_deg", 15.0}, {"K", 1.5}};
+  run["cost"] = {{"start", 0.5}, {"tuned", 0.001}};
+  nlohmann::json r;
+  r["runs"] = nlohmann::json::array({run});
+  datasets::WriteFileAtomic(d / "result.json", r.dump());
+  return d;
+}
+
+struct Reports : ::testing::Test {
+  static void SetUpTestSuite() {
+    analysis_ = new fs::path(testing::WriteAnalysisDir(Root()));
+    comparison_ = new fs::path(testing::WriteComparisonDir(Root()));
+    lut_ = new fs::path(WriteLutDir());
+    tune_ = new fs::path(WriteTuningDir());
+  }
+  static std::vector<ResultDir> All() {
+    return {DetectResults(*analysis_), DetectResults(*comparison_), DetectResults(*lut_), DetectResults(*tune_)};
+  }
+  static fs::path* analysis_;
+  static fs::path* comparison_;
+  static fs::path* lut_;
+  static fs::path* tune_;
+};
+fs::path* Reports::analysis_ = nullptr;
+fs::path* Reports::comparison_ = nullptr;
+fs::path* Reports::lut_ = nullptr;
+fs::path* Reports::tune_ = nullptr;
+
+int CountLines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+TEST_F(Reports, StanceSwingSplitAndControllerColourKept) {
+  const ReportContent c = BuildReport({DetectResults(*analysis_)});
+  const Figure* ma = nullptr;
+  const Figure* qs = nullptr;
+  for (const auto& f : c.figures) {
+    if (f.name.find("moment_angle") != std::string::npos) ma = &f;
+    if (f.name.find("quasi_stiffness") != std::string::npos) qs = &f;
+  }
+  ASSERT_NE(ma, nullptr);
+  ASSERT_NE(qs, nullptr);
+  // 101 cycle points, stance ends at 60 %: points 0..60 stance, 60..100 swing.
+  EXPECT_EQ(CountLines(ma->data.at(ma->name + "_stance.dat")), 61);
+  EXPECT_EQ(CountLines(ma->data.at(ma->name + "_swing.dat")), 41);
+  EXPECT_EQ(CountLines(ma->data.at(ma->name + "_markers.dat")), 3);
+  EXPECT_NE(ma->commands.find("dt 2"), std::string::npos);  // swing dashed
+  // Same controller, same colour in both figures; K_d = 15 drawn dashed.
+  const std::string label = DetectResults(*analysis_).analysis["session"]["controller"].get<std::string>() + " 15";
+  const std::string colour = ControllerColour(label, {label});
+  EXPECT_NE(ma->commands.find(colour), std::string::npos);
+  EXPECT_NE(qs->commands.find(colour), std::string::npos);
+  EXPECT_NE(qs->commands.find("15 w l dt 2"), std::string::npos) << qs->commands;
+  // The missing divergence curves are a note, not an empty frame.
+  bool noted = false;
+  for (const auto& n : c.notes) noted |= n.find("Divergence") != std::string::npos;
+  EXPECT_TRUE(noted);
+}
+
+TEST(ControllerColour, StableAcrossCallsAndDistinct) {
+  const std::vector<std::string> all{"TC", "AC 10", "AC 15"};
+  EXPECT_EQ(ControllerColour("TC", all), ControllerColour("TC", {"AC 15", "TC", "AC 10"}));
+  EXPECT_NE(ControllerColour("TC", all), ControllerColour("AC 10", all));
+  EXPECT_NE(ControllerColour("AC 15", all), ControllerColour("AC 10", all));
+}
+
+TEST_F(Reports, WritesHtmlMarkdownAndFigures) {
+  const fs::path out = Root() / "out";
+  WriteReport(All(), out);
+  const std::string html = datasets::ReadFile(out / "report.html");
+  const std::string md = datasets::ReadFile(out / "report.md");
+  EXPECT_NE(html.find("<table class=\"paper\">"), std::string::npos);
+  EXPECT_NE(md.find("| Subject"), std::string::npos);
+  EXPECT_NE(md.find("Average"), std::string::npos);
+  EXPECT_EQ(html.find("http://www.w3.org/Graphics"), std::string::npos);  // no DOCTYPE inside HTML
+  EXPECT_EQ(html.find("<link"), std::string::npos);                      // nothing fetched
+  EXPECT_EQ(html.find("src=\"http"), std::string::npos);
+  size_t figures = 0;
+  for (size_t p = html.find("<figure "); p != std::string::npos; p = html.find("<figure ", p + 1)) ++figures;
+  EXPECT_GE(figures, 10u);
+  for (const auto& e : fs::directory_iterator(out / "figures")) {
+    if (e.path().extension() == ".svg") {
+      EXPECT_TRUE(fs::exists(fs::path(e.path()).replace_extension(".png")));
+    }
+  }
+  EXPECT_THROW(WriteReport(All(), Root() / "bad", ReportOptions{2.0}), datasets::InputError);
+  EXPECT_FALSE(fs::exists(Root() / "bad"));
+}
+
+// Headless Debian chromium opens the report: every inline SVG has plotted
+// paths, every <img> decoded (naturalWidth > 0, recorded by the report's
+// own script into data attributes), the tables are in the DOM, and a
+// screenshot is written.
+TEST_F(Reports, RendersInHeadlessChromium) {
+  const char* chromium = "/usr/bin/chromium";
+  if (!fs::exists(chromium)) GTEST_SKIP() << "no /usr/bin/chromium: add `chromium` via scripts/setup to run this test";
+  const fs::path out = Root() / "browser";
+  WriteReport(All(), out);
+  const fs::path profile = Root() / "chromium_profile";
+  fs::remove_all(profile);
+  const std::string flags = std::string(chromium) +
+      " --headless --no-sandbox --disable-gpu --disable-quic --no-first-run --disable-background-networking"
+      " --disable-component-update --disable-sync --virtual-time-budget=5000 --user-data-dir=" + profile.string();
+  const fs::path dom = Root() / "dom.html";
+  const fs::path png = Root() / "screenshot.png";
+  ASSERT_EQ(std::system((flags + " --dump-dom file://" + (out / "report.html").string() + " > " + dom.string() + " 2>/dev/null").c_str()), 0);
+  ASSERT_EQ(std::system((flags + " --window-size=1100,2000 --screenshot=" + png.string() + " file://" + (out / "report.html").string() + " > /dev/null 2>&1").c_str()), 0);
+  const std::string d = datasets::ReadFile(dom);
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(d, m, std::regex("data-images-ok=\"(\\d+)/(\\d+)\""))) << d.substr(0, 500);
+  EXPECT_EQ(m[1], m[2]);
+  EXPECT_GE(std::stoi(m[2]), 10);
+  ASSERT_TRUE(std::regex_search(d, m, std::regex("data-svgs-with-paths=\"(\\d+)/(\\d+)\"")));
+  EXPECT_EQ(m[1], m[2]);
+  EXPECT_GE(std::stoi(m[2]), 10);
+  EXPECT_NE(d.find("<table class=\"paper\">"), std::string::npos);
+  EXPECT_NE(d.find("Margin of stability"), std::string::npos);
+  const std::string shot = datasets::ReadFile(png);
+  ASSERT_GT(shot.size(), 1000u);
+  EXPECT_EQ(shot.substr(1, 3), "PNG");
+}
+
+}  // namespace
+}  // namespace ankletune::reports
