@@ -36,12 +36,18 @@ void Setup(CLI::App& root) {
   cmd->add_option("job", args->job, "job file (TOML)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--out", args->out, "output directory (one sub-directory per stage)")->required();
   cmd->add_flag("--force", args->force, "run every stage even when its stamp matches");
-  cmd->callback([args] {
+  CLI::App* app_root = &root;
+  cmd->callback([args, app_root] {
     RunJobOptions o;
     o.job_file = args->job;
     o.out_dir = args->out;
     o.binary = SelfExecutable();
     o.force = args->force;
+    try {
+      app_root->get_subcommand("report");
+    } catch (const CLI::OptionNotFound&) {
+      o.report_available = false;
+    }
     o.print = [](const std::string& line) {
       std::printf("%s\n", line.c_str());
       std::fflush(stdout);

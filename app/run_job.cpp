@@ -343,7 +343,8 @@ std::vector<StageOutcome> RunJob(const RunJobOptions& options) {
     throw InputError(job.string() + ":" + std::to_string(e.source().begin.line) + ":" +
                      std::to_string(e.source().begin.column) + ": " + std::string(e.description()));
   }
-  CheckKeys(root, {"generate", "fit_lut", "analyze", "compare", "tune", "export", "push"}, job, "");
+  CheckKeys(root, {"generate", "fit_lut", "analyze", "compare", "tune", "export", "push", "report"},
+            job, "");
   if (!fs::exists(o.binary)) throw InputError(o.binary.string() + ": ankletune binary not found");
 
   const toml::table* gen = SubTable(root, "generate", job);
@@ -353,6 +354,8 @@ std::vector<StageOutcome> RunJob(const RunJobOptions& options) {
   const toml::table* tun = SubTable(root, "tune", job);
   const toml::table* exp = SubTable(root, "export", job);
   const toml::table* psh = SubTable(root, "push", job);
+  const toml::table* rep = SubTable(root, "report", job);
+  if (rep) CheckKeys(*rep, {"title", "alpha"}, job, "report");
 
   // Validate everything before any stage runs.
   GenerateSpec g;
@@ -437,8 +440,9 @@ std::vector<StageOutcome> RunJob(const RunJobOptions& options) {
   }
 
   // analyze
+  std::string analyze_hash, compare_hash;
   if (ana || (gen && (cmp || tun))) {
-    const std::string h = datasets::Fnv1a64Hex(version + "analyze\n" + TableText(ana) + sessions_hash);
+    const std::string h = analyze_hash = datasets::Fnv1a64Hex(version + "analyze\n" + TableText(ana) + sessions_hash);
     r.Stage("analyze", h, [&](const fs::path& dir) {
       for (const auto& s : sessions) {
         std::vector<std::string> a{"analyze", s.string(), "--out", (dir / s.filename()).string()};
@@ -450,7 +454,7 @@ std::vector<StageOutcome> RunJob(const RunJobOptions& options) {
 
   // compare
   if (cmp) {
-    const std::string h = datasets::Fnv1a64Hex(version + "compare\n" + TableText(cmp) + sessions_hash);
+    const std::string h = compare_hash = datasets::Fnv1a64Hex(version + "compare\n" + TableText(cmp) + sessions_hash);
     r.Stage("compare", h, [&](const fs::path& dir) {
       std::vector<std::string> a{"compare"};
       std::vector<std::string> base;
@@ -553,6 +557,31 @@ std::vector<StageOutcome> RunJob(const RunJobOptions& options) {
         r.Exec(dir, a, dir / (f.stem().string() + ".push.txt"));
       }
     });
+  }
+
+  // report (reports/; skipped when this build has no report command)
+  if (rep) {
+    const std::string h = datasets::Fnv1a64Hex(version + "report\n" + TableText(rep) + analyze_hash +
+                                               compare_hash + lut_hash + tune_hash);
+    const bool available = o.report_available;
+    if (!available) {
+      if (o.print) o.print("report: skipped (this ankletune has no report command)");
+    } else {
+      r.Stage("report", h, [&](const fs::path& dir) {
+        std::vector<std::string> a{"report"};
+        if (!analyze_hash.empty()) {
+          for (const auto& s : sessions) a.push_back((o.out_dir / "analyze" / s.filename()).string());
+        }
+        if (!compare_hash.empty()) a.push_back((o.out_dir / "compare" / "out").string());
+        if (!lut_hash.empty()) a.push_back((o.out_dir / "fit_lut" / "out").string());
+        if (!tune_hash.empty()) a.push_back(tune_out.string());
+        if (a.size() == 1) throw std::runtime_error("stage report: no results to report on");
+        a.insert(a.end(), {"--out", (dir / "out").string()});
+        if (rep->contains("title")) a.insert(a.end(), {"--title", Value<std::string>(*rep, "title", job, "report", "")});
+        if (rep->contains("alpha")) a.insert(a.end(), {"--alpha", FormatNumber(Value<double>(*rep, "alpha", job, "report", 0.01))});
+        r.Exec(dir, a);
+      });
+    }
   }
 
   // summary

@@ -47,6 +47,7 @@ struct RunJobOptions {
   std::filesystem::path out_dir;
   std::filesystem::path binary;   // the ankletune executable the stages run
   bool force = false;             // ignore stamps: run every stage
+  bool report_available = true;   // the binary has the `report` command
   std::function<void(const std::string&)> print;  // one line per stage
 };
 
