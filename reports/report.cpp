@@ -270,22 +270,34 @@ struct Builder {
 
   void Lut(const ResultDir& r) {
     const std::string src = r.path.filename().string();
-    const json* x = Path(r.lut, {"lut1", "x"});
-    const json* y = Path(r.lut, {"lut1", "y"});
+    // Axes are stored as {min, step, count} (ident/lut.h) or as node lists.
+    auto axis = [](const json* a) {
+      std::vector<double> v;
+      if (a && a->is_array()) {
+        for (const json& e : *a) if (e.is_number()) v.push_back(e.get<double>());
+      } else if (a && a->is_object() && IsNum(a->value("min", json())) && IsNum(a->value("step", json())) &&
+                 a->value("count", json()).is_number_integer()) {
+        for (int i = 0; i < (*a)["count"].get<int>(); ++i)
+          v.push_back((*a)["min"].get<double>() + i * (*a)["step"].get<double>());
+      }
+      return v;
+    };
+    const std::vector<double> xs = axis(Path(r.lut, {"lut1", "x"}));
+    const std::vector<double> ys = axis(Path(r.lut, {"lut1", "y"}));
     const json* mnm = Path(r.lut, {"lut1", "moment_nm"});
-    if (!x || !y || !mnm || !x->is_array() || !y->is_array() || mnm->size() != x->size() * y->size()) {
-      Skip("LUT1 maps (" + src + ")", "lut.json has no lut1 grid of x.size × y.size values");
+    if (xs.empty() || ys.empty() || !mnm || mnm->size() != xs.size() * ys.size()) {
+      Skip("LUT1 maps (" + src + ")", "lut.json has no lut1 grid of x.count × y.count values");
       return;
     }
     auto grid = [&](const char* field) {
       const json* v = Path(r.lut, {"lut1", field});
-      if (!v || v->size() != x->size() * y->size()) return std::string();
+      if (!v || v->size() != xs.size() * ys.size()) return std::string();
       std::string d;
-      for (size_t ix = 0; ix < x->size(); ++ix) {
-        for (size_t iy = 0; iy < y->size(); ++iy) {
-          const json& e = (*v)[ix * y->size() + iy];
+      for (size_t ix = 0; ix < xs.size(); ++ix) {
+        for (size_t iy = 0; iy < ys.size(); ++iy) {
+          const json& e = (*v)[ix * ys.size() + iy];
           const double val = e.is_boolean() ? (e.get<bool>() ? 1.0 : 0.0) : (IsNum(e) ? e.get<double>() : std::numeric_limits<double>::quiet_NaN());
-          d += Fmt((*x)[ix].get<double>()) + " " + Fmt((*y)[iy].get<double>()) + " " + (std::isfinite(val) ? Fmt(val) : "NaN") + "\n";
+          d += Fmt(xs[ix]) + " " + Fmt(ys[iy]) + " " + (std::isfinite(val) ? Fmt(val) : "NaN") + "\n";
         }
         d += "\n";
       }
@@ -320,11 +332,8 @@ struct Builder {
     if (cv && cv->is_array() && !cv->empty()) {
       std::string d;
       for (const json& p : *cv) {
-        if (p.is_object()) {
-          std::vector<double> nums;
-          for (auto it = p.begin(); it != p.end(); ++it) if (IsNum(it.value())) nums.push_back(it.value().get<double>());
-          if (nums.size() >= 2) d += Fmt(nums[0]) + " " + Fmt(nums[1]) + "\n";
-        }
+        if (p.is_object() && IsNum(p.value("smoothness_weight", json())) && IsNum(p.value("cv_rms_nm", json())))
+          d += Fmt(p["smoothness_weight"].get<double>()) + " " + Fmt(p["cv_rms_nm"].get<double>()) + "\n";
       }
       if (!d.empty()) {
         Figure f;

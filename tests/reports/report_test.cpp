@@ -33,7 +33,7 @@ fs::path WriteLutDir() {
   const fs::path d = Root() / "lut";
   fs::create_directories(d);
   nlohmann::json lut;
-  lut["lut1"]["x"] = {0.0, 1.0, 2.0, 3.0};
+  lut["lut1"]["x"] = {{"min", 0.0}, {"step", 1.0}, {"count", 4}};
   lut["lut1"]["y"] = {-10.0, 0.0, 10.0};
   for (double x : {0.0, 1.0, 2.0, 3.0})
     for (double y : {-10.0, 0.0, 10.0}) {
@@ -43,7 +43,7 @@ fs::path WriteLutDir() {
     }
   datasets::WriteFileAtomic(d / "lut.json", lut.dump());
   nlohmann::json fit;
-  fit["cv_curve"] = nlohmann::json::parse(R"([{"weight": 1, "cv_rms_nm": 0.6}, {"weight": 10, "cv_rms_nm": 0.5}, {"weight": 100, "cv_rms_nm": 0.55}])");
+  fit["cv_curve"] = nlohmann::json::parse(R"([{"smoothness_weight": 1, "cv_rms_nm": 0.6}, {"smoothness_weight": 10, "cv_rms_nm": 0.5}, {"smoothness_weight": 100, "cv_rms_nm": 0.55}])");
   fit["inversion_max_err_nm"] = 0.006;
   datasets::WriteFileAtomic(d / "fit_report.json", fit.dump());
   return d;
