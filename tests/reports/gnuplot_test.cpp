@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include "datasets/atomic_file.h"
@@ -13,7 +15,7 @@ namespace ankletune::reports {
 namespace {
 
 std::filesystem::path Fresh(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("ankletune_reports_gp_" + name);
+  const auto d = std::filesystem::temp_directory_path() / ("ankletune_reports_gp_" + std::to_string(::getpid()) + "_" + name);
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;

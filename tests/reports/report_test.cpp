@@ -6,6 +6,8 @@
 #include <regex>
 #include <string>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -20,7 +22,8 @@ namespace fs = std::filesystem;
 
 fs::path Root() {
   static const fs::path root = [] {
-    const fs::path r = fs::temp_directory_path() / "ankletune_reports_report";
+    // One directory per process: ctest -j runs the TESTs of this file in parallel.
+    const fs::path r = fs::temp_directory_path() / ("ankletune_reports_report_" + std::to_string(::getpid()));
     fs::remove_all(r);
     fs::create_directories(r);
     return r;

@@ -4,6 +4,8 @@
 #include <fstream>
 #include <string>
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include "datasets/input_error.h"
@@ -12,7 +14,7 @@ namespace ankletune::reports {
 namespace {
 
 std::filesystem::path Fresh(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("ankletune_reports_rs_" + name);
+  const auto d = std::filesystem::temp_directory_path() / ("ankletune_reports_rs_" + std::to_string(::getpid()) + "_" + name);
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;
