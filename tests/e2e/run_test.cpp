@@ -146,7 +146,9 @@ TEST_F(RunJobTest, ChainsCachesAndRerunsOnlyDownstreamStages) {
   const Result second = RunAnkletune("run '" + job.string() + "' --out '" + out.string() + "'");
   ASSERT_EQ(second.exit_code, 0) << second.output;
   for (const auto& s : kStages) EXPECT_TRUE(Has(second.output, s + ": cached")) << s << "\n" << second.output;
-  if (report) EXPECT_TRUE(Has(second.output, "report: cached")) << second.output;
+  if (report) {
+    EXPECT_TRUE(Has(second.output, "report: cached")) << second.output;
+  }
 
   // A new generation number: only export and push run again.
   datasets::WriteFileAtomic(job, Job(2));
@@ -156,7 +158,9 @@ TEST_F(RunJobTest, ChainsCachesAndRerunsOnlyDownstreamStages) {
     const bool downstream = s == "export" || s == "push";
     EXPECT_TRUE(Has(third.output, s + (downstream ? ": ran" : ": cached"))) << s << "\n" << third.output;
   }
-  if (report) EXPECT_TRUE(Has(third.output, "report: cached")) << third.output;
+  if (report) {
+    EXPECT_TRUE(Has(third.output, "report: cached")) << third.output;
+  }
   EXPECT_TRUE(Has(datasets::ReadFile(out / "push" / "params.push.txt"), "generation 2"));
   EXPECT_TRUE(Has(datasets::ReadFile(out / "export" / "params.export.txt"), "generation 2"));
 }
