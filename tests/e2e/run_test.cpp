@@ -55,7 +55,7 @@ std::string Job(int generation) {
         "[tune]\nsource = \"logged\"\nevaluations = 8\nfresh_seeds = 2\n"
         "[tune.variables.K_d_nm_per_deg]\nlower = 8.0\nupper = 22.0\nstart = 15.0\n\n"
         "[export]\nformat = \"bin\"\nsubject = \"S1\"\ngeneration = " << generation << "\n\n"
-        "[push]\niface = \"sim\"\nlog = true\n\n[report]\ntitle = \"e2e\"\n";
+        "[push]\niface = \"sim\"\nlog = true\n";
   return os.str();
 }
 
@@ -97,13 +97,8 @@ TEST_F(RunJobTest, ChainsCachesAndRerunsOnlyDownstreamStages) {
     EXPECT_TRUE(fs::exists(out / s / "stamp.txt")) << s;
   }
 
-  // The report stage runs when the binary has the report command.
-  const bool report = Has(first.output, "report: ran");
-  EXPECT_TRUE(report || Has(first.output, "report: skipped")) << first.output;
-  if (report) {
-    EXPECT_TRUE(fs::exists(out / "report" / "out" / "report.html"));
-    EXPECT_TRUE(Has(datasets::ReadFile(out / "report" / "out" / "report.md"), "e2e"));
-  }
+  // No [report] table: the report stage must not run.
+  EXPECT_FALSE(Has(first.output, "report:")) << first.output;
 
   // Each stage's outputs.
   for (const char* session : {"tc_63", "ac10_63", "ac20_63"}) {
@@ -146,9 +141,6 @@ TEST_F(RunJobTest, ChainsCachesAndRerunsOnlyDownstreamStages) {
   const Result second = RunAnkletune("run '" + job.string() + "' --out '" + out.string() + "'");
   ASSERT_EQ(second.exit_code, 0) << second.output;
   for (const auto& s : kStages) EXPECT_TRUE(Has(second.output, s + ": cached")) << s << "\n" << second.output;
-  if (report) {
-    EXPECT_TRUE(Has(second.output, "report: cached")) << second.output;
-  }
 
   // A new generation number: only export and push run again.
   datasets::WriteFileAtomic(job, Job(2));
@@ -157,9 +149,6 @@ TEST_F(RunJobTest, ChainsCachesAndRerunsOnlyDownstreamStages) {
   for (const auto& s : kStages) {
     const bool downstream = s == "export" || s == "push";
     EXPECT_TRUE(Has(third.output, s + (downstream ? ": ran" : ": cached"))) << s << "\n" << third.output;
-  }
-  if (report) {
-    EXPECT_TRUE(Has(third.output, "report: cached")) << third.output;
   }
   EXPECT_TRUE(Has(datasets::ReadFile(out / "push" / "params.push.txt"), "generation 2"));
   EXPECT_TRUE(Has(datasets::ReadFile(out / "export" / "params.export.txt"), "generation 2"));
