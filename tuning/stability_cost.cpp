@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 namespace ankletune::tuning {
@@ -23,12 +24,17 @@ void Take(const nlohmann::json& j, const std::vector<std::string>& path, const s
   }
 }
 
+// λ relative to the baseline's. λ_L sits near zero (it may even be
+// negative on a short series), so the scale never drops below kLambdaFloor:
+// dividing by a baseline of 0.001 would turn noise into the whole cost.
 double Ratio(const GaitMetrics& m, const GaitMetrics& ref, const std::string& name) {
+  constexpr double kLambdaFloor_per_stride = 0.05;
   const auto a = m.find(name);
   const auto b = ref.find(name);
   if (a == m.end()) return 0.0;
-  if (b == ref.end() || !(std::abs(b->second) > 1e-12)) return a->second;
-  return a->second / b->second;
+  const double scale =
+      b == ref.end() ? 1.0 : std::max(std::abs(b->second), kLambdaFloor_per_stride);
+  return a->second / scale;
 }
 
 double Deficit(const GaitMetrics& m, const GaitMetrics& ref, const std::string& name) {

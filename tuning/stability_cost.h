@@ -1,6 +1,7 @@
 // The stability cost the tuner minimises, from gait metrics.
 //
-//   J(x) = Σ_d w_S,d λ_S,d/λ_S,d^ref + Σ_d w_L,d λ_L,d/λ_L,d^ref          d ∈ {ML, AP, VT}
+//   J(x) = Σ_d w_S,d λ_S,d/s_S,d + Σ_d w_L,d λ_L,d/s_L,d    d ∈ {ML, AP, VT},
+//          s = max(|λ^ref|, 0.05 /stride)
 //        + Σ_side w_ML max(0, 1 − MOS_ML,side/MOS_ML,side^ref)
 //        + Σ_side w_AP max(0, 1 − MOS_AP,side/MOS_AP,side^ref)
 //        + w_qs ((k_qs − K_d)/K_d)²  +  w_reg ‖u − u_start‖²  +  w_fall·fell

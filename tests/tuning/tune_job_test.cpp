@@ -213,3 +213,31 @@ TEST(TuneJobTest, KilledJobResumesToTheSameResult) {
 
 }  // namespace
 }  // namespace ankletune::tuning
+
+namespace ankletune::tuning {
+namespace {
+
+// The cost's λ terms are relative to the TC baseline, but a baseline λ_L
+// near zero must not blow a small difference up into the whole cost.
+TEST(StabilityCostTest, LambdaTermsAreRelativeToTheBaselineWithAFloor) {
+  StabilityWeights w;
+  w.mos_ml_deficit = w.mos_ap_deficit = 0.0;
+  w.regularisation = 0.0;
+  for (int d = 0; d < 3; ++d) w.lambda_s[d] = w.lambda_l[d] = 0.0;
+  w.lambda_s[0] = 1.0;
+  GaitMetrics ref{{"lambda_s_ml", 8.0}, {"lambda_l_ml", 0.001}};
+  GaitMetrics m{{"lambda_s_ml", 6.0}, {"lambda_l_ml", 0.02}};
+  EXPECT_DOUBLE_EQ(StabilityCost(m, ref, w, 15.0, {}, {}), 6.0 / 8.0);
+  w.lambda_s[0] = 0.0;
+  w.lambda_l[0] = 1.0;
+  EXPECT_DOUBLE_EQ(StabilityCost(m, ref, w, 15.0, {}, {}), 0.02 / 0.05);
+  // MOS deficit: only a shortfall against the baseline costs.
+  w.lambda_l[0] = 0.0;
+  w.mos_ml_deficit = 1.0;
+  GaitMetrics mos_ref{{"mos_ml_left_mm", 20.0}, {"mos_ml_right_mm", 20.0}};
+  GaitMetrics mos{{"mos_ml_left_mm", 15.0}, {"mos_ml_right_mm", 30.0}};
+  EXPECT_DOUBLE_EQ(StabilityCost(mos, mos_ref, w, 15.0, {}, {}), 0.25);
+}
+
+}  // namespace
+}  // namespace ankletune::tuning
