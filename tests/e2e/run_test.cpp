@@ -78,7 +78,10 @@ class RunJobTest : public ::testing::Test {
  protected:
   void SetUp() override {
     if (!fs::exists(kBinary)) GTEST_SKIP() << kBinary << " not built";
-    work_ = fs::path(ANKLETUNE_BINARY_DIR) / "tests" / "e2e" / "run_test_work";
+    // One directory per test: ctest runs the tests of this file in parallel.
+    work_ = fs::path(ANKLETUNE_BINARY_DIR) / "tests" / "e2e" /
+            (std::string("run_test_work_") +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(work_);
     fs::create_directories(work_);
   }
