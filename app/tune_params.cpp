@@ -6,7 +6,7 @@
 #include <ctime>
 
 #include "ankletune_version.h"
-#include "datasets/atomic_file.h"
+#include "datasets/content_hash.h"
 #include "datasets/units.h"
 #include "deploy/parameter_set.h"
 
@@ -17,11 +17,7 @@ void WriteTunedParameters(const tuning::TuneJob& job, const nlohmann::json& resu
   using datasets::units::NmPerDegToNmPerRad;
   using datasets::units::NmsPerDegToNmsPerRad;
   const auto& runs = result.at("runs");
-  const std::string result_text = datasets::ReadFile(out_dir / "result.json");
-  uint64_t h = 14695981039346656037ull;
-  for (unsigned char c : result_text) h = (h ^ c) * 1099511628211ull;
-  char hash[40];
-  std::snprintf(hash, sizeof hash, "fnv1a64:%016llx", static_cast<unsigned long long>(h));
+  const std::string hash = "fnv1a64:" + datasets::HashFileFnv1a64(out_dir / "result.json");
   const std::time_t now = std::time(nullptr);
   char stamp[32];
   std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "datasets/atomic_file.h"
+#include "datasets/content_hash.h"
 #include "datasets/input_error.h"
 
 namespace ankletune::tuning {
@@ -18,15 +19,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-uint64_t Fnv1a64(const std::string& s) {
-  uint64_t h = 14695981039346656037ull;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
 
 json ToJson(const Evaluation& e) {
   json j;
@@ -63,7 +55,7 @@ std::string EvaluationKey(const std::vector<double>& x, const std::vector<uint64
   }
   text += "|";
   for (uint64_t s : seeds) text += std::to_string(s) + ",";
-  std::snprintf(buf, sizeof buf, "%016" PRIx64, Fnv1a64(text));
+  std::snprintf(buf, sizeof buf, "%016" PRIx64, datasets::Fnv1a64(text));
   return buf;
 }
 
