@@ -10,22 +10,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "datasets/synth/session_generator.h"
+#include "bench/bench_sessions.h"
 #include "gait/analysis.h"
 
 namespace {
 
 using namespace ankletune;
 
-const datasets::Session& Session200() {
-  static const datasets::Session session = [] {
-    datasets::synth::SessionGeneratorOptions o;
-    o.strides = 200;
-    o.seed = 1;
-    return datasets::synth::GenerateSession(o).session;
-  }();
-  return session;
-}
+using bench::Session200;
 
 // Issue 5's figure: everything but the stability measures (issue 6).
 void BM_AnalyzeSession200Strides(benchmark::State& state) {

@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "datasets/synth/session_generator.h"
+#include "bench/bench_sessions.h"
 #include "gait/analysis.h"
 #include "ident/quasi_stiffness.h"
 
@@ -14,15 +14,7 @@ namespace {
 
 using namespace ankletune;
 
-const datasets::Session& Session200() {
-  static const datasets::Session session = [] {
-    datasets::synth::SessionGeneratorOptions o;
-    o.strides = 200;
-    o.seed = 1;
-    return datasets::synth::GenerateSession(o).session;
-  }();
-  return session;
-}
+using bench::Session200;
 
 void BM_AnalyzeWithQuasiStiffness(benchmark::State& state) {
   const datasets::Session& s = Session200();

@@ -361,40 +361,9 @@ std::vector<double> VectorOf(const TuneJob& job, const ControllerSetting& s) {
   return x;
 }
 
-// Baseline metrics (TC) per terrain, checkpointed like evaluations.
-GaitMetrics Baseline(const TuneJob& job, const TuneRunOptions& opt, const std::string& terrain,
-                     const std::vector<uint64_t>& seeds, const std::string& tag) {
-  const fs::path file = opt.out_dir / "evaluations" / ("baseline_" + tag + "_" + terrain + ".json");
-  if (opt.resume && fs::exists(file)) {
-    const json j = json::parse(datasets::ReadFile(file));
-    return j.at("metrics").get<GaitMetrics>();
-  }
-  ControllerSetting tc;
-  tc.admittance = false;
-  std::vector<GaitMetrics> runs(seeds.size());
-  std::vector<std::thread> pool;
-  std::atomic<size_t> next{0};
-  auto worker = [&] {
-    for (size_t i = next++; i < seeds.size(); i = next++) runs[i] = opt.rollout(tc, terrain, seeds[i]);
-  };
-  for (int t = 1; t < std::min<int>(opt.threads, static_cast<int>(seeds.size())); ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  const GaitMetrics m = AverageMetrics(runs);
-  json j;
-  j["terrain"] = terrain;
-  j["seeds"] = seeds;
-  j["metrics"] = m;
-  datasets::WriteFileAtomic(file, j.dump(1));
-  (void)job;
-  return m;
-}
-
 // Mean metrics of a setting over seeds, in parallel.
 GaitMetrics Measure(const TuneRunOptions& opt, const ControllerSetting& s,
-                    const std::vector<std::string>& terrains, const std::string& terrain,
-                    const std::vector<uint64_t>& seeds) {
-  (void)terrains;
+                    const std::string& terrain, const std::vector<uint64_t>& seeds) {
   std::vector<GaitMetrics> runs(seeds.size());
   std::vector<std::thread> pool;
   std::atomic<size_t> next{0};
@@ -405,6 +374,25 @@ GaitMetrics Measure(const TuneRunOptions& opt, const ControllerSetting& s,
   worker();
   for (auto& t : pool) t.join();
   return AverageMetrics(runs);
+}
+
+// Baseline metrics (TC) per terrain, checkpointed like evaluations.
+GaitMetrics Baseline(const TuneRunOptions& opt, const std::string& terrain,
+                     const std::vector<uint64_t>& seeds, const std::string& tag) {
+  const fs::path file = opt.out_dir / "evaluations" / ("baseline_" + tag + "_" + terrain + ".json");
+  if (opt.resume && fs::exists(file)) {
+    const json j = json::parse(datasets::ReadFile(file));
+    return j.at("metrics").get<GaitMetrics>();
+  }
+  ControllerSetting tc;
+  tc.admittance = false;
+  const GaitMetrics m = Measure(opt, tc, terrain, seeds);
+  json j;
+  j["terrain"] = terrain;
+  j["seeds"] = seeds;
+  j["metrics"] = m;
+  datasets::WriteFileAtomic(file, j.dump(1));
+  return m;
 }
 
 std::vector<MetricConstraint> ConstraintsOf(const TuneJob& job, const GaitMetrics& tc) {
@@ -476,7 +464,7 @@ json RunRolloutJob(const TuneJob& job, const TuneRunOptions& opt) {
     std::string tag;
     for (const auto& t : group) tag += (tag.empty() ? "" : "+") + t;
     std::map<std::string, GaitMetrics> tc;
-    for (const auto& t : group) tc[t] = Baseline(job, opt, t, seeds, "tuning");
+    for (const auto& t : group) tc[t] = Baseline(opt, t, seeds, "tuning");
     std::vector<MetricConstraint> constraints = ConstraintsOf(job, tc[group.front()]);
 
     // Cost: the sum over the group's terrains, metrics of the first terrain
@@ -531,12 +519,12 @@ json RunRolloutJob(const TuneJob& job, const TuneRunOptions& opt) {
       settings.push_back({"ac" + std::to_string(static_cast<int>(kd)), ac});
     }
     std::map<std::string, GaitMetrics> tc_fresh;
-    for (const auto& t : group) tc_fresh[t] = Measure(opt, tcs, group, t, fresh);
+    for (const auto& t : group) tc_fresh[t] = Measure(opt, tcs, t, fresh);
     for (const auto& [name, setting] : settings) {
       double total = 0.0;
       json per_terrain;
       for (const auto& t : group) {
-        const GaitMetrics m = (name == "tc") ? tc_fresh[t] : Measure(opt, setting, group, t, fresh);
+        const GaitMetrics m = (name == "tc") ? tc_fresh[t] : Measure(opt, setting, t, fresh);
         const std::vector<double> xs = setting.admittance ? VectorOf(job, setting) : space.start;
         total += StabilityCost(m, tc_fresh[t], job.weights, setting.k_d_nm_per_deg,
                                space.ToUnit(xs), u_start);
