@@ -1,5 +1,6 @@
 // The main job's stage orchestration and input-hash cache (see run_job.h).
 #include "app/run_job.h"
+#include "app/generate_sessions.h"
 
 #include <spawn.h>
 #include <sys/wait.h>
@@ -21,7 +22,6 @@
 #include "datasets/content_hash.h"
 #include "datasets/input_error.h"
 #include "datasets/session_io.h"
-#include "datasets/synth/session_generator.h"
 #include "datasets/units.h"
 
 extern char** environ;
@@ -233,57 +233,6 @@ class Runner {
   std::vector<StageOutcome> outcomes_;
 };
 
-struct GenerateSpec {
-  unsigned seed = 7;
-  int strides = 200;
-  std::string subject_id = "S1";
-  double mass_kg = 59.0;
-  double feedback_gain_k = 0.45;
-  std::vector<double> terrains_kn_per_m{63.0, 25.0};
-  std::vector<double> k_d_nm_per_deg{10.0, 15.0, 20.0};
-};
-
-std::string SessionName(bool admittance, double k_d, double terrain) {
-  return (admittance ? "ac" + FormatNumber(k_d) : std::string("tc")) + "_" + FormatNumber(terrain);
-}
-
-// Example sessions with a planted stiffness optimum per terrain: the
-// stride-time and ankle-angle variability grow with the distance of K_d
-// from k_best (stiffer ground favours a softer setting, as in the paper's
-// observation that AC helps most on soft ground); TC sits above every AC
-// setting on soft ground. This is synthetic data for the demo, not physics.
-void Generate(const GenerateSpec& g, const fs::path& dir) {
-  unsigned index = 0;
-  for (double terrain : g.terrains_kn_per_m) {
-    const double k_best = terrain >= 50.0 ? 14.0 : 17.0;
-    std::vector<std::pair<bool, double>> settings{{false, 0.0}};
-    for (double k : g.k_d_nm_per_deg) settings.emplace_back(true, k);
-    for (const auto& [ac, k_d] : settings) {
-      datasets::synth::SessionGeneratorOptions o;
-      o.seed = g.seed * 1000u + index++;
-      o.strides = static_cast<size_t>(g.strides);
-      o.body_mass_kg = g.mass_kg;
-      const double d = ac ? (k_d - k_best) / 5.0 : (terrain >= 50.0 ? 1.2 : 1.6);
-      o.stride_time_cv = 0.015 * (1.0 + 0.6 * d * d);
-      o.angle_amplitude_cv = 0.03 * (1.0 + 0.5 * d * d);
-      o.controller = ac ? datasets::ControllerKind::kAdmittance : datasets::ControllerKind::kTibia;
-      if (ac) {
-        o.k_d_nm_per_rad = datasets::units::NmPerDegToNmPerRad(k_d);
-        o.quasi_stiffness_nm_per_rad = datasets::units::NmPerDegToNmPerRad(k_d * 0.8);
-      }
-      datasets::synth::GeneratedSession s = datasets::synth::GenerateSession(o);
-      s.session.meta.subject.id = g.subject_id;
-      s.session.meta.subject.mass_kg = g.mass_kg;
-      s.session.meta.controller.feedback_gain_k = g.feedback_gain_k;
-      s.session.meta.terrain.k_left_n_per_m = datasets::units::KnPerMToNPerM(terrain);
-      s.session.meta.terrain.k_right_n_per_m = datasets::units::KnPerMToNPerM(terrain);
-      s.session.meta.source = "synthetic";
-      s.session.meta.notes = "ankletune run generate stage, seed " + std::to_string(o.seed);
-      datasets::WriteSession(dir / SessionName(ac, k_d, terrain), s.session);
-    }
-  }
-}
-
 std::vector<fs::path> ListSessions(const fs::path& dir) {
   std::vector<fs::path> out;
   for (const auto& e : fs::directory_iterator(dir)) {
@@ -360,8 +309,25 @@ std::vector<StageOutcome> RunJob(const RunJobOptions& options) {
   // Validate everything before any stage runs.
   GenerateSpec g;
   if (gen) {
-    CheckKeys(*gen, {"seed", "strides", "subject_id", "mass_kg", "terrains_kn_per_m",
-                     "k_d_nm_per_deg", "feedback_gain_k"}, job, "generate");
+    CheckKeys(*gen, {"source", "sim_config", "jobs", "seed", "strides", "subject_id", "mass_kg",
+                     "terrains_kn_per_m", "k_d_nm_per_deg", "feedback_gain_k"}, job, "generate");
+    g.source = Value<std::string>(*gen, "source", job, "generate", g.source);
+    if (g.source != "simulated" && g.source != "synthetic") {
+      throw InputError(Where(job, "generate.source") + ": '" + g.source +
+                       "' is not one of simulated, synthetic");
+    }
+    if (gen->get("sim_config") != nullptr) {
+      fs::path p(Value<std::string>(*gen, "sim_config", job, "generate", ""));
+      if (p.is_relative()) p = job.parent_path() / p;
+      if (!fs::is_regular_file(p)) {
+        throw InputError(Where(job, "generate.sim_config") + ": " + p.string() + " does not exist");
+      }
+      g.sim_config = fs::absolute(p).lexically_normal();
+    }
+    g.jobs = static_cast<int>(Value<int64_t>(*gen, "jobs", job, "generate", g.jobs));
+    if (g.jobs < 1 || g.jobs > 64) {
+      throw InputError(Where(job, "generate.jobs") + ": " + std::to_string(g.jobs) + " is outside 1..64");
+    }
     g.seed = static_cast<unsigned>(Value<int64_t>(*gen, "seed", job, "generate", g.seed));
     g.strides = static_cast<int>(Value<int64_t>(*gen, "strides", job, "generate", g.strides));
     if (g.strides < 20 || g.strides > 2000) {
@@ -410,8 +376,10 @@ std::vector<StageOutcome> RunJob(const RunJobOptions& options) {
   std::string sessions_hash;
   std::vector<fs::path> sessions = listed_sessions;
   if (gen) {
-    const std::string h = datasets::Fnv1a64Hex(version + "generate\n" + TableText(gen));
-    r.Stage("generate", h, [&](const fs::path& dir) { Generate(g, dir); });
+    const std::string h = datasets::Fnv1a64Hex(
+        version + "generate\n" + TableText(gen) +
+        (g.sim_config.empty() ? std::string() : "sim_config=" + HashPath(g.sim_config)));
+    r.Stage("generate", h, [&](const fs::path& dir) { GenerateSessions(g, dir); });
     if (listed_sessions.empty()) sessions = ListSessions(o.out_dir / "generate");
     sessions_hash = h;
   }

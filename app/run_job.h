@@ -3,8 +3,9 @@
 //
 //   generate → fit_lut → analyze → compare → tune → export → push → summary
 //
-// generate  makes the example's sessions with datasets/synth (fixed seed):
-//           one subject, TC and AC at each K_d on each terrain;
+// generate  makes the example's sessions (app/generate_sessions.h): one
+//           subject, TC and AC at each K_d on each terrain, simulated by
+//           sim/ (default) or kinematic synthetic, fixed seeds;
 // fit_lut   ident/ LUT fit of the calibration sweeps (`fit-lut`);
 // analyze   gait/ analysis of every session (`analyze`);
 // compare   AC sessions against the TC baseline (`compare`);
@@ -24,8 +25,10 @@
 // so each stays exactly the command a user would type.
 //
 // Job file keys (TOML; unknown keys are errors; paths relative to the job):
-//   [generate] seed, strides, subject_id, mass_kg, terrains_kn_per_m = [..],
-//              k_d_nm_per_deg = [..], feedback_gain_k
+//   [generate] source = "simulated" | "synthetic", sim_config (a base
+//              `simulate` TOML), jobs (threads), seed, strides, subject_id,
+//              mass_kg, terrains_kn_per_m = [..], k_d_nm_per_deg = [..],
+//              feedback_gain_k
 //   [fit_lut]  sweeps = [..], grid = "NxM", robust = "huber"
 //   [analyze]  sessions = [..] (default: the generated ones), no_stability
 //   [compare]  alpha

@@ -48,7 +48,7 @@ Result RunAnkletune(const std::string& args) {
 
 std::string Job(int generation) {
   std::ostringstream os;
-  os << "[generate]\nseed = 3\nstrides = 200\nterrains_kn_per_m = [63.0]\n"
+  os << "[generate]\nsource = \"synthetic\"\nseed = 3\nstrides = 200\nterrains_kn_per_m = [63.0]\n"
         "k_d_nm_per_deg = [10.0, 20.0]\n\n"
         "[fit_lut]\nsweeps = [\"" << ANKLETUNE_SOURCE_DIR << "/datasets/example/calibration_sweep.csv\"]\n\n"
         "[analyze]\n\n[compare]\nalpha = 0.05\n\n"
@@ -162,7 +162,7 @@ TEST_F(RunJobTest, FailedStageStopsTheJobAndKeepsWhatCompleted) {
   datasets::WriteFileAtomic(bad, "this,is,not\na,sweep,file\n");
   const fs::path job = work_ / "job.toml";
   datasets::WriteFileAtomic(job,
-                            "[generate]\nstrides = 20\nterrains_kn_per_m = [25.0]\n"
+                            "[generate]\nsource = \"synthetic\"\nstrides = 20\nterrains_kn_per_m = [25.0]\n"
                             "k_d_nm_per_deg = [15.0]\n[fit_lut]\nsweeps = [\"bad_sweep.csv\"]\n");
   const fs::path out = work_ / "out";
   const Result r = RunAnkletune("run '" + job.string() + "' --out '" + out.string() + "'");
@@ -181,6 +181,16 @@ TEST_F(RunJobTest, UnknownKeyIsAnErrorNamingIt) {
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_TRUE(Has(r.output, "generate.strid")) << r.output;
   EXPECT_TRUE(Has(r.output, "unknown key")) << r.output;
+  EXPECT_FALSE(fs::exists(work_ / "out" / "generate"));
+}
+
+TEST_F(RunJobTest, UnknownGenerateSourceIsAnErrorBeforeAnythingRuns) {
+  const fs::path job = work_ / "job.toml";
+  datasets::WriteFileAtomic(job, "[generate]\nsource = \"kinematic\"\nstrides = 200\n");
+  const Result r = RunAnkletune("run '" + job.string() + "' --out '" + (work_ / "out").string() + "'");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_TRUE(Has(r.output, "generate.source")) << r.output;
+  EXPECT_TRUE(Has(r.output, "kinematic")) << r.output;
   EXPECT_FALSE(fs::exists(work_ / "out" / "generate"));
 }
 
