@@ -1,6 +1,9 @@
 #include "gait/embedding.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <string>
 
 #include <nanoflann.hpp>
@@ -58,6 +61,17 @@ using Tree = nanoflann::KDTreeSingleIndexAdaptor<
 constexpr size_t kMaxStaticDim = 10;
 constexpr size_t kLeafSize = 32;
 
+// The next double above a finite v ≥ 0 (std::nextafter(v, +inf) without the
+// libm call and its checks, which showed in profiles: it runs on every
+// improvement of every query).
+inline double NextAbove(double v) {
+  uint64_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  ++bits;
+  std::memcpy(&v, &bits, sizeof v);
+  return v;
+}
+
 // Keeps the single nearest point outside the exclusion window. worstDist()
 // reports a hair above the best distance so that later candidates at exactly
 // the same distance still reach addPoint and the smaller index wins, as in a
@@ -72,7 +86,7 @@ class ExcludingNearest {
   void Seed(double dist2, size_t index) {
     best_ = dist2;
     best_index_ = index;
-    worst_ = std::nextafter(best_, std::numeric_limits<double>::infinity());
+    worst_ = NextAbove(best_);
   }
 
   bool addPoint(double dist2, size_t index) {
@@ -81,7 +95,7 @@ class ExcludingNearest {
     if (dist2 < best_ || (dist2 == best_ && index < best_index_)) {
       best_ = dist2;
       best_index_ = index;
-      worst_ = std::nextafter(best_, std::numeric_limits<double>::infinity());
+      worst_ = NextAbove(best_);
     }
     return true;
   }
@@ -119,9 +133,47 @@ struct TreeImpl final : NeighbourIndex::Impl {
   }
 };
 
+// d = 1: the points sorted by value (ties by index); a query scans outwards
+// from its place in the order and stops on each side at the first point
+// farther than the best so far. (q − a)² is monotone in a along a sorted
+// line in floating point too, so this is the exact brute-force answer with
+// the same arithmetic as the tree, in O(log N) plus the scan instead of a
+// tree walk.
+struct SortedLineImpl final : NeighbourIndex::Impl {
+  std::vector<double> value;  // sorted
+  std::vector<size_t> index;  // point index of value[p]
+  SortedLineImpl(const Embedding& e, size_t count) : value(count), index(count) {
+    for (size_t i = 0; i < count; ++i) index[i] = i;
+    std::sort(index.begin(), index.end(), [&](size_t a, size_t b) {
+      return e.coords[a] < e.coords[b] || (e.coords[a] == e.coords[b] && a < b);
+    });
+    for (size_t p = 0; p < count; ++p) value[p] = e.coords[index[p]];
+  }
+  void Search(ExcludingNearest* result, const double* query) const override {
+    const double q = query[0];
+    const size_t start = static_cast<size_t>(
+        std::lower_bound(value.begin(), value.end(), q) - value.begin());
+    for (size_t p = start; p < value.size(); ++p) {
+      const double diff = q - value[p];
+      const double d2 = diff * diff;
+      if (!(d2 < result->worstDist())) break;
+      result->addPoint(d2, index[p]);
+    }
+    for (size_t p = start; p-- > 0;) {
+      const double diff = q - value[p];
+      const double d2 = diff * diff;
+      if (!(d2 < result->worstDist())) break;
+      result->addPoint(d2, index[p]);
+    }
+  }
+};
+
 template <int kDim>
 std::unique_ptr<NeighbourIndex::Impl> MakeTree(const Embedding& e, size_t count) {
-  if constexpr (kDim > static_cast<int>(kMaxStaticDim)) {
+  if constexpr (kDim == 1) {
+    if (e.dim == 1) return std::make_unique<SortedLineImpl>(e, count);
+    return MakeTree<2>(e, count);
+  } else if constexpr (kDim > static_cast<int>(kMaxStaticDim)) {
     return std::make_unique<TreeImpl<-1>>(e, count);
   } else {
     if (e.dim == static_cast<size_t>(kDim)) return std::make_unique<TreeImpl<kDim>>(e, count);

@@ -8,7 +8,9 @@
 // satisfies |j − q| > exclusion" through a nanoflann k-d tree (1.4.2 API). The
 // temporal exclusion (a Theiler window) is applied inside the tree search by
 // a result set that refuses excluded indices, so the answer is exactly the
-// brute-force one; ties in distance resolve to the smaller index.
+// brute-force one; ties in distance resolve to the smaller index. For d = 1
+// the index is the points sorted by value instead (an outward scan from the
+// query's place, same answer, no tree walk).
 #pragma once
 
 #include <cstddef>

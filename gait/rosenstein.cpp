@@ -58,38 +58,6 @@ inline double LnPositiveNormal(double v) {
   return e * kLn2 + 2.0 * s * p;
 }
 
-// Σ over pairs of ln d2_pair[i], per offset i. ln is the costly part, so the
-// pairs are taken in blocks of kBlock and one logarithm of their product
-// replaces kBlock logarithms (the series is scaled to unit SD beforehand, so
-// squared distances sit near 1 and a product of 8 stays far inside double
-// range; any offset where it would not is summed one log at a time). A pair
-// that touches a zero or subnormal distance is summed alone and counted per
-// offset.
-// Eight independent partial counts: one running sum would be a serial
-// chain of dependent adds (no reassociation without -ffast-math).
-ANKLETUNE_VECTOR_CLONES
-double CountTiny(const double* v, size_t n) {
-  double acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-  size_t i = 0;
-  for (; i + 8 <= n; i += 8) {
-    for (size_t l = 0; l < 8; ++l) acc[l] += v[i + l] < DBL_MIN ? 1.0 : 0.0;
-  }
-  double tiny = 0.0;
-  for (; i < n; ++i) tiny += v[i] < DBL_MIN ? 1.0 : 0.0;
-  for (double a : acc) tiny += a;
-  return tiny;
-}
-
-// product[i] *= v[i] (or = v[i] when `first`).
-ANKLETUNE_VECTOR_CLONES
-void MultiplyInto(const double* v, size_t n, bool first, double* product) {
-  if (first) {
-    for (size_t i = 0; i < n; ++i) product[i] = v[i];
-  } else {
-    for (size_t i = 0; i < n; ++i) product[i] *= v[i];
-  }
-}
-
 ANKLETUNE_VECTOR_CLONES
 double CountOutOfRange(const double* v, size_t n) {
   double acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
@@ -110,19 +78,47 @@ void AddLogs(const double* v, size_t n, double* sum) {
   for (size_t i = 0; i < n; ++i) sum[i] += LnPositiveNormal(v[i]);
 }
 
-// d2[i] = Σ_m (xj[i + mτ] − xk[i + mτ])², i < n, via sq (n + (d−1)τ long).
+// sq[t] = (xj[t] − xk[t])², t < len.
 ANKLETUNE_VECTOR_CLONES
-void PairDistances(const double* xj, const double* xk, size_t n, size_t d, size_t tau,
-                   double* sq, double* d2) {
-  const size_t len = n + (d - 1) * tau;
+void SquaredDifferences(const double* xj, const double* xk, size_t len, double* sq) {
   for (size_t t = 0; t < len; ++t) {
     const double diff = xj[t] - xk[t];
     sq[t] = diff * diff;
   }
-  for (size_t i = 0; i < n; ++i) d2[i] = sq[i];
-  for (size_t m = 1; m < d; ++m) {
-    const double* shifted = sq + m * tau;
-    for (size_t i = 0; i < n; ++i) d2[i] += shifted[i];
+}
+
+// One pair's squared distances d2[i] = Σ_m sq[i + mτ] (summed in m order,
+// so the same bits as summing the d coordinates' squares one by one) and,
+// in the same pass, next[i] = product[i] · d2[i] (d2[i] alone when product
+// is null); returns how many d2[i] are zero or subnormal. kD > 0 fixes d
+// at compile time so the shifted sum unrolls; kD = 0 takes it at run time.
+// One fused pass instead of d passes over d2 plus a count and a multiply:
+// this loop runs 10⁷ times per series.
+template <size_t kD>
+[[gnu::always_inline]] inline uint64_t RowKernel(const double* sq, size_t n, size_t d, size_t tau,
+                                                 const double* product, double* next) {
+  const size_t dim = kD > 0 ? kD : d;
+  uint64_t tiny = 0;
+  for (size_t i = 0; i < n; ++i) {
+    double s = sq[i];
+    for (size_t m = 1; m < dim; ++m) s += sq[i + m * tau];
+    tiny += s < DBL_MIN ? 1 : 0;
+    next[i] = product != nullptr ? product[i] * s : s;
+  }
+  return tiny;
+}
+
+ANKLETUNE_VECTOR_CLONES
+uint64_t PairRow(const double* sq, size_t n, size_t d, size_t tau, const double* product,
+                 double* next) {
+  switch (d) {
+    case 1: return RowKernel<1>(sq, n, d, tau, product, next);
+    case 2: return RowKernel<2>(sq, n, d, tau, product, next);
+    case 3: return RowKernel<3>(sq, n, d, tau, product, next);
+    case 4: return RowKernel<4>(sq, n, d, tau, product, next);
+    case 5: return RowKernel<5>(sq, n, d, tau, product, next);
+    case 6: return RowKernel<6>(sq, n, d, tau, product, next);
+    default: return RowKernel<0>(sq, n, d, tau, product, next);
   }
 }
 
@@ -139,19 +135,26 @@ class LogSum {
  public:
   static constexpr size_t kBlock = 8;
   LogSum(const std::vector<double>& z, size_t n, size_t dim, size_t delay)
-      : z_(z), n_(n), dim_(dim), delay_(delay), sum_(n, 0.0), partial_(n, 0.0), product_(n) {}
+      : z_(z), n_(n), dim_(dim), delay_(delay), sum_(n, 0.0), partial_(n, 0.0), product_(n),
+        next_(n), sq_(n + (dim - 1) * delay) {}
 
-  void Add(size_t j, size_t k, const double* d2) {
-    if (CountTiny(d2, n_) != 0.0) {
+  // Adds the pair (j, k): its squared distances at offsets 0 … n − 1 are
+  // Σ_m (z(j + i + mτ) − z(k + i + mτ))².
+  void Add(size_t j, size_t k) {
+    SquaredDifferences(z_.data() + j, z_.data() + k, sq_.size(), sq_.data());
+    const double* product = pending_ == 0 ? nullptr : product_.data();
+    if (PairRow(sq_.data(), n_, dim_, delay_, product, next_.data()) != 0) {
+      // Rare: recompute the row alone and sum its logs one by one.
+      PairRow(sq_.data(), n_, dim_, delay_, nullptr, next_.data());
       for (size_t i = 0; i < n_; ++i) {
-        if (d2[i] > 0.0) {
-          sum_[i] += std::log(d2[i]);
+        if (next_[i] > 0.0) {
+          sum_[i] += std::log(next_[i]);
           partial_[i] += 1.0;
         }
       }
       return;
     }
-    MultiplyInto(d2, n_, pending_ == 0, product_.data());
+    product_.swap(next_);
     pairs_[pending_] = {j, k};
     if (++pending_ == kBlock) Flush();
   }
@@ -190,7 +193,7 @@ class LogSum {
  private:
   const std::vector<double>& z_;
   size_t n_, dim_, delay_;
-  std::vector<double> sum_, partial_, product_;
+  std::vector<double> sum_, partial_, product_, next_, sq_;
   std::array<std::array<size_t, 2>, kBlock> pairs_{};
   size_t pending_ = 0;
   double full_ = 0.0;
@@ -270,8 +273,6 @@ DivergenceCurve RosensteinDivergence(const std::vector<double>& x,
   const NeighbourIndex index(e, n_ref);
 
   LogSum log_sum(z, m_track + 1, d, tau);
-  std::vector<double> sq(m_track + 1 + span);
-  std::vector<double> d2(m_track + 1);
   DivergenceCurve out;
   out.samples_per_stride = options.samples_per_stride;
   out.n_reference_points = n_ref;
@@ -285,9 +286,8 @@ DivergenceCurve RosensteinDivergence(const std::vector<double>& x,
     if (k == kNoNeighbour || !(r2 > 0.0)) continue;
     ++out.n_pairs;
     // ‖s(j+i) − s(k+i)‖² = Σ_m (x(j+i+mτ) − x(k+i+mτ))²: one pass of squared
-    // scalar differences, then d shifted sums.
-    PairDistances(z.data() + j, z.data() + k, m_track + 1, d, tau, sq.data(), d2.data());
-    log_sum.Add(j, k, d2.data());
+    // scalar differences, then one pass of d shifted sums.
+    log_sum.Add(j, k);
   }
   if (out.n_pairs == 0) throw InputError("divergence: no neighbour pair with distance > 0");
   out.mean_log_distance.resize(m_track + 1);

@@ -78,7 +78,8 @@ TEST(Embedding, KdTreeMatchesBruteForceOnNoisyOscillation) {
     const double t = static_cast<double>(i) / 100.0;
     x[i] = std::sin(2 * M_PI * t) + 0.4 * std::sin(4 * M_PI * t + 0.3) + noise(rng);
   }
-  ExpectSameAsBruteForce(x, 1, 1, 0, 0);
+  ExpectSameAsBruteForce(x, 1, 1, 0, 0);      // d = 1: the sorted-line index
+  ExpectSameAsBruteForce(x, 1, 1, 100, 700);  // with a window and a partial index
   ExpectSameAsBruteForce(x, 3, 10, 100, 0);
   ExpectSameAsBruteForce(x, 5, 8, 100, 1000);  // queries beyond the indexed set
 }
@@ -90,6 +91,8 @@ TEST(Embedding, KdTreeMatchesBruteForceWithExactTies) {
   std::uniform_int_distribution<int> level(0, 5);
   std::vector<double> x(2500);
   for (auto& v : x) v = level(rng);
+  ExpectSameAsBruteForce(x, 1, 1, 0, 0);
+  ExpectSameAsBruteForce(x, 1, 1, 20, 400);
   ExpectSameAsBruteForce(x, 2, 3, 20, 0);
   ExpectSameAsBruteForce(x, 4, 1, 0, 0);
 }
