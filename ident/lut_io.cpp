@@ -10,6 +10,7 @@
 #include "datasets/atomic_file.h"
 #include "datasets/input_error.h"
 #include "datasets/units.h"
+#include "ident/fit_report_inversion.h"
 
 namespace ankletune::ident {
 namespace {
@@ -79,6 +80,40 @@ std::string Number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.9g", v);
   return buf;
+}
+
+// The LUT3 round-trip grid (ident/fit_report_inversion.h) in file units;
+// points outside the fitted motor range are null.
+json InversionErrorJson(const InversionErrorGrid& g) {
+  auto values = [](const std::vector<double>& v, double scale) {
+    json a = json::array();
+    for (double x : v) a.push_back(std::isfinite(x) ? json(x * scale) : json(nullptr));
+    return a;
+  };
+  json in_range = json::array();
+  for (uint8_t b : g.in_range) in_range.push_back(b != 0);
+  const double mm_per_m = units::MToMm(1.0);
+  return {{"description",
+           "LUT3 round trip on LUT3's nodes and midpoints: recovered = LUT3(q, M) (cubic, as on the "
+           "device), true = root of S(x, q) = M; position_err = recovered - true, moment_err = "
+           "S(recovered, q) - M; null where the true root is outside the motor range"},
+          {"layout", "values[i_angle * moment_nm.count + i_moment]"},
+          {"interpolation", "cubic"},
+          {"ankle_angle_deg",
+           {{"quantity", "ankle_angle_deg"},
+            {"min", units::RadToDeg(g.angle_min_rad)},
+            {"step", units::RadToDeg(g.angle_step_rad)},
+            {"count", g.n_angle}}},
+          {"moment_nm",
+           {{"quantity", "moment_nm"}, {"min", g.moment_min_nm}, {"step", g.moment_step_nm}, {"count", g.n_moment}}},
+          {"recovered_motor_position_mm", values(g.recovered_motor_position_m, mm_per_m)},
+          {"true_motor_position_mm", values(g.true_motor_position_m, mm_per_m)},
+          {"position_err_mm", values(g.position_err_m, mm_per_m)},
+          {"moment_err_nm", values(g.moment_err_nm, 1.0)},
+          {"in_range", in_range},
+          {"n_in_range", g.n_in_range},
+          {"max_abs_position_err_mm", g.max_abs_position_err_m * mm_per_m},
+          {"max_abs_moment_err_nm", g.max_abs_moment_err_nm}};
 }
 
 }  // namespace
@@ -158,6 +193,7 @@ std::string FormatFitReportJson(const LutFitResult& r) {
   j["inversion_max_err_nm"] = p.inversion_max_err_nm;
   j["lut3_node_max_err_nm"] = p.lut3_node_max_err_nm;
   j["lut2_max_err_nm"] = p.lut2_max_err_nm;
+  j["inversion_error"] = InversionErrorJson(EvaluateInversionError(r));
   j["n_covered_nodes"] = p.n_covered_nodes;
   j["n_lut1_nodes"] = static_cast<int>(r.lut1.x.count) * r.lut1.y.count;
   j["grid"] = {r.lut1.x.count, r.lut1.y.count};

@@ -9,7 +9,15 @@
 //   lut3.csv        ankle_angle_deg, moment_nm, motor_position_mm
 //   fit_report.json n_samples, n_outliers, rms_nm, mae_nm, cv_rms_nm,
 //                   smoothness_weight, min_dM_dx (N·m/mm), hysteresis_gap_nm,
-//                   inversion_max_err_nm and the CV curve, domain, timings
+//                   inversion_max_err_nm and the CV curve, domain, timings;
+//                   "inversion_error": the LUT3 round trip on a grid of
+//                   LUT3's nodes and midpoints (ident/fit_report_inversion.h):
+//                   axes ankle_angle_deg / moment_nm as AXIS, and per point
+//                   recovered_motor_position_mm (LUT3, cubic),
+//                   true_motor_position_mm (root of S = M), position_err_mm,
+//                   moment_err_nm (S(recovered) - M), in_range; the true and
+//                   error values are null where the root is outside the
+//                   motor range; max_abs_position_err_mm, max_abs_moment_err_nm
 // Tidy long format, one grid node a row, x-major (row k = ix * ny + iy, the
 // controllers/ values[] order). Every JSON carries "tool_version" and the
 // inputs' FNV-1a hashes. Files speak mm, deg, N·m; the tables are SI floats.

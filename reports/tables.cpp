@@ -75,6 +75,21 @@ bool Flag(const json& j, const char* key) {
   return j.is_object() && j.contains(key) && j[key].is_boolean() && j[key].get<bool>();
 }
 
+std::string AlphaText(double alpha) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%g", alpha);
+  return buf;
+}
+
+// The p-value behind a λ cell's asterisk: the comparison's rank-sum p_s /
+// p_l; when a comparison only says significant_s / significant_l, that flag
+// (true = 0, below any alpha); NaN = no test, no asterisk.
+double LambdaP(const json& l, const std::string& w) {
+  const double p = Num(l, ("p_" + w).c_str());
+  if (std::isfinite(p)) return p;
+  return Flag(l, ("significant_" + w).c_str()) ? 0.0 : std::numeric_limits<double>::quiet_NaN();
+}
+
 }  // namespace
 
 std::string MarkdownTable(const Table& t) {
@@ -120,17 +135,18 @@ std::vector<Table> ComparisonTables(const json& comparison, double alpha) {
   static const char* kDirs[3] = {"ml", "ap", "vt"};
   static const char* kSides[2] = {"left", "right"};
   for (const std::string& terrain : terrains) {
-    Table lam{"Lyapunov exponents, terrain " + terrain + " (bold = lower than TC)",
+    Table lam{"Lyapunov exponents, terrain " + terrain + " (bold = lower than TC, * = p < " +
+                  AlphaText(alpha) + ")",
               {"Subject", "Controller", "λS ML", "λL ML", "λS AP", "λL AP", "λS VT", "λL VT"}, {}};
     Table mos{"Margin of stability [mm], terrain " + terrain + " (bold = wider than TC, * = p < " +
-                  std::to_string(alpha).substr(0, 4) + ")",
+                  AlphaText(alpha) + ")",
               {"Subject", "Controller", "MOS_ML left", "MOS_AP left", "MOS_ML right", "MOS_AP right"}, {}};
     auto add = [&](const json& j, const std::string& subject) {
       std::vector<std::string> lr{subject, j.value("controller", "")};
       for (const char* d : kDirs) {
         const json l = Get(Get(j, "lyapunov"), d);
-        lr.push_back(MarkedCell(Num(Get(l, "lambda_s"), "mean"), Flag(l, "improved_s"), std::numeric_limits<double>::quiet_NaN(), alpha));
-        lr.push_back(MarkedCell(Num(Get(l, "lambda_l"), "mean"), Flag(l, "improved_l"), std::numeric_limits<double>::quiet_NaN(), alpha));
+        lr.push_back(MarkedCell(Num(Get(l, "lambda_s"), "mean"), Flag(l, "improved_s"), LambdaP(l, "s"), alpha));
+        lr.push_back(MarkedCell(Num(Get(l, "lambda_l"), "mean"), Flag(l, "improved_l"), LambdaP(l, "l"), alpha));
       }
       lam.rows.push_back(lr);
       std::vector<std::string> mr{subject, j.value("controller", "")};

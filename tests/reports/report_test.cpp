@@ -48,6 +48,12 @@ fs::path WriteLutDir() {
   nlohmann::json fit;
   fit["cv_curve"] = nlohmann::json::parse(R"([{"smoothness_weight": 1, "cv_rms_nm": 0.6}, {"smoothness_weight": 10, "cv_rms_nm": 0.5}, {"smoothness_weight": 100, "cv_rms_nm": 0.55}])");
   fit["inversion_max_err_nm"] = 0.006;
+  // ident/fit_report_inversion.h layout: values[i_angle * moment.count + i_moment].
+  fit["inversion_error"] = nlohmann::json::parse(R"({
+    "ankle_angle_deg": {"quantity": "ankle_angle_deg", "min": -10, "step": 10, "count": 3},
+    "moment_nm": {"quantity": "moment_nm", "min": 0, "step": 5, "count": 2},
+    "position_err_mm": [0.01, -0.02, null, 0.03, 0.0, -0.005],
+    "moment_err_nm": [0.002, -0.004, null, 0.006, 0.0, -0.001]})");
   datasets::WriteFileAtomic(d / "fit_report.json", fit.dump());
   return d;
 }
@@ -118,10 +124,17 @@ TEST_F(Reports, StanceSwingSplitAndControllerColourKept) {
   EXPECT_NE(ma->commands.find(colour), std::string::npos);
   EXPECT_NE(qs->commands.find(colour), std::string::npos);
   EXPECT_NE(qs->commands.find("15 w l dt 2"), std::string::npos) << qs->commands;
-  // The missing divergence curves are a note, not an empty frame.
-  bool noted = false;
-  for (const auto& n : c.notes) noted |= n.find("Divergence") != std::string::npos;
-  EXPECT_TRUE(noted);
+  // Per direction: a divergence figure when gait/ wrote the curve, else a
+  // note (never an empty frame).
+  const nlohmann::json a = DetectResults(*analysis_).analysis;
+  for (const char* d : {"ml", "ap", "vt"}) {
+    const bool has = a["lyapunov"].contains(d) && a["lyapunov"][d].contains("divergence");
+    bool figure = false, noted = false;
+    for (const auto& f : c.figures) figure |= f.name.find(std::string("divergence_") + d) != std::string::npos;
+    for (const auto& n : c.notes) noted |= n.find(std::string("lyapunov.") + d + ".divergence") != std::string::npos;
+    EXPECT_EQ(figure, has) << d;
+    EXPECT_EQ(noted, !has) << d;
+  }
 }
 
 TEST(ControllerColour, StableAcrossCallsAndDistinct) {
@@ -154,6 +167,21 @@ TEST_F(Reports, WritesHtmlMarkdownAndFigures) {
   EXPECT_FALSE(fs::exists(Root() / "bad"));
 }
 
+TEST_F(Reports, LutInversionErrorMapFromTheGrid) {
+  const ReportContent c = BuildReport({DetectResults(*lut_)});
+  const Figure* inv = nullptr;
+  for (const auto& f : c.figures)
+    if (f.name.find("lut_inversion_error") != std::string::npos) inv = &f;
+  ASSERT_NE(inv, nullptr);
+  // Angle-major blocks (one gnuplot scan line per angle), NaN for null.
+  EXPECT_EQ(inv->data.at(inv->name + ".dat"),
+            "-10 0 0.01\n-10 5 -0.02\n\n0 0 NaN\n0 5 0.03\n\n10 0 0\n10 5 -0.005\n\n");
+  // Symmetric colour range from the largest |error|, 0.03 mm.
+  EXPECT_NE(inv->commands.find("set cbrange [-0.03:0.03]"), std::string::npos) << inv->commands;
+  EXPECT_NE(inv->caption.find("0.006 N·m"), std::string::npos);
+  for (const auto& n : c.notes) EXPECT_EQ(n.find("LUT inversion error"), std::string::npos) << n;
+}
+
 // Headless Debian chromium opens the report: every inline SVG has plotted
 // paths, every <img> decoded (naturalWidth > 0, recorded by the report's
 // own script into data attributes), the tables are in the DOM, and a
@@ -174,12 +202,18 @@ TEST_F(Reports, RendersInHeadlessChromium) {
   ASSERT_EQ(std::system((flags + " --window-size=1100,2000 --screenshot=" + png.string() + " file://" + (out / "report.html").string() + " > /dev/null 2>&1").c_str()), 0);
   const std::string d = datasets::ReadFile(dom);
   std::smatch m;
+  // Each figure is inline once, as an SVG (with plotted paths) or, when
+  // dense, as a PNG (decoded): together they are every figure.
   ASSERT_TRUE(std::regex_search(d, m, std::regex("data-images-ok=\"(\\d+)/(\\d+)\""))) << d.substr(0, 500);
   EXPECT_EQ(m[1], m[2]);
-  EXPECT_GE(std::stoi(m[2]), 10);
+  const int images = std::stoi(m[2]);
   ASSERT_TRUE(std::regex_search(d, m, std::regex("data-svgs-with-paths=\"(\\d+)/(\\d+)\"")));
   EXPECT_EQ(m[1], m[2]);
-  EXPECT_GE(std::stoi(m[2]), 10);
+  const int svgs = std::stoi(m[2]);
+  ASSERT_TRUE(std::regex_search(d, m, std::regex("data-figures=\"(\\d+)\"")));
+  EXPECT_EQ(images + svgs, std::stoi(m[1]));
+  EXPECT_GE(std::stoi(m[1]), 10);
+  EXPECT_GE(svgs, 8);
   EXPECT_NE(d.find("<table class=\"paper\">"), std::string::npos);
   EXPECT_NE(d.find("Margin of stability"), std::string::npos);
   const std::string shot = datasets::ReadFile(png);

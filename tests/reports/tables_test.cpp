@@ -69,5 +69,29 @@ TEST(ComparisonTables, RowsPerTrialAndAverageWithMarks) {
   EXPECT_EQ(mos.rows[2], (std::vector<std::string>{"Average", "AC 15 Nm/deg", "**45.0**", "–", "–", "–"}));
 }
 
+
+TEST(ComparisonTables, LambdaAsteriskFromPValueOrSignificantFlag) {
+  // λ_S ML: p_s = 0.004 < 0.01 (asterisk); λ_L ML: p_l = 0.02 (none at 0.01,
+  // one at 0.05); AP: no p, significant_s true / significant_l false; VT:
+  // p_s = 0.01 is not below alpha.
+  const nlohmann::json c = nlohmann::json::parse(R"({
+    "trials": [
+      {"subject": "S1", "terrain": "rigid", "controller": "AC 15 Nm/deg", "is_baseline": false,
+       "lyapunov": {
+         "ml": {"lambda_s": {"mean": 0.4}, "lambda_l": {"mean": 0.06}, "improved_s": true, "improved_l": false,
+                "p_s": 0.004, "p_l": 0.02, "significant_s": true, "significant_l": false},
+         "ap": {"lambda_s": {"mean": 0.5}, "lambda_l": {"mean": 0.07}, "significant_s": true, "significant_l": false},
+         "vt": {"lambda_s": {"mean": 0.6}, "lambda_l": {"mean": 0.08}, "p_s": 0.01, "p_l": null,
+                "significant_s": false, "significant_l": false}}}]})");
+  const auto strict = ComparisonTables(c, 0.01);
+  ASSERT_EQ(strict.size(), 2u);
+  ASSERT_EQ(strict[0].rows.size(), 1u);
+  EXPECT_EQ(strict[0].rows[0], (std::vector<std::string>{"S1", "AC 15 Nm/deg", "**0.400***", "0.060", "0.500*", "0.070", "0.600", "0.080"}));
+  const auto loose = ComparisonTables(c, 0.05);
+  EXPECT_EQ(loose[0].rows[0][3], "0.060*");
+  EXPECT_EQ(loose[0].rows[0][6], "0.600*");
+  EXPECT_NE(strict[0].title.find("* = p < 0.01"), std::string::npos) << strict[0].title;
+}
+
 }  // namespace
 }  // namespace ankletune::reports

@@ -1,0 +1,186 @@
+// Divergence curves in the report: analysis.json files in the schema of
+// gait/stability.cpp (lyapunov.<dir>.divergence with time_strides,
+// mean_ln_distance, sd_ln_distance, short_fit, long_fit) written here with
+// a closed-form curve, ln d(t) = 0.8 t for t < 1 stride and 0.8 + 0.05 (t - 1)
+// after, whose fit lines the test knows; files without the field give a note.
+#include <filesystem>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "datasets/atomic_file.h"
+#include "reports/report.h"
+#include "reports/result_set.h"
+
+namespace ankletune::reports {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr double kShortSlope = 0.8, kLongSlope = 0.05;
+constexpr double kTolerance = 1e-9;
+
+fs::path Root() {
+  static const fs::path root = [] {
+    const fs::path r = fs::temp_directory_path() / ("ankletune_reports_divergence_" + std::to_string(::getpid()));
+    fs::remove_all(r);
+    fs::create_directories(r);
+    return r;
+  }();
+  return root;
+}
+
+double Curve(double t) { return t < 1.0 ? kShortSlope * t : kShortSlope + kLongSlope * (t - 1.0); }
+
+json Divergence(double scale) {
+  json d;
+  for (int i = 0; i <= 100; ++i) {
+    const double t = i * 0.1;
+    d["time_strides"].push_back(t);
+    d["mean_ln_distance"].push_back(scale * Curve(t));
+    d["sd_ln_distance"].push_back(0.1 + 0.01 * t);
+  }
+  // Short fit over 0..0.5 stride, long over 4..10 strides, as gait/ fits.
+  d["short_fit"] = {{"from_strides", 0.0}, {"to_strides", 0.5}, {"slope", scale * kShortSlope}, {"intercept", 0.0}};
+  d["long_fit"] = {{"from_strides", 4.0}, {"to_strides", 10.0}, {"slope", scale * kLongSlope},
+                   {"intercept", scale * (kShortSlope - kLongSlope)}};
+  return d;
+}
+
+// One trial's analysis.json; `directions` lists which carry a divergence.
+fs::path WriteAnalysis(const std::string& name, const std::string& controller, double k_d, double scale,
+                       const std::vector<std::string>& directions) {
+  const fs::path d = Root() / name;
+  fs::create_directories(d);
+  json a;
+  a["session"] = {{"controller", controller}, {"k_d_nm_per_deg", k_d}};
+  for (const char* dir : {"ml", "ap", "vt"}) {
+    a["lyapunov"][dir]["lambda_s"] = {{"mean", scale * kShortSlope}, {"sd", 0.01}};
+    a["lyapunov"][dir]["lambda_l"] = {{"mean", scale * kLongSlope}, {"sd", 0.01}};
+  }
+  for (const auto& dir : directions) a["lyapunov"][dir]["divergence"] = Divergence(scale);
+  datasets::WriteFileAtomic(d / "analysis.json", a.dump());
+  return d;
+}
+
+std::vector<std::vector<double>> Rows(const std::string& data) {
+  std::vector<std::vector<double>> rows;
+  std::istringstream in(data);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::istringstream l(line);
+    std::vector<double> r;
+    double v;
+    while (l >> v) r.push_back(v);
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+const Figure* Find(const ReportContent& c, const std::string& stem) {
+  for (const auto& f : c.figures)
+    if (f.name.find(stem) != std::string::npos) return &f;
+  return nullptr;
+}
+
+TEST(DivergenceFigure, CurveBandAndFitLinesPerTrialInControllerColours) {
+  const std::vector<ResultDir> in = {
+      DetectResults(WriteAnalysis("tc", "tibia", 5.0, 1.0, {"ml", "ap", "vt"})),
+      DetectResults(WriteAnalysis("ac", "admittance", 15.0, 0.5, {"ml", "ap"}))};
+  const ReportContent c = BuildReport(in);
+  const Figure* ml = Find(c, "divergence_ml");
+  const Figure* vt = Find(c, "divergence_vt");
+  ASSERT_NE(ml, nullptr);
+  ASSERT_NE(vt, nullptr);
+  ASSERT_NE(Find(c, "divergence_ap"), nullptr);
+  // Curve file: t, mean, mean - sd, mean + sd, from the closed form.
+  for (int trial = 1; trial <= 2; ++trial) {
+    const double scale = trial == 1 ? 1.0 : 0.5;
+    const std::string stem = ml->name + "_t" + std::to_string(trial);
+    const auto rows = Rows(ml->data.at(stem + ".dat"));
+    ASSERT_EQ(rows.size(), 101u);
+    for (const auto& r : rows) {
+      ASSERT_EQ(r.size(), 4u);
+      const double sd = 0.1 + 0.01 * r[0];
+      EXPECT_NEAR(r[1], scale * Curve(r[0]), 1e-5);
+      EXPECT_NEAR(r[2], scale * Curve(r[0]) - sd, 1e-5);
+      EXPECT_NEAR(r[3], scale * Curve(r[0]) + sd, 1e-5);
+    }
+    // Fit lines: two points each, on the closed-form line over their range.
+    const auto s = Rows(ml->data.at(stem + "_short_fit.dat"));
+    ASSERT_EQ(s.size(), 2u);
+    EXPECT_NEAR(s[0][0], 0.0, kTolerance);
+    EXPECT_NEAR(s[1][0], 0.5, kTolerance);
+    EXPECT_NEAR(s[1][1], scale * kShortSlope * 0.5, 1e-6);
+    const auto l = Rows(ml->data.at(stem + "_long_fit.dat"));
+    ASSERT_EQ(l.size(), 2u);
+    EXPECT_NEAR(l[0][1], scale * Curve(4.0), 1e-6);
+    EXPECT_NEAR(l[1][1], scale * Curve(10.0), 1e-6);
+  }
+  // λ in the key, the controller's colour on its curve and its fits.
+  EXPECT_NE(ml->commands.find("λ_S = 0.800 λ_L = 0.050"), std::string::npos) << ml->commands;
+  EXPECT_NE(ml->commands.find("λ_S = 0.400 λ_L = 0.025"), std::string::npos) << ml->commands;
+  const std::vector<std::string> all{"tibia 5", "admittance 15"};
+  const std::string tc = ControllerColour("tibia 5", all), ac = ControllerColour("admittance 15", all);
+  ASSERT_NE(tc, ac);
+  EXPECT_TRUE(std::regex_search(ml->commands, std::regex(ml->name + "_t1_short_fit.dat' w l lw 2.5 dt 2 lc rgb '" + tc)));
+  EXPECT_TRUE(std::regex_search(ml->commands, std::regex(ml->name + "_t2_long_fit.dat' w l lw 2.5 dt 3 lc rgb '" + ac)));
+  EXPECT_NE(ml->commands.find("filledcurves"), std::string::npos);
+  // VT: only the TC trial has a curve; the AC file's gap is a note.
+  EXPECT_EQ(vt->data.count(vt->name + "_t2.dat"), 0u);
+  bool noted = false;
+  for (const auto& n : c.notes) noted |= n.find("Divergence curve VT (ac)") != std::string::npos;
+  EXPECT_TRUE(noted);
+}
+
+TEST(DivergenceFigure, NoFieldAnywhereIsANoteAndNoFigure) {
+  const ReportContent c = BuildReport({DetectResults(WriteAnalysis("none", "tibia", 5.0, 1.0, {}))});
+  EXPECT_EQ(Find(c, "divergence"), nullptr);
+  int notes = 0;
+  for (const auto& n : c.notes) notes += n.find("Divergence curve") != std::string::npos;
+  EXPECT_EQ(notes, 3);
+}
+
+TEST(DivergenceFigure, BrokenFitIsLeftOutNotDrawn) {
+  const fs::path d = WriteAnalysis("badfit", "tibia", 5.0, 1.0, {"ml"});
+  json a = json::parse(datasets::ReadFile(d / "analysis.json"));
+  a["lyapunov"]["ml"]["divergence"]["long_fit"]["slope"] = nullptr;      // not a number
+  a["lyapunov"]["ml"]["divergence"]["short_fit"]["to_strides"] = -1.0;  // empty range
+  datasets::WriteFileAtomic(d / "analysis.json", a.dump());
+  const ReportContent c = BuildReport({DetectResults(d)});
+  const Figure* ml = Find(c, "divergence_ml");
+  ASSERT_NE(ml, nullptr);
+  EXPECT_EQ(ml->data.count(ml->name + "_t1_long_fit.dat"), 0u);
+  EXPECT_EQ(ml->data.count(ml->name + "_t1_short_fit.dat"), 0u);
+  EXPECT_EQ(ml->commands.find("λ_S ="), std::string::npos);
+}
+
+bool HaveGnuplot() { return std::system("gnuplot -V > /dev/null 2>&1") == 0; }
+
+TEST(DivergenceFigure, GnuplotDrawsIt) {
+  if (!HaveGnuplot()) GTEST_SKIP() << "gnuplot not installed (scripts/setup installs gnuplot-nox)";
+  const fs::path out = Root() / "out";
+  WriteReport({DetectResults(WriteAnalysis("tc2", "tibia", 5.0, 1.0, {"ml", "ap", "vt"}))}, out);
+  int drawn = 0;
+  for (const auto& e : fs::directory_iterator(out / "figures")) {
+    const std::string n = e.path().filename().string();
+    if (n.find("divergence") == std::string::npos || e.path().extension() != ".svg") continue;
+    const std::string svg = datasets::ReadFile(e.path());
+    EXPECT_TRUE(std::regex_search(svg, std::regex("<path[^>]*d=['\"]M[^'\"]*L"))) << n;
+    ++drawn;
+  }
+  EXPECT_EQ(drawn, 3);
+  const std::string html = datasets::ReadFile(out / "report.html");
+  EXPECT_EQ(html.find("not drawn"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ankletune::reports
