@@ -15,6 +15,44 @@ using datasets::InputError;
 
 std::string Range(double a, double b) { return std::to_string(a) + ":" + std::to_string(b); }
 
+DivergenceSummary SummariseDivergence(const std::vector<LyapunovResult>& windows,
+                                      const LyapunovOptions& o) {
+  DivergenceSummary s;
+  const size_t n = windows.front().divergence.size();
+  const double w = static_cast<double>(windows.size());
+  s.time_strides.resize(n);
+  s.mean_ln_distance.assign(n, 0.0);
+  s.sd_ln_distance.assign(n, 0.0);
+  for (size_t i = 0; i < n; ++i) {
+    s.time_strides[i] = static_cast<double>(i) / o.samples_per_stride;
+    double sum = 0.0;
+    for (const LyapunovResult& r : windows) sum += r.divergence[i];
+    const double mean = sum / w;
+    double ss = 0.0;
+    for (const LyapunovResult& r : windows) ss += (r.divergence[i] - mean) * (r.divergence[i] - mean);
+    const bool finite = std::isfinite(mean);
+    s.mean_ln_distance[i] = finite ? mean : std::nan("");
+    s.sd_ln_distance[i] = !finite ? std::nan("") : windows.size() > 1 ? std::sqrt(ss / (w - 1.0)) : 0.0;
+  }
+  // Every window's fit succeeded on its own curve, so the mean curve is
+  // finite over both ranges.
+  DivergenceCurve mean;
+  mean.mean_log_distance = s.mean_ln_distance;
+  mean.samples_per_stride = o.samples_per_stride;
+  auto fit = [&](double from, double to) {
+    const LineFit line = FitDivergenceLine(mean, from, to);
+    RangeFit f;
+    f.from_strides = from;
+    f.to_strides = to;
+    f.slope = line.slope;
+    f.intercept = line.intercept;
+    return f;
+  };
+  s.short_fit = fit(o.short_from, o.short_to);
+  s.long_fit = fit(o.long_from, o.long_to);
+  return s;
+}
+
 }  // namespace
 
 bool LyapunovOptions::IsValid(std::string* error) const {
@@ -214,6 +252,7 @@ WindowedLyapunov ComputeWindowedLyapunov(const std::vector<double>& x, size_t n_
   out.dim = ComputeMeanSd(dim, "dimension");
   out.lambda_s = ComputeMeanSd(ls, "lambda_s");
   out.lambda_l = ComputeMeanSd(ll, "lambda_l");
+  out.divergence = SummariseDivergence(out.windows, options);
   return out;
 }
 

@@ -62,9 +62,11 @@ struct WindowOptions {
   size_t window_strides = 150;
   size_t n_windows = 25;
   size_t step_strides = 1;
-  // With fewer strides than one full window, one shorter window is analysed
-  // if it has at least this many strides; below that it is an error.
-  size_t min_window_strides = 30;
+  // With fewer strides than one full window, one window of all the strides
+  // is analysed if there are at least this many; below that it is an error.
+  // 20 strides = 2000 samples at 100 per stride: twice the 10 tracked
+  // strides, so about half the points still serve as references.
+  size_t min_window_strides = 20;
   unsigned threads = 2;
   // false (default): τ and d are chosen once per trial, on all the strides
   // the windows cover, and every window embeds with them (windows stay
@@ -73,6 +75,25 @@ struct WindowOptions {
   bool embedding_per_window = false;
   bool IsValid(std::string* error) const;
   size_t strides_needed() const { return window_strides + (n_windows - 1) * step_strides; }
+};
+
+// A least-squares line over a range of the divergence curve.
+struct RangeFit {
+  double from_strides = 0.0, to_strides = 0.0;
+  double slope = 0.0;      // 1/stride
+  double intercept = 0.0;  // ln distance at 0 strides
+};
+
+// The trial's divergence curve: mean and sample SD over the windows of
+// y(i) at every sample offset i (time_strides = i / samples_per_stride,
+// 0 … tracked strides), and the least-squares lines over the λ_S and λ_L
+// ranges fitted to the mean curve. A least-squares slope is linear in the
+// data, so the mean curve's slopes equal the windows' mean λ_S and λ_L.
+// NaN where a window's curve is not finite (no pair with distance > 0 at
+// that offset).
+struct DivergenceSummary {
+  std::vector<double> time_strides, mean_ln_distance, sd_ln_distance;
+  RangeFit short_fit, long_fit;
 };
 
 struct WindowedLyapunov {
@@ -84,6 +105,7 @@ struct WindowedLyapunov {
   std::string reduction;                 // empty, or why fewer/shorter windows
   MeanSd delay, dim, lambda_s, lambda_l;
   std::vector<double> ami, fnn_fraction;  // of the per-trial choice, if searched
+  DivergenceSummary divergence;           // over the successful windows
 };
 
 // `x` holds n_strides × samples_per_stride samples (stride-normalised). Uses

@@ -300,6 +300,10 @@ DivergenceCurve RosensteinDivergence(const std::vector<double>& x,
 
 double FitDivergenceSlope(const DivergenceCurve& curve, double from_strides,
                           double to_strides) {
+  return FitDivergenceLine(curve, from_strides, to_strides).slope;
+}
+
+LineFit FitDivergenceLine(const DivergenceCurve& curve, double from_strides, double to_strides) {
   const double sps = curve.samples_per_stride;
   if (!(to_strides > from_strides) || from_strides < 0.0) {
     throw InputError("fit range " + std::to_string(from_strides) + ":" +
@@ -323,7 +327,7 @@ double FitDivergenceSlope(const DivergenceCurve& curve, double from_strides,
     t.push_back(static_cast<double>(i) / sps);
     y.push_back(v);
   }
-  return LeastSquaresSlope(t, y);
+  return LeastSquaresLine(t, y);
 }
 
 }  // namespace ankletune::gait

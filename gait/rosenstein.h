@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "gait/statistics.h"
+
 namespace ankletune::gait {
 
 struct DivergenceOptions {
@@ -49,5 +51,9 @@ DivergenceCurve RosensteinDivergence(const std::vector<double>& x,
 // InputError if the range is outside the curve or holds < 2 samples.
 double FitDivergenceSlope(const DivergenceCurve& curve, double from_strides,
                           double to_strides);
+
+// The same fit with its intercept (y at 0 strides): the line a plot of the
+// curve draws over the range.
+LineFit FitDivergenceLine(const DivergenceCurve& curve, double from_strides, double to_strides);
 
 }  // namespace ankletune::gait

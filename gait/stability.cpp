@@ -96,6 +96,34 @@ void ComputeLyapunovPart(const SessionAnalysis& a, const StabilityOptions& o, St
 
 json MeanSdJson(const MeanSd& m) { return {{"mean", m.mean}, {"sd", m.sd}}; }
 
+// NaN (an offset where a window had no pair) becomes null: JSON has no NaN.
+json FiniteOrNull(const std::vector<double>& v) {
+  json out = json::array();
+  for (double x : v) {
+    if (std::isfinite(x)) {
+      out.push_back(x);
+    } else {
+      out.push_back(nullptr);
+    }
+  }
+  return out;
+}
+
+json FitJson(const RangeFit& f) {
+  return {{"from_strides", f.from_strides},
+          {"to_strides", f.to_strides},
+          {"slope", f.slope},
+          {"intercept", f.intercept}};
+}
+
+json DivergenceJson(const DivergenceSummary& d) {
+  return {{"time_strides", d.time_strides},
+          {"mean_ln_distance", FiniteOrNull(d.mean_ln_distance)},
+          {"sd_ln_distance", FiniteOrNull(d.sd_ln_distance)},
+          {"short_fit", FitJson(d.short_fit)},
+          {"long_fit", FitJson(d.long_fit)}};
+}
+
 json ValuesJson(const std::vector<double>& values_m) {
   json out;
   std::vector<double> mm;
@@ -189,6 +217,7 @@ json StabilityJson(const StabilityResult& r, const StabilityOptions& options) {
                               {"lambda_l", lr.lambda_l},
                               {"n_pairs", lr.n_pairs}});
     }
+    j["divergence"] = DivergenceJson(w.divergence);
     j["n_windows"] = w.windows.size();
     j["window_strides"] = w.window_strides;
     j["reduction"] = w.reduction;

@@ -22,6 +22,8 @@
 //   lyapunov.samples_per_stride, lyapunov.strides
 //   lyapunov.{ml,ap,vt}.{delay,dim,lambda_s,lambda_l}.{mean,sd},
 //       .windows[{start_stride,delay,dim,lambda_s,lambda_l,n_pairs}],
+//       .divergence.{time_strides,mean_ln_distance,sd_ln_distance}[],
+//       .divergence.{short_fit,long_fit}.{from_strides,to_strides,slope,intercept},
 //       .n_windows, .window_strides, .reduction, .skipped
 #pragma once
 

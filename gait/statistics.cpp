@@ -31,7 +31,7 @@ MeanSd ComputeMeanSd(const std::vector<double>& values, const char* what) {
   return out;
 }
 
-double LeastSquaresSlope(const std::vector<double>& x, const std::vector<double>& y) {
+LineFit LeastSquaresLine(const std::vector<double>& x, const std::vector<double>& y) {
   if (x.size() != y.size() || x.size() < 2) {
     throw InputError("least-squares slope: need ≥ 2 paired points, got " +
                      std::to_string(x.size()) + " x and " + std::to_string(y.size()) + " y");
@@ -50,7 +50,14 @@ double LeastSquaresSlope(const std::vector<double>& x, const std::vector<double>
     sxx += (x[i] - mx) * (x[i] - mx);
   }
   if (!(sxx > 0.0)) throw InputError("least-squares slope: all x values are equal");
-  return sxy / sxx;
+  LineFit fit;
+  fit.slope = sxy / sxx;
+  fit.intercept = my - fit.slope * mx;
+  return fit;
+}
+
+double LeastSquaresSlope(const std::vector<double>& x, const std::vector<double>& y) {
+  return LeastSquaresLine(x, y).slope;
 }
 
 }  // namespace ankletune::gait

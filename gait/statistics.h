@@ -21,8 +21,16 @@ struct MeanSd {
 // (`what` names the quantity in the message).
 MeanSd ComputeMeanSd(const std::vector<double>& values, const char* what);
 
-// Least-squares slope of y against x (both the same length ≥ 2, x not all
-// equal). Throws InputError otherwise.
+struct LineFit {
+  double slope = 0.0;
+  double intercept = 0.0;  // y at x = 0
+};
+
+// Least-squares line y ≈ intercept + slope · x (both the same length ≥ 2, x
+// not all equal). Throws InputError otherwise.
+LineFit LeastSquaresLine(const std::vector<double>& x, const std::vector<double>& y);
+
+// LeastSquaresLine(x, y).slope.
 double LeastSquaresSlope(const std::vector<double>& x, const std::vector<double>& y);
 
 }  // namespace ankletune::gait

@@ -23,7 +23,8 @@ constexpr double kLengthTolerance_m = 1e-9;
 
 // What RunAnalysis does, from the generator's true events (the event
 // detectors are tested elsewhere).
-SessionAnalysis Analyse(const datasets::Session& s, const datasets::synth::GroundTruth& truth) {
+SessionAnalysis Analyse(const datasets::Session& s, const datasets::synth::GroundTruth& truth,
+                        const StrideOptions& strides = {}) {
   SessionAnalysis a;
   a.pre = Preprocess(s);
   for (int side = 0; side < 2; ++side) {
@@ -31,7 +32,7 @@ SessionAnalysis Analyse(const datasets::Session& s, const datasets::synth::Groun
     a.events.toe_off_s[side] = truth.toe_off_s[side];
   }
   for (int side = 0; side < 2; ++side) {
-    a.strides[side] = SegmentStrides(a.events, static_cast<datasets::Side>(side), StrideOptions{});
+    a.strides[side] = SegmentStrides(a.events, static_cast<datasets::Side>(side), strides);
   }
   return a;
 }
@@ -127,6 +128,51 @@ TEST(Stability, JsonFieldsAndLyapunovRanges) {
     EXPECT_GE(l["dim"]["mean"].get<double>(), 2.0) << d;
     EXPECT_LE(l["dim"]["mean"].get<double>(), 6.0) << d;
     EXPECT_GT(l["lambda_s"]["mean"].get<double>(), 0.0) << d;
+    // The divergence curve: every sample of 10 strides at 100 per stride,
+    // its fits' slopes the windows' mean λ (LS slopes are linear in y).
+    constexpr double kSlopeTolerance = 1e-9;
+    const nlohmann::json& c = l["divergence"];
+    ASSERT_EQ(c["time_strides"].size(), 1001u) << d;
+    EXPECT_EQ(c["mean_ln_distance"].size(), 1001u) << d;
+    EXPECT_EQ(c["sd_ln_distance"].size(), 1001u) << d;
+    EXPECT_DOUBLE_EQ(c["time_strides"][1000].get<double>(), 10.0);
+    EXPECT_EQ(c["short_fit"]["from_strides"], 0.0);
+    EXPECT_EQ(c["short_fit"]["to_strides"], 1.0);
+    EXPECT_EQ(c["long_fit"]["from_strides"], 4.0);
+    EXPECT_EQ(c["long_fit"]["to_strides"], 10.0);
+    EXPECT_NEAR(c["short_fit"]["slope"].get<double>(), l["lambda_s"]["mean"].get<double>(),
+                kSlopeTolerance) << d;
+    EXPECT_NEAR(c["long_fit"]["slope"].get<double>(), l["lambda_l"]["mean"].get<double>(),
+                kSlopeTolerance) << d;
+    EXPECT_TRUE(c["long_fit"]["intercept"].is_number()) << d;
+    EXPECT_GT(c["sd_ln_distance"][500].get<double>(), 0.0) << d;
+  }
+}
+
+TEST(Stability, ShortTrialGetsOneWindowOfAllItsStrides) {
+  datasets::synth::SessionGeneratorOptions o;
+  o.strides = 60;
+  o.seed = 7;
+  const auto g = datasets::synth::GenerateSession(o);
+  StrideOptions strides;
+  strides.drop_first = 10;
+  const SessionAnalysis a = Analyse(g.session, g.truth, strides);
+  StabilityOptions so;
+  const StabilityResult r = ComputeStability(a, so);
+  ASSERT_GE(r.lyapunov_strides, 20u);
+  ASSERT_LT(r.lyapunov_strides, 150u);
+  const nlohmann::json j = StabilityJson(r, so);
+  for (const char* d : {"ml", "ap", "vt"}) {
+    const nlohmann::json& l = j["lyapunov"][d];
+    ASSERT_TRUE(l.contains("lambda_s")) << d << ": " << l.dump().substr(0, 300);
+    EXPECT_EQ(l["n_windows"], 1) << d;
+    EXPECT_EQ(l["window_strides"], r.lyapunov_strides) << d;
+    EXPECT_NE(l["reduction"].get<std::string>().find("one window of " +
+                                                     std::to_string(r.lyapunov_strides)),
+              std::string::npos)
+        << l["reduction"];
+    EXPECT_EQ(l["divergence"]["mean_ln_distance"].size(), 1001u);
+    EXPECT_EQ(l["divergence"]["sd_ln_distance"][10], 0.0);  // one window
   }
 }
 
@@ -141,7 +187,7 @@ TEST(Stability, MissingForceMatAndTooFewStridesAreReported) {
   const nlohmann::json j = StabilityJson(ComputeStability(a, so), so);
   EXPECT_TRUE(j["com"]["l_m"].is_number());
   EXPECT_NE(j["mos"]["error"].get<std::string>().find("force"), std::string::npos);
-  // 40 − 25 dropped = 15 strides < the 30-stride minimum window.
+  // 40 − 25 dropped = 15 strides < the 20-stride minimum window.
   for (const char* d : {"ml", "ap", "vt"}) {
     ASSERT_TRUE(j["lyapunov"][d].contains("error")) << j["lyapunov"].dump();
     EXPECT_NE(j["lyapunov"][d]["error"].get<std::string>().find("strides"), std::string::npos);

@@ -30,6 +30,14 @@ TEST(Statistics, SlopeOfExactLine) {
   // y = x² on {−1, 0, 1}: symmetric, slope 0.
   EXPECT_NEAR(LeastSquaresSlope({-1, 0, 1}, {1, 0, 1}), 0.0, kTolerance);
   EXPECT_THROW(LeastSquaresSlope({1, 1}, {0, 1}), datasets::InputError);
+  // Intercept at x = 0 of an exact line sampled away from 0.
+  const LineFit line = LeastSquaresLine({4, 5, 6, 7}, {11, 13.5, 16, 18.5});
+  EXPECT_NEAR(line.slope, 2.5, kTolerance);
+  EXPECT_NEAR(line.intercept, 1.0, kTolerance);
+  // By hand: x̄ = 1.5, ȳ = 2, Sxy = 3, Sxx = 5 → slope 0.6, intercept 2 − 0.6·1.5.
+  const LineFit noisy = LeastSquaresLine({0, 1, 2, 3}, {1.5, 0.5, 3.5, 2.5});
+  EXPECT_NEAR(noisy.slope, 0.6, kTolerance);
+  EXPECT_NEAR(noisy.intercept, 1.1, kTolerance);
 }
 
 }  // namespace
