@@ -98,8 +98,20 @@ json CompareBlock(const Pooled& x, const Pooled& base, bool is_baseline, const C
     const char* names[2] = {"lambda_s", "lambda_l"};
     const char* deltas[2] = {"delta_lambda_s", "delta_lambda_l"};
     const char* improved[2] = {"improved_s", "improved_l"};
+    const char* p_names[2] = {"p_s", "p_l"};
+    const char* significant[2] = {"significant_s", "significant_l"};
     for (size_t w = 0; w < 2; ++w) {
       j[names[w]] = Summary(x.lambda[d][w]);
+      // The paper's asterisk on λ: the trial's window values against the
+      // baseline's, as the margins' cycles are.
+      if (is_baseline || base.lambda[d][w].empty()) {
+        j[p_names[w]] = nullptr;
+        j[significant[w]] = false;
+      } else {
+        const RankSumResult rs = RankSum(x.lambda[d][w], base.lambda[d][w], o.alpha);
+        j[p_names[w]] = rs.p;
+        j[significant[w]] = rs.significant;
+      }
       if (base.lambda[d][w].empty()) {
         j[deltas[w]] = nullptr;
         j[improved[w]] = nullptr;
@@ -273,6 +285,7 @@ std::string CompareCsv(const json& c) {
   for (const char* d : kDirectionNames) {
     for (const char* f : {"lambda_s", "lambda_l"}) s << "," << d << "_" << f << "_mean," << d << "_" << f << "_sd";
     s << "," << d << "_delta_lambda_s," << d << "_delta_lambda_l";
+    s << "," << d << "_p_s," << d << "_p_l," << d << "_significant_s," << d << "_significant_l";
   }
   for (const char* side : kSideNames) {
     for (const char* k : kMosKinds) {
@@ -294,6 +307,9 @@ std::string CompareCsv(const json& c) {
       }
       s << "," << (l.contains("delta_lambda_s") ? num(l["delta_lambda_s"]) : "") << ","
         << (l.contains("delta_lambda_l") ? num(l["delta_lambda_l"]) : "");
+      s << "," << (l.contains("p_s") ? num(l["p_s"]) : "") << ","
+        << (l.contains("p_l") ? num(l["p_l"]) : "") << "," << (Flag(l, "significant_s") ? 1 : 0)
+        << "," << (Flag(l, "significant_l") ? 1 : 0);
     }
     for (const char* side : kSideNames) {
       for (const char* k : kMosKinds) {
@@ -345,7 +361,7 @@ std::string CompareMarkdown(const json& c) {
             if (j == nullptr || !j->at("lyapunov").contains(d)) return std::string("–");
             const json& l = j->at("lyapunov")[d];
             return Cell(l.contains(which) ? l[which] : json(), Flag(l, is_s ? "improved_s" : "improved_l"),
-                        false, 2);
+                        Flag(l, is_s ? "significant_s" : "significant_l"), 2);
           };
           for (const auto& subj : subjects) s << " | " << cell(Find(c["trials"], terrain, ctl, &subj));
           s << " | " << cell(Find(c["averages"], terrain, ctl, nullptr));

@@ -4,7 +4,9 @@
 // For each trial (subject × terrain × controller) against its baseline (the
 // tibia controller on the same terrain and subject):
 //   λ_S, λ_L per direction: mean ± SD over windows, Δλ = λ − λ_TC, "improved"
-//     when Δλ < 0 (the paper's bold);
+//     when Δλ < 0 (the paper's bold), the two-sided rank-sum p of the
+//     trial's window values against the baseline's (p_s, p_l; null for the
+//     baseline itself), "significant" when p < α (the paper's asterisk);
 //   MOS_ML, MOS_AP per side: mean ± SD over cycles, the two-sided rank-sum p
 //     against the baseline's cycles (gait/ranksum.h), "significant" when
 //     p < α (the paper's asterisk), "improved" when the mean is higher.

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <numeric>
@@ -54,6 +55,47 @@ Trial MakeTrial(const std::string& subject, const std::string& controller, doubl
   return t;
 }
 
+// Two-sided rank-sum p from the textbook formula (midranks, normal
+// approximation with tie and continuity corrections), written here
+// independently of gait/ranksum.cpp.
+double TextbookRankSumP(std::vector<double> x, std::vector<double> y) {
+  if (x.size() > y.size()) std::swap(x, y);
+  std::vector<double> pooled = x;
+  pooled.insert(pooled.end(), y.begin(), y.end());
+  double w = 0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    double less = 0, equal = 0;
+    for (double v : pooled) {
+      less += v < x[i] ? 1 : 0;
+      equal += v == x[i] ? 1 : 0;
+    }
+    w += less + (equal + 1) / 2;
+  }
+  std::vector<double> sorted = pooled;
+  std::sort(sorted.begin(), sorted.end());
+  double ties = 0;
+  for (size_t i = 0; i < sorted.size();) {
+    size_t j = i;
+    while (j < sorted.size() && sorted[j] == sorted[i]) ++j;
+    const double t = static_cast<double>(j - i);
+    ties += t * t * t - t;
+    i = j;
+  }
+  const double m = static_cast<double>(x.size()), n = static_cast<double>(y.size()), big = m + n;
+  const double var = m * n / 12 * (big + 1 - ties / (big * (big - 1)));
+  const double z = std::max(std::fabs(w - m * (big + 1) / 2) - 0.5, 0.0) / std::sqrt(var);
+  return std::min(1.0, std::erfc(z / std::sqrt(2.0)));
+}
+
+std::vector<double> WindowValues(const Trial& t, size_t direction, bool short_term) {
+  std::vector<double> v;
+  if (!t.stability.lyapunov[direction].result) return v;
+  for (const auto& w : t.stability.lyapunov[direction].result->windows) {
+    v.push_back(short_term ? w.lambda_s : w.lambda_l);
+  }
+  return v;
+}
+
 double Mean(const std::vector<double>& v) {
   return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
@@ -84,6 +126,74 @@ TEST(Compare, DeltasFlagsAndPValues) {
   EXPECT_TRUE(m["improved"].get<bool>());
   EXPECT_TRUE(c["trials"][0]["is_baseline"].get<bool>());
   EXPECT_TRUE(c["trials"][0]["mos"]["left"]["ml_mm"]["p"].is_null());
+}
+
+// λ carries the paper's asterisk too: rank-sum of the trial's windows
+// against the baseline's.
+TEST(Compare, LambdaPValuesAgainstTheBaselineWindows) {
+  constexpr double kPTolerance = 1e-6;  // issue 6: to 1e-6 of the textbook formula
+  const Trial tc1 = MakeTrial("S1", "TC", 7.0, 24.0, 1);
+  const Trial tc2 = MakeTrial("S2", "TC", 8.0, 33.0, 2);
+  const Trial ac1 = MakeTrial("S1", "AC 15 Nm/deg", 6.5, 30.0, 3);  // λ_S clearly lower
+  Trial ac2 = MakeTrial("S2", "AC 15 Nm/deg", 8.01, 33.0, 4);       // λ_S about the same
+  ac2.stability.lyapunov[1].result.reset();                          // AP failed
+  ac2.stability.lyapunov[1].error = "AMI: the series is constant";
+  const nlohmann::json c = CompareTrials({ac1, ac2}, {tc1, tc2});
+  const double alpha = c["alpha"].get<double>();
+  for (size_t row = 2; row < 4; ++row) {
+    const Trial& t = row == 2 ? ac1 : ac2;
+    const Trial& b = row == 2 ? tc1 : tc2;
+    for (size_t d = 0; d < 3; ++d) {
+      const nlohmann::json& l = c["trials"][row]["lyapunov"][kDirectionNames[d]];
+      if (!t.stability.lyapunov[d].result) {
+        EXPECT_TRUE(l.contains("error")) << l.dump();
+        continue;
+      }
+      for (const bool s : {true, false}) {
+        const double p = TextbookRankSumP(WindowValues(t, d, s), WindowValues(b, d, s));
+        const nlohmann::json& jp = l[s ? "p_s" : "p_l"];
+        ASSERT_TRUE(jp.is_number()) << l.dump();
+        EXPECT_NEAR(jp.get<double>(), p, kPTolerance) << row << " " << d << " " << s;
+        EXPECT_EQ(l[s ? "significant_s" : "significant_l"].get<bool>(), p < alpha);
+      }
+    }
+  }
+  // 6.5 vs 7.0 ± 0.05 over 25 windows each: far apart.
+  EXPECT_TRUE(c["trials"][2]["lyapunov"]["ml"]["significant_s"].get<bool>());
+  // The baseline's own row has no p.
+  EXPECT_TRUE(c["trials"][0]["lyapunov"]["ml"]["p_s"].is_null());
+  EXPECT_FALSE(c["trials"][0]["lyapunov"]["ml"]["significant_s"].get<bool>());
+  // An empty baseline side: null p, not significant.
+  Trial tc_empty = tc1;
+  tc_empty.stability.lyapunov[2].result.reset();
+  tc_empty.stability.lyapunov[2].error = "too few strides";
+  const nlohmann::json e = CompareTrials({ac1}, {tc_empty});
+  EXPECT_TRUE(e["trials"][1]["lyapunov"]["vt"]["p_l"].is_null());
+  EXPECT_FALSE(e["trials"][1]["lyapunov"]["vt"]["significant_l"].get<bool>());
+  // The pooled average against the pooled baselines.
+  std::vector<double> pooled_ac = WindowValues(ac1, 0, true), pooled_tc = WindowValues(tc1, 0, true);
+  for (double v : WindowValues(ac2, 0, true)) pooled_ac.push_back(v);
+  for (double v : WindowValues(tc2, 0, true)) pooled_tc.push_back(v);
+  EXPECT_NEAR(c["averages"][1]["lyapunov"]["ml"]["p_s"].get<double>(),
+              TextbookRankSumP(pooled_ac, pooled_tc), kPTolerance);
+
+  // CSV columns and the Markdown asterisk on λ.
+  const std::string csv = CompareCsv(c);
+  const std::string header = csv.substr(0, csv.find('\n'));
+  for (const char* col : {"ml_p_s", "ml_p_l", "ml_significant_s", "vt_significant_l"}) {
+    EXPECT_NE(header.find(std::string(",") + col + ","), std::string::npos) << col;
+  }
+  const std::string md = CompareMarkdown(c);
+  const size_t ls = md.find(": λ_S"), ll = md.find(": λ_L");
+  ASSERT_NE(ls, std::string::npos);
+  const std::string ls_table = md.substr(ls, ll - ls);
+  const size_t ac_row = ls_table.find("| AC 15 Nm/deg |");
+  ASSERT_NE(ac_row, std::string::npos);
+  const std::string ac_line = ls_table.substr(ac_row, ls_table.find('\n', ac_row) - ac_row);
+  EXPECT_NE(ac_line.find("(*)"), std::string::npos) << ac_line;
+  const size_t tc_row = ls_table.find("| TC |");
+  const std::string tc_line = ls_table.substr(tc_row, ls_table.find('\n', tc_row) - tc_row);
+  EXPECT_EQ(tc_line.find("(*)"), std::string::npos) << tc_line;
 }
 
 TEST(Compare, AveragesPoolAllSubjects) {
