@@ -67,6 +67,18 @@ std::string AnalysisController(const json& a) {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// Text shown as written inside gnuplot's enhanced mode (which the terminals
+// use for λ_S subscripts): a file name such as tc_63 must not turn into a
+// subscript. In a single-quoted string one backslash escapes a control char.
+std::string Literal(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '_' || c == '^' || c == '{' || c == '}' || c == '@' || c == '&' || c == '~') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
 std::string Join(const std::vector<std::string>& parts, const char* sep = ", ") {
   std::string out;
   for (size_t i = 0; i < parts.size(); ++i) out += (i ? sep : "") + parts[i];
@@ -128,7 +140,7 @@ struct Bars {
     }
     f->data[f->name + ".dat"] = d;
     std::vector<std::string> xt;
-    for (size_t i = 0; i < groups.size(); ++i) xt.push_back(GnuplotQuote(groups[i]) + " " + std::to_string(i));
+    for (size_t i = 0; i < groups.size(); ++i) xt.push_back(GnuplotQuote(Literal(groups[i])) + " " + std::to_string(i));
     std::vector<std::string> elems;
     for (size_t k = 0; k < kept.size(); ++k)
       elems.push_back((k == 0 ? "'" + f->name + ".dat'" : std::string("''")) + " u " + std::to_string(k + 2) + " t " +
@@ -204,7 +216,7 @@ struct Builder {
         f.data[f.name + "_swing.dat"] = sw;
         f.data[f.name + "_markers.dat"] = mk;
         // An element over an empty file makes gnuplot fail: leave it out.
-        std::string plot = "plot '" + f.name + "_stance.dat' w l lw 2 dt 1 lc rgb '" + col + "' title " + GnuplotQuote(ctl + " stance");
+        std::string plot = "plot '" + f.name + "_stance.dat' w l lw 2 dt 1 lc rgb '" + col + "' title " + GnuplotQuote(Literal(ctl) + " stance");
         if (!sw.empty()) plot += ", '" + f.name + "_swing.dat' w l lw 2 dt 2 lc rgb '" + col + "' title 'swing'";
         if (!mk.empty()) plot += ", '" + f.name + "_markers.dat' w p pt 7 ps 1.2 lc rgb '" + col + "' title 'FS, 20 %, 85 %'";
         if (sw.empty()) f.data.erase(f.name + "_swing.dat");
@@ -233,7 +245,7 @@ struct Builder {
         f.data[f.name + ".dat"] = d;
         std::string plot = "set xlabel 'stance [%]'\nset ylabel 'quasi-stiffness [N·m/deg]'\nset xrange [20:85]\nset key top left\n"
                            "plot '" + f.name + ".dat' u 1:3:4 w filledcurves fs transparent solid 0.2 lc rgb '" + col + "' title '95 % CI', "
-                           "'' u 1:2 w l lw 2 lc rgb '" + col + "' title '" + ctl + "'";
+                           "'' u 1:2 w l lw 2 lc rgb '" + col + "' title " + GnuplotQuote(Literal(ctl));
         const json* kd = Path(a, {"session", "k_d_nm_per_deg"});
         if (kd && IsNum(*kd)) plot += ", " + Fmt(kd->get<double>()) + " w l dt 2 lw 1.5 lc rgb '" + col + "' title 'K_d'";
         f.commands = plot + "\n";
@@ -274,7 +286,7 @@ struct Builder {
         }
         if (!mean.empty()) {
           f.data[f.name + "_mean.dat"] = mean;
-          elems.push_back("'" + f.name + "_mean.dat' w l lw 3 lc rgb '" + col + "' title " + GnuplotQuote(ctl + " mean"));
+          elems.push_back("'" + f.name + "_mean.dat' w l lw 3 lc rgb '" + col + "' title " + GnuplotQuote(Literal(ctl) + " mean"));
         }
         f.commands = "set xlabel 'ankle angle [deg]'\nset ylabel 'ankle velocity [deg/s]'\nplot " + Join(elems) + "\n";
         content.figures.push_back(f);
@@ -332,7 +344,7 @@ struct Builder {
         const std::string stem = f.name + "_t" + std::to_string(trial);
         f.data[stem + ".dat"] = curve;
         if (band) bands.push_back("'" + stem + ".dat' u 1:3:4 w filledcurves fs transparent solid 0.15 noborder lc rgb '" + col + "'");
-        std::string title = ctl + " (" + src + ")";
+        std::string title = Literal(ctl + " (" + src + ")");
         // Each fit line spans its own stride range: two points of s t + c.
         struct FitStyle {
           const char* key;
@@ -642,7 +654,7 @@ struct Builder {
           x_hi = std::max(x_hi, x);
         }
         const double pad = x_hi > x_lo ? 0.05 * (x_hi - x_lo) : 0.05 * std::max(std::fabs(xo), 1.0);
-        g.commands = "set xlabel " + GnuplotQuote(vars[0]) + "\nset ylabel 'cost J'\n" + (AllPositive(pt_costs) ? "set logscale y\n" : "") +
+        g.commands = "set xlabel " + GnuplotQuote(vars[0]) + " noenhanced\nset ylabel 'cost J'\n" + (AllPositive(pt_costs) ? "set logscale y\n" : "") +
                      "set xrange [" + Fmt(x_lo - pad) + ":" + Fmt(x_hi + pad) + "]\n" +
                      "set arrow from first " + Fmt((*opt)[vars[0]].get<double>()) + ", graph 0 to first " +
                      Fmt((*opt)[vars[0]].get<double>()) + ", graph 1 nohead dt 2 lw 2 lc rgb '#d55e00'\n"
@@ -655,7 +667,7 @@ struct Builder {
         g.caption = "Cost landscape around the optimum (" + where + "): evaluated points coloured by cost; cross = optimum.";
         g.data[g.name + ".dat"] = pts;
         g.data[g.name + "_opt.dat"] = Fmt((*opt)[vars[0]].get<double>()) + " " + Fmt((*opt)[vars[1]].get<double>()) + "\n";
-        g.commands = "set xlabel " + GnuplotQuote(vars[0]) + "\nset ylabel " + GnuplotQuote(vars[1]) + "\nset cblabel 'cost J'\n" +
+        g.commands = "set xlabel " + GnuplotQuote(vars[0]) + " noenhanced\nset ylabel " + GnuplotQuote(vars[1]) + " noenhanced\nset cblabel 'cost J'\n" +
                      (AllPositive(pt_costs) ? "set logscale cb\n" : "") +
                      "set palette defined (0 '#08306b', 1 '#6baed6', 2 '#fee391')\n"
                      "plot '" + g.name + ".dat' u 1:2:3 w p pt 7 ps 1.4 lc palette, '" + g.name + "_opt.dat' w p pt 2 ps 3 lw 3 lc rgb '#d55e00' t 'optimum'\n";

@@ -94,7 +94,7 @@ const Figure* Find(const ReportContent& c, const std::string& stem) {
 TEST(DivergenceFigure, CurveBandAndFitLinesPerTrialInControllerColours) {
   const std::vector<ResultDir> in = {
       DetectResults(WriteAnalysis("tc", "tibia", 5.0, 1.0, {"ml", "ap", "vt"})),
-      DetectResults(WriteAnalysis("ac", "admittance", 15.0, 0.5, {"ml", "ap"}))};
+      DetectResults(WriteAnalysis("ac_15", "admittance", 15.0, 0.5, {"ml", "ap"}))};
   const ReportContent c = BuildReport(in);
   const Figure* ml = Find(c, "divergence_ml");
   const Figure* vt = Find(c, "divergence_vt");
@@ -127,7 +127,8 @@ TEST(DivergenceFigure, CurveBandAndFitLinesPerTrialInControllerColours) {
   }
   // λ in the key, the controller's colour on its curve and its fits.
   EXPECT_NE(ml->commands.find("λ_S = 0.800 λ_L = 0.050"), std::string::npos) << ml->commands;
-  EXPECT_NE(ml->commands.find("λ_S = 0.400 λ_L = 0.025"), std::string::npos) << ml->commands;
+  // The file name's underscore is escaped for gnuplot's enhanced text.
+  EXPECT_NE(ml->commands.find("'admittance 15 (ac\\_15) λ_S = 0.400 λ_L = 0.025 /stride'"), std::string::npos) << ml->commands;
   const std::vector<std::string> all{"tibia 5", "admittance 15"};
   const std::string tc = ControllerColour("tibia 5", all), ac = ControllerColour("admittance 15", all);
   ASSERT_NE(tc, ac);
@@ -137,7 +138,7 @@ TEST(DivergenceFigure, CurveBandAndFitLinesPerTrialInControllerColours) {
   // VT: only the TC trial has a curve; the AC file's gap is a note.
   EXPECT_EQ(vt->data.count(vt->name + "_t2.dat"), 0u);
   bool noted = false;
-  for (const auto& n : c.notes) noted |= n.find("Divergence curve VT (ac)") != std::string::npos;
+  for (const auto& n : c.notes) noted |= n.find("Divergence curve VT (ac_15)") != std::string::npos;
   EXPECT_TRUE(noted);
 }
 
