@@ -1,10 +1,16 @@
 // `ankletune analyze SESSION_DIR --out DIR [--events forcemat|markers|prosthesis]
-//  [--drop-first N] [--keep N] [--bootstrap N] [--no-stability]`: gait events, strides,
-// prosthetic-ankle mean curves, quasi-stiffness and phase portraits of one
-// session (gait/analysis.h, ident/quasi_stiffness.h). Writes DIR/analysis.json
-// (fields in gait/README.md) and the curve CSVs through an AtomicDirectory:
-// DIR appears complete or not at all.
+//  [--drop-first auto|N] [--keep N] [--bootstrap N] [--no-stability]`: gait events, strides,
+// prosthetic-ankle mean curves, quasi-stiffness, phase portraits and the
+// stability measures of one session (gait/analysis.h, ident/quasi_stiffness.h).
+// Writes DIR/analysis.json (fields in gait/README.md) and the CSVs through an
+// AtomicDirectory: DIR appears complete or not at all.
+//
+// Defaults suit the lab's real trials as well as the paper's 200-stride ones:
+// --drop-first auto drops the paper's 25 transients only when 200 strides are
+// there to leave its 175, and a trial with fewer than 5 kept strides (a few
+// overground steps) is analysed per step instead of refused.
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -27,7 +33,7 @@ struct AnalyzeArgs {
   std::string session;
   std::string out;
   std::string events;  // empty = automatic
-  size_t drop_first = 25;
+  std::string drop_first = "auto";
   size_t keep = 175;
   size_t bootstrap = 200;
   bool no_stability = false;
@@ -42,7 +48,23 @@ void Run(const AnalyzeArgs& a) {
 
   gait::AnalysisOptions options;
   if (!a.events.empty()) options.events = gait::ParseEventMethod(a.events);
-  options.strides.drop_first = a.drop_first;
+  if (a.drop_first == "auto") {
+    options.strides.drop_first_auto = true;
+  } else {
+    size_t used = 0;
+    unsigned long long n = 0;
+    try {
+      n = std::stoull(a.drop_first, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != a.drop_first.size() || a.drop_first[0] == '-') {
+      throw datasets::InputError("--drop-first: '" + a.drop_first +
+                                 "' is neither 'auto' nor a whole number of strides");
+    }
+    options.strides.drop_first = static_cast<size_t>(n);
+  }
+  options.allow_short_trial = true;
   options.strides.keep = a.keep;
   ident::QuasiStiffnessOptions qs;
   qs.bootstrap_samples = a.bootstrap;
@@ -93,6 +115,38 @@ void Run(const AnalyzeArgs& a) {
                     ? q["at_60pct_stance_ci_nm_per_deg"][1].get<double>() : 0.0,
                 q["mean_20_85_nm_per_deg"].get<double>());
   }
+  if (analysis.contains("short_trial")) {
+    std::printf("short trial: analysed per step (%s)\n",
+                analysis["short_trial"]["reason"].get<std::string>().c_str());
+  }
+  if (analysis.contains("com") && analysis["com"]["l_m"].is_number()) {
+    std::printf("l = %.3f m over %zu foot strikes\n", analysis["com"]["l_m"].get<double>(),
+                analysis["com"]["n_strikes"].get<size_t>());
+  }
+  if (analysis.contains("mos")) {
+    for (const char* s : {"left", "right"}) {
+      if (!analysis["mos"].contains(s)) continue;
+      const auto& m = analysis["mos"][s];
+      if (!m["ml_mm"]["mean"].is_number()) {
+        std::printf("MOS %s: none\n", s);
+        continue;
+      }
+      std::printf("MOS %s: ML %.1f ± %.1f mm, AP %.1f ± %.1f mm over %zu %s\n", s,
+                  m["ml_mm"]["mean"].get<double>(), m["ml_mm"]["sd"].get<double>(),
+                  m["ap_mm"]["mean"].get<double>(), m["ap_mm"]["sd"].get<double>(),
+                  m["n_cycles"].get<size_t>(),
+                  analysis["mos"].contains("basis") ? "foot contacts" : "strides");
+    }
+  }
+  if (analysis.contains("lyapunov")) {
+    for (const char* d : {"ml", "ap", "vt"}) {
+      const auto& l = analysis["lyapunov"];
+      if (!l.contains(d) || !l[d].contains("lambda_s")) continue;
+      std::printf("lambda %s: S %.3f, L %.3f /stride (%zu window(s) of %zu strides)\n", d,
+                  l[d]["lambda_s"]["mean"].get<double>(), l[d]["lambda_l"]["mean"].get<double>(),
+                  l[d]["n_windows"].get<size_t>(), l[d]["window_strides"].get<size_t>());
+    }
+  }
   for (const auto& w : analysis["warnings"]) {
     std::fprintf(stderr, "ankletune analyze: warning: %s\n", w.get<std::string>().c_str());
   }
@@ -107,7 +161,9 @@ void Setup(CLI::App& root) {
   cmd->add_option("--events", args->events,
                   "event source: forcemat, markers or prosthesis (default: forcemat if "
                   "present, else markers, else prosthesis)");
-  cmd->add_option("--drop-first", args->drop_first, "strides dropped at the start (transients)")
+  cmd->add_option("--drop-first", args->drop_first,
+                  "strides dropped at the start (transients): N, or auto = the paper's 25 "
+                  "when enough strides remain for --keep, fewer otherwise (stated in the output)")
       ->capture_default_str();
   cmd->add_option("--keep", args->keep, "strides kept after those")->capture_default_str();
   cmd->add_option("--bootstrap", args->bootstrap, "bootstrap resamples for the CI")

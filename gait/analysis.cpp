@@ -3,9 +3,11 @@
 #include "gait/analysis.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -13,7 +15,12 @@
 #include "ankletune_version.h"
 #include "datasets/input_error.h"
 #include "datasets/units.h"
+#include "gait/com.h"
+#include "gait/lyapunov.h"
+#include "gait/mos.h"
+#include "gait/signal.h"
 #include "gait/stability.h"
+#include "gait/statistics.h"
 
 namespace ankletune::gait {
 namespace {
@@ -138,6 +145,206 @@ std::string Cell(const json& v) {
   return v.dump();
 }
 
+// ---- Per-step measures: l over given strikes, CoM / XcoM / MOS per foot
+// ---- contact (mos.h MarginsPerStep), on the clocks stability.cpp uses.
+struct Steps {
+  std::optional<PendulumLength> l;
+  std::string heel_marker;
+  std::string com_error;   // no CoM or l: nothing per step
+  std::string mos_error;   // CoM and l, but no margins
+  std::vector<StepMargin> margins;
+  size_t n_contacts[2] = {0, 0};
+};
+
+Steps ComputeSteps(const SessionAnalysis& a, const std::vector<double>& strikes_for_l) {
+  Steps st;
+  const PreprocessedSession& pre = a.pre;
+  const datasets::Session& session = *pre.source;
+  const int ps = static_cast<int>(session.meta.subject.prosthetic_side);
+  ComTrack com;
+  try {
+    com = ComFromPelvis(pre.marker_time_s,
+                        PelvisMarkers([&](const char* role) { return pre.MarkerForRole(role); }),
+                        1.0 / session.meta.marker_rate_hz);
+    st.heel_marker = ps == 0 ? "LHEE" : "RHEE";
+    const datasets::MarkerTrajectory* heel = pre.MarkerForRole(st.heel_marker);
+    if (heel == nullptr) {
+      throw InputError("CoM: markers.csv has no prosthetic heel marker (role " + st.heel_marker + ")");
+    }
+    st.l = PendulumLengthAtStrikes(com, *heel, strikes_for_l);
+  } catch (const std::exception& e) {
+    st.com_error = e.what();
+    return st;
+  }
+  if (!pre.has_force) {
+    st.mos_error = "no force-mat data (cop.csv): margins of stability need the CoP";
+    return st;
+  }
+  try {
+    const std::vector<double>& tc = pre.cop_time_s;
+    const auto on_cop = [&](const std::vector<double>& x) {
+      return ResampleLinear(pre.marker_time_s, x, tc);
+    };
+    const std::vector<double> xml = on_cop(ExtrapolatedCom(com.position_m[0], com.velocity_m_per_s[0], st.l->l_m));
+    const std::vector<double> xap = on_cop(ExtrapolatedCom(com.position_m[1], com.velocity_m_per_s[1], st.l->l_m));
+    const std::vector<double> cml = on_cop(com.position_m[0]);
+    const std::vector<double> cap = on_cop(com.position_m[1]);
+    for (int side = 0; side < 2; ++side) {
+      const std::vector<FootContact> contacts =
+          FootContacts(a.events, static_cast<datasets::Side>(side));
+      st.n_contacts[side] = contacts.size();
+      const std::vector<StepMargin> m = MarginsPerStep(
+          tc, pre.cop[side].cop_ml_m, pre.cop[side].cop_ap_m, cml, cap, xml, xap, contacts);
+      st.margins.insert(st.margins.end(), m.begin(), m.end());
+    }
+    std::sort(st.margins.begin(), st.margins.end(),
+              [](const StepMargin& x, const StepMargin& y) { return x.strike_s < y.strike_s; });
+  } catch (const std::exception& e) {
+    st.mos_error = e.what();
+    st.margins.clear();
+  }
+  return st;
+}
+
+json Pair(const std::array<double, 2>& v_m) {
+  return json::array({Num(datasets::units::MToMm(v_m[0])), Num(datasets::units::MToMm(v_m[1]))});
+}
+
+// mm values with mean ± SD (null for none), as stability.cpp writes them.
+json MmValues(const std::vector<double>& values_m) {
+  std::vector<double> mm;
+  for (double v : values_m) mm.push_back(datasets::units::MToMm(v));
+  json out;
+  if (mm.empty()) {
+    out["mean"] = nullptr;
+    out["sd"] = nullptr;
+  } else {
+    const MeanSd m = ComputeMeanSd(mm, "margin of stability");
+    out["mean"] = m.mean;
+    out["sd"] = m.sd;
+  }
+  out["values"] = mm;
+  return out;
+}
+
+// Per side: how much of the foot's stance the CoP covers, and a sentence
+// when margins are missing for some contacts (the Moore right belt: the
+// recording's right CoP is not under the right foot, the import dropped it).
+json StepSideJson(const Steps& st, int side, std::string* note) {
+  size_t samples = 0, loaded = 0, computed = 0;
+  for (const StepMargin& m : st.margins) {
+    if (static_cast<int>(m.side) != side) continue;
+    samples += m.samples;
+    loaded += static_cast<size_t>(std::lround(m.loaded_fraction * static_cast<double>(m.samples)));
+    computed += m.skipped.empty() ? 1 : 0;
+  }
+  const size_t n = st.n_contacts[side];
+  const double coverage = samples ? static_cast<double>(loaded) / static_cast<double>(samples) : 0.0;
+  json j{{"n_contacts", n}, {"n_with_margins", computed},
+         {"cop_stance_coverage", samples ? json(coverage) : json(nullptr)}};
+  note->clear();
+  if (n == 0) {
+    *note = std::string(SideName(side)) + " foot: no complete contact (strike then toe-off) detected";
+  } else if (computed < n) {
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "%s foot: the CoP covers %.0f %% of its stance samples; margins of stability "
+                  "for %zu of %zu contacts (a contact needs %.0f %%)%s",
+                  SideName(side), 100.0 * coverage, computed, n, 100.0 * kMinLoadedFraction,
+                  computed == 0 ? std::string(": no " + std::string(SideName(side)) +
+                                              "-side margins, the CoP is unusable or absent "
+                                              "(see the import notes)").c_str()
+                                : "");
+    *note = buf;
+  }
+  if (!note->empty()) j["note"] = *note;
+  return j;
+}
+
+json StepsJson(const Steps& st, const std::string& basis, json* warnings,
+               std::string side_notes[2]) {
+  json out;
+  if (!st.com_error.empty()) return json{{"error", st.com_error}};
+  out["l_m"] = st.l->l_m;
+  out["l_basis"] = basis;
+  if (!st.mos_error.empty()) {
+    out["error"] = st.mos_error;
+    return out;
+  }
+  json contacts = json::array();
+  for (const StepMargin& m : st.margins) {
+    json c{{"side", SideName(static_cast<int>(m.side))},
+           {"strike_s", m.strike_s},
+           {"toe_off_s", m.toe_off_s},
+           {"cop_coverage", m.loaded_fraction}};
+    if (m.skipped.empty()) {
+      c["mos_ml_mm"] = datasets::units::MToMm(m.ml_m);
+      c["mos_ap_mm"] = datasets::units::MToMm(m.ap_m);
+      c["mos_ml_signed_mm"] = Num(datasets::units::MToMm(m.ml_signed_m));
+      c["com_mm"] = Pair(m.com_m);
+      c["xcom_mm"] = Pair(m.xcom_m);
+      c["cop_mm"] = Pair(m.cop_m);
+    } else {
+      c["skipped"] = m.skipped;
+    }
+    contacts.push_back(c);
+  }
+  out["contacts"] = contacts;
+  for (int side = 0; side < 2; ++side) {
+    out[SideName(side)] = StepSideJson(st, side, &side_notes[side]);
+    if (!side_notes[side].empty()) warnings->push_back(side_notes[side]);
+  }
+  return out;
+}
+
+// The stability fields of a short trial, from its steps (same schema as
+// stability.h writes, plus a `basis` saying where the numbers come from).
+void AppendShortTrialStability(const SessionAnalysis& a, const Steps& st,
+                               const std::string side_notes[2], json* out) {
+  const int ps = static_cast<int>(a.pre.source->meta.subject.prosthetic_side);
+  json& com = (*out)["com"];
+  if (st.l) {
+    com = {{"l_m", st.l->l_m},
+           {"n_strikes", st.l->n_strikes},
+           {"heel_marker", st.heel_marker},
+           {"basis", "every detected " + std::string(SideName(ps)) +
+                         " (prosthetic) foot strike: too few kept strides"}};
+  } else {
+    com = {{"l_m", nullptr}, {"error", st.com_error}};
+  }
+  json& mos = (*out)["mos"];
+  if (!st.com_error.empty() || !st.mos_error.empty()) {
+    mos = {{"error", st.com_error.empty() ? st.mos_error : st.com_error}};
+  } else {
+    mos["basis"] = "per foot contact (strike to toe-off, mos.h MarginsPerStep): too few kept "
+                   "strides for per-stride margins";
+    for (int side = 0; side < 2; ++side) {
+      std::vector<double> ml, ap, sg;
+      size_t skipped = 0;
+      double sign = 1.0;
+      for (const StepMargin& m : st.margins) {
+        if (static_cast<int>(m.side) != side) continue;
+        if (!m.skipped.empty()) {
+          ++skipped;
+          continue;
+        }
+        ml.push_back(m.ml_m);
+        ap.push_back(m.ap_m);
+        sg.push_back(m.ml_signed_m);
+        sign = m.lateral_sign;
+      }
+      json j{{"ml_mm", MmValues(ml)}, {"ap_mm", MmValues(ap)}, {"ml_signed_mm", MmValues(sg)},
+             {"n_cycles", ml.size()}, {"skipped", skipped}, {"lateral_sign", sign}};
+      if (!side_notes[side].empty()) j["note"] = side_notes[side];
+      mos[SideName(side)] = j;
+    }
+  }
+  json& ly = (*out)["lyapunov"];
+  ly = {{"strides", a.report[ps].kept},
+        {"error", "not available: " + a.short_trial +
+                      " (Lyapunov exponents need a run of consecutive strides)"}};
+}
+
 }  // namespace
 
 bool AnalysisOptions::IsValid(std::string* error) const {
@@ -168,20 +375,51 @@ SessionAnalysis RunAnalysis(const datasets::Session& session, const AnalysisOpti
   StrideOptions so = options.strides;
   const std::vector<std::pair<double, double>> gaps = GapIntervals(session);
   so.gap_intervals_s.insert(so.gap_intervals_s.end(), gaps.begin(), gaps.end());
-  for (int side = 0; side < 2; ++side) {
-    a.strides[side] = SegmentStrides(a.events, static_cast<datasets::Side>(side), so);
-    a.report[side] = Summarise(a.strides[side], so);
-  }
+  const auto segment = [&so](SessionAnalysis* x) {
+    for (int side = 0; side < 2; ++side) {
+      x->strides[side] = SegmentStrides(x->events, static_cast<datasets::Side>(side), so);
+      x->report[side] = Summarise(x->strides[side], so);
+    }
+  };
+  segment(&a);
   const int ps = static_cast<int>(session.meta.subject.prosthetic_side);
+  // A treadmill whose feet cross the belts: the import leaves shared
+  // contacts out, so the force mat misses strikes the markers still see.
+  if (!options.events && a.method == EventMethod::kForceMat &&
+      a.report[ps].kept < options.min_kept_strides && HasChannelsFor(a.pre, EventMethod::kMarkers)) {
+    SessionAnalysis m;
+    m.method = EventMethod::kMarkers;
+    bool usable = true;
+    try {
+      m.events = DetectEvents(a.pre, m.method, options.event_options);
+      segment(&m);
+    } catch (const InputError&) {
+      usable = false;
+    }
+    if (usable && m.report[ps].kept > a.report[ps].kept) {
+      a.method_note = "events from markers: the force mat gives " + std::to_string(a.report[ps].kept) +
+                      " kept " + SideName(ps) + " strides (" + std::to_string(a.report[ps].total) +
+                      " detected; plate contacts without a single foot have no force), the markers " +
+                      std::to_string(m.report[ps].kept);
+      a.method = m.method;
+      a.events = m.events;
+      for (int side = 0; side < 2; ++side) {
+        a.strides[side] = std::move(m.strides[side]);
+        a.report[side] = m.report[side];
+      }
+    }
+  }
   if (a.report[ps].kept < options.min_kept_strides) {
     std::ostringstream m;
     m << "only " << a.report[ps].kept << " strides kept on the " << SideName(ps)
       << " (prosthetic) side with --events " << ToString(a.method) << " ("
-      << a.report[ps].total << " detected, first " << so.drop_first
+      << a.report[ps].total << " detected, first " << a.report[ps].dropped_first
       << " dropped); at least " << options.min_kept_strides << " needed";
     const std::string reasons = CountReasons(a.strides[ps]);
     if (!reasons.empty()) m << "; excluded: " << reasons;
-    throw InputError(m.str());
+    if (!options.allow_short_trial) throw InputError(m.str());
+    a.short_trial = m.str();
+    return a;
   }
 
   if (!a.pre.prosthesis_time_s.empty()) {
@@ -300,19 +538,39 @@ json AnalyzeSession(const datasets::Session& session, const AnalysisOptions& opt
       st["summary"][SideName(side)] = {{"detected", r.total},
                                        {"kept", r.kept},
                                        {"asked", r.asked},
-                                       {"dropped_first", options.strides.drop_first},
+                                       {"dropped_first", r.dropped_first},
                                        {"reduction", r.reduction}};
+      if (!r.drop_note.empty()) {
+        st["summary"][SideName(side)]["drop_note"] = r.drop_note;
+        out["warnings"].push_back(std::string(SideName(side)) + " side: " + r.drop_note);
+      }
       if (!r.reduction.empty()) {
         out["warnings"].push_back(std::string(SideName(side)) + " side: " + r.reduction);
       }
     }
+    st["drop_first_auto"] = options.strides.drop_first_auto;
     st["stance_fraction"] = options.strides.stance_fraction;
     out["strides"] = st;
   }
 
+  if (!a.method_note.empty()) out["warnings"].push_back(a.method_note);
+  out["events"]["method_note"] = a.method_note;
+  const bool short_trial = !a.short_trial.empty();
+  if (short_trial) {
+    out["short_trial"] = {
+        {"reason", a.short_trial},
+        {"available", "events, event agreement, strides, l (com.l_m), CoM / XcoM / MOS per foot "
+                      "contact (steps, mos)"},
+        {"not_available", "mean curves, phase portrait, quasi-stiffness, Lyapunov exponents"}};
+    out["warnings"].push_back("short trial: " + a.short_trial +
+                              "; analysed per step (l, CoM, XcoM, MOS per foot contact); mean "
+                              "curves, phase portrait, quasi-stiffness and Lyapunov exponents "
+                              "are not available");
+  }
+
   // Prosthetic-ankle curves over the kept strides (cycle time-normalised).
   const bool have_ankle = !a.pre.prosthesis_time_s.empty();
-  if (have_ankle) {
+  if (have_ankle && !short_trial) {
     std::vector<std::vector<double>> angle, moment, velocity;
     std::vector<double> toe_off_pct;
     for (const Stride& s : a.strides[ps]) {
@@ -370,25 +628,70 @@ json AnalyzeSession(const datasets::Session& session, const AnalysisOptions& opt
                          {"normalised", Nums(normalised)},
                          {"mean_normalised", count ? json(sum / static_cast<double>(count)) : json(nullptr)}};
     out["phase_portrait"] = pp;
-  } else {
+  } else if (!have_ankle) {
     out["warnings"].push_back("no prosthesis log: no ankle curves, quasi-stiffness or phase portrait");
   }
 
-  if (have_ankle && options.quasi_stiffness) {
+  if (have_ankle && options.quasi_stiffness && !short_trial) {
     out["quasi_stiffness"] = options.quasi_stiffness(a.stance);
   } else {
     out["quasi_stiffness"] = {
         {"computed", false},
-        {"reason", have_ankle ? "no quasi-stiffness estimator was given (AnalysisOptions)"
-                              : "no prosthesis log"}};
+        {"reason", short_trial  ? "not available: " + a.short_trial
+                   : have_ankle ? std::string("no quasi-stiffness estimator was given (AnalysisOptions)")
+                                : std::string("no prosthesis log")}};
   }
 
   // ---- STABILITY: the stability measures (gait/stability.h) append their
-  // ---- com / mos / lyapunov fields here, from the same SessionAnalysis `a`.
-  if (options.stability) {
-    AppendStability(a, &out);
-  } else {
+  // ---- com / mos / lyapunov fields here, from the same SessionAnalysis `a`;
+  // ---- a short trial gets them from its steps.
+  if (!options.stability) {
     out["stability"] = {{"computed", false}, {"reason", "skipped (AnalysisOptions::stability)"}};
+    return out;
+  }
+  std::vector<double> strikes;
+  std::string basis;
+  if (short_trial) {
+    strikes = a.events.foot_strike_s[ps];
+    basis = "every detected " + std::string(SideName(ps)) + " foot strike";
+  } else {
+    for (const Stride& s : a.strides[ps]) {
+      if (s.kept) strikes.push_back(s.start_s);
+    }
+    basis = "the kept " + std::string(SideName(ps)) + " strides' foot strikes";
+  }
+  const Steps steps = ComputeSteps(a, strikes);
+  std::string side_notes[2];
+  out["steps"] = StepsJson(steps, basis, &out["warnings"], side_notes);
+  if (short_trial) {
+    AppendShortTrialStability(a, steps, side_notes, &out);
+    return out;
+  }
+  AppendStability(a, &out);
+  // Say per side when a foot's margins are missing or thin, next to them.
+  for (int side = 0; side < 2; ++side) {
+    if (side_notes[side].empty() || !out["mos"].contains(SideName(side))) continue;
+    out["mos"][SideName(side)]["note"] = side_notes[side];
+  }
+  // Fewer strides than one of the paper's windows: state it in so many words.
+  const size_t window = WindowOptions{}.window_strides;
+  json& ly = out["lyapunov"];
+  const size_t ly_strides = ly.value("strides", static_cast<size_t>(0));
+  if (ly_strides < window) {
+    std::string how;
+    for (const char* d : kDirectionNames) {
+      if (ly.contains(d) && ly[d].contains("reduction") && !ly[d]["reduction"].get<std::string>().empty()) {
+        how = ly[d]["reduction"].get<std::string>();
+        break;
+      }
+    }
+    std::string note = "fewer strides than " + std::to_string(window) + " were available: " +
+                       std::to_string(ly_strides) + " consecutive kept " + SideName(ps) +
+                       " strides; " +
+                       (how.empty() ? std::string("no Lyapunov exponents (see error)")
+                                    : how + " (windows reduced, never padded)");
+    ly["note"] = note;
+    out["warnings"].push_back("lyapunov: " + note);
   }
   return out;
 }
@@ -449,6 +752,26 @@ std::vector<std::pair<std::string, std::string>> AnalysisCsvs(const json& an) {
     files.emplace_back("phase_portrait.csv",
                        Csv({"cycle_pct", "angle_mean_deg", "velocity_mean_deg_per_s",
                             "angle_sd_deg", "velocity_sd_deg_per_s", "normalised_variability"},
+                           rows));
+  }
+  if (an.contains("steps") && an["steps"].contains("contacts")) {
+    std::vector<std::vector<std::string>> rows;
+    for (const json& c : an["steps"]["contacts"]) {
+      const auto at = [&](const char* key, size_t i) {
+        return c.contains(key) ? Cell(c[key][i]) : std::string();
+      };
+      rows.push_back({Cell(c["side"]), Cell(c["strike_s"]), Cell(c["toe_off_s"]),
+                      Cell(c["cop_coverage"]), c.contains("mos_ml_mm") ? Cell(c["mos_ml_mm"]) : "",
+                      c.contains("mos_ap_mm") ? Cell(c["mos_ap_mm"]) : "",
+                      c.contains("mos_ml_signed_mm") ? Cell(c["mos_ml_signed_mm"]) : "",
+                      at("com_mm", 0), at("com_mm", 1), at("xcom_mm", 0), at("xcom_mm", 1),
+                      at("cop_mm", 0), at("cop_mm", 1),
+                      c.contains("skipped") ? Cell(c["skipped"]) : ""});
+    }
+    files.emplace_back("steps.csv",
+                       Csv({"side", "strike_s", "toe_off_s", "cop_coverage", "mos_ml_mm",
+                            "mos_ap_mm", "mos_ml_signed_mm", "com_ml_mm", "com_ap_mm",
+                            "xcom_ml_mm", "xcom_ap_mm", "cop_ml_mm", "cop_ap_mm", "skipped"},
                            rows));
   }
   const json& qs = an.at("quasi_stiffness");

@@ -8,6 +8,31 @@
 // depends on gait/, not the other way round: the caller passes the estimator
 // in AnalysisOptions::quasi_stiffness (app/cmd_analyze.cpp passes
 // ident::QuasiStiffnessJson). Without one, analysis.json says so explicitly.
+//
+// Short trials (AnalysisOptions::allow_short_trial): an overground trial
+// with a few steps on the plates has no run of 5 kept strides, but it does
+// have what the paper's per-step measures need. Such a trial is analysed as
+// far as it supports: events, their agreement, the stride table with
+// reasons, l (com.l_m, eq. 6's pendulum length) over every detected
+// prosthetic-side foot strike, CoM / XcoM / MOS per foot contact (mos.h
+// MarginsPerStep); the stride-based parts (mean curves, phase portrait,
+// quasi-stiffness, Lyapunov exponents) say why they are not available.
+//
+// analysis.json fields added here (on top of gait/README.md's):
+//   short_trial.{reason, available, not_available}   only for a short trial
+//   events.method_note        "" or why the automatic source became markers
+//   strides.drop_first_auto, strides.summary.<side>.dropped_first (as used),
+//       .drop_note (when auto dropped fewer than drop_first)
+//   steps.l_m, steps.l_basis  (or steps.error)
+//   steps.contacts[] {side, strike_s, toe_off_s, cop_coverage, and either
+//       mos_ml_mm, mos_ap_mm, mos_ml_signed_mm, com_mm [ml, ap], xcom_mm
+//       [ml, ap] (at the strike), cop_mm [ml, ap] (first loaded sample), or
+//       skipped (why)}; the same table as steps.csv
+//   steps.<side>.{n_contacts, n_with_margins, cop_stance_coverage, note}
+//   mos.<side>.note           when a foot's CoP is missing for some contacts
+//   mos.basis, com.basis      short trial: margins per contact, l over every
+//                             detected prosthetic-side strike
+//   lyapunov.note             "fewer strides than 150 were available: ..."
 #pragma once
 
 #include <functional>
@@ -38,14 +63,20 @@ struct StanceCurves {
 using QuasiStiffnessEstimator = std::function<nlohmann::json(const StanceCurves&)>;
 
 struct AnalysisOptions {
-  // Event source; unset = force mat if present, else markers, else prosthesis.
+  // Event source; unset = force mat if present, else markers, else
+  // prosthesis; and when the force mat leaves fewer than min_kept_strides
+  // kept strides but the markers give more, the markers (method_note).
   std::optional<EventMethod> events;
   PipelineParameters pipeline;
   EventOptions event_options;
   StrideOptions strides;
   size_t cycle_points = 101;
-  // Fewest kept strides on the prosthetic side before the analysis fails.
+  // Fewest kept strides on the prosthetic side for the stride-based parts.
   size_t min_kept_strides = 5;
+  // Fewer kept strides than that: false throws InputError; true analyses
+  // what the steps support (see the header comment) and says what is not
+  // available and why. `ankletune analyze` sets it.
+  bool allow_short_trial = false;
   QuasiStiffnessEstimator quasi_stiffness;
   // Append the stability fields (com, mos, lyapunov; gait/stability.h).
   // Lyapunov exponents dominate the cost of a long session; false skips
@@ -63,18 +94,28 @@ struct SessionAnalysis {
   std::vector<Stride> strides[2];     // per side
   StrideReport report[2];
   StanceCurves stance;                // prosthetic side
+  // Non-empty when the automatic event source changed: the force mat gave
+  // fewer than min_kept_strides kept strides (plate contacts the import left
+  // out have no force) and the markers gave more.
+  std::string method_note;
+  // Non-empty when allow_short_trial let a trial with fewer than
+  // min_kept_strides kept strides through: why the stride-based parts are
+  // not available ("1 kept stride on the left ... at least 5 needed").
+  std::string short_trial;
 };
 
 // Preprocess, detect events, segment strides. Throws datasets::InputError
-// for a missing channel, no events, or fewer than min_kept_strides strides.
+// for a missing channel, no events, or fewer than min_kept_strides strides
+// (unless allow_short_trial).
 SessionAnalysis RunAnalysis(const datasets::Session& session, const AnalysisOptions& options);
 
 // The full analysis.json object (tool_version, session, events, strides,
-// mean_curves, quasi_stiffness, phase_portrait, event_agreement, warnings).
+// mean_curves, quasi_stiffness, phase_portrait, event_agreement, warnings,
+// stability fields, steps, short_trial).
 nlohmann::json AnalyzeSession(const datasets::Session& session, const AnalysisOptions& options);
 
 // CSV tables of the curves (name -> content): mean_curves.csv,
-// quasi_stiffness.csv, phase_portrait.csv, strides.csv.
+// quasi_stiffness.csv, phase_portrait.csv, strides.csv, steps.csv.
 std::vector<std::pair<std::string, std::string>> AnalysisCsvs(const nlohmann::json& analysis);
 
 }  // namespace ankletune::gait

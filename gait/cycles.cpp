@@ -93,11 +93,11 @@ std::vector<Stride> SegmentStrides(const GaitEvents& events, datasets::Side side
     out.push_back(st);
   }
 
-  // Transients: the first drop_first strides go whatever their quality.
-  for (size_t i = 0; i < out.size() && i < o.drop_first; ++i) {
+  // Transients: the first strides go whatever their quality.
+  const size_t drop = DropFirstFor(out.size(), o);
+  for (size_t i = 0; i < out.size() && i < drop; ++i) {
     if (out[i].exclusion_reason.empty()) {
-      out[i].exclusion_reason =
-          "among the first " + std::to_string(o.drop_first) + " strides (transients)";
+      out[i].exclusion_reason = "among the first " + std::to_string(drop) + " strides (transients)";
     }
   }
   size_t kept = 0;
@@ -113,17 +113,45 @@ std::vector<Stride> SegmentStrides(const GaitEvents& events, datasets::Side side
   return out;
 }
 
+size_t DropFirstFor(size_t detected, const StrideOptions& options) {
+  if (!options.drop_first_auto) return options.drop_first;
+  const size_t spare = detected > options.keep ? detected - options.keep : 0;
+  return std::min(options.drop_first, spare);
+}
+
 StrideReport Summarise(const std::vector<Stride>& strides, const StrideOptions& options) {
   StrideReport r;
   r.total = strides.size();
   r.asked = options.keep;
+  r.dropped_first = DropFirstFor(r.total, options);
   for (const Stride& s : strides) r.kept += s.kept ? 1 : 0;
   if (r.kept < r.asked) {
     r.reduction = std::to_string(r.kept) + " strides kept, " + std::to_string(r.asked) + " asked (" +
                   std::to_string(r.total) + " detected, first " +
-                  std::to_string(options.drop_first) + " dropped)";
+                  std::to_string(r.dropped_first) + " dropped)";
+  }
+  if (options.drop_first_auto && r.dropped_first < options.drop_first) {
+    r.drop_note = "drop-first auto: " + std::to_string(r.dropped_first) + " of " +
+                  std::to_string(r.total) + " detected strides dropped as transients, not " +
+                  std::to_string(options.drop_first) + " (those need " +
+                  std::to_string(options.drop_first + options.keep) + " detected strides to leave " +
+                  std::to_string(options.keep) + ")";
   }
   return r;
+}
+
+std::vector<FootContact> FootContacts(const GaitEvents& events, datasets::Side side) {
+  const int s = static_cast<int>(side);
+  const std::vector<double>& strikes = events.foot_strike_s[s];
+  const std::vector<double>& toe_offs = events.toe_off_s[s];
+  std::vector<FootContact> out;
+  for (size_t i = 0; i < strikes.size(); ++i) {
+    const auto to = std::upper_bound(toe_offs.begin(), toe_offs.end(), strikes[i]);
+    if (to == toe_offs.end()) continue;
+    if (i + 1 < strikes.size() && *to >= strikes[i + 1]) continue;
+    out.push_back(FootContact{side, strikes[i], *to});
+  }
+  return out;
 }
 
 std::vector<double> NormaliseCycle(const std::vector<double>& t, const std::vector<double>& x,

@@ -14,8 +14,14 @@
 // mean CoP_ML − CoM_ML), so a positive value means the XcoM is inside the
 // base of support. Mean ± SD over cycles in the caller.
 // Inputs share one clock (the force mat resampled to the marker rate).
+//
+// MarginsPerStep applies the same definitions to single foot contacts
+// (stance, foot strike to toe-off: gait/cycles.h FootContacts), which is what
+// a short overground trial has: a few steps on the plates and no complete
+// stride sequence.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -42,5 +48,45 @@ SideMargins MarginsOfStability(const std::vector<double>& time_s,
                                const std::vector<double>& xcom_ap_m,
                                const std::vector<double>& com_ml_m,
                                const std::vector<Stride>& strides);
+
+// The margins of one foot contact. The paper's min / max run over the
+// contact's samples with a finite CoP; a contact whose CoP covers less than
+// min_loaded_fraction of its samples (the foot partly off the plate, a CoP
+// the import dropped) is skipped with the reason, because a margin over part
+// of a stance understates MOS_AP and may miss the MOS_ML minimum.
+struct StepMargin {
+  datasets::Side side = datasets::Side::kLeft;
+  double strike_s = 0.0, toe_off_s = 0.0;
+  size_t samples = 0;             // on the clock, strike to toe-off inclusive
+  double loaded_fraction = 0.0;   // of those, with a finite CoP
+  double ml_m = datasets::kNaN, ap_m = datasets::kNaN, ml_signed_m = datasets::kNaN;
+  // ML, AP: CoM and XcoM at the contact's first sample (the strike, to
+  // within one sample), the CoP at its first loaded sample (the smoothed CoP
+  // starts a few samples after the strike): what the margins are made of.
+  std::array<double, 2> com_m{datasets::kNaN, datasets::kNaN};
+  std::array<double, 2> xcom_m{datasets::kNaN, datasets::kNaN};
+  std::array<double, 2> cop_m{datasets::kNaN, datasets::kNaN};
+  double lateral_sign = 1.0;      // σ of this side (see above)
+  std::string skipped;            // why there are no margins; empty when computed
+};
+
+// The CoP's 10-sample moving average (gait/pipeline.h) propagates NaN, so it
+// trims about 5 samples off each end of a loaded run: a 0.5-0.7 s stance
+// measured whole shows 80-85 % of its samples loaded. 60 % keeps those and
+// still refuses a foot that left the plate for half its stance.
+inline constexpr double kMinLoadedFraction = 0.6;
+
+// One entry per contact, in order. σ of the signed margin is taken per side
+// from that side's computed contacts, as above. Throws datasets::InputError
+// on size mismatch or min_loaded_fraction outside (0, 1].
+std::vector<StepMargin> MarginsPerStep(const std::vector<double>& time_s,
+                                       const std::vector<double>& cop_ml_m,
+                                       const std::vector<double>& cop_ap_m,
+                                       const std::vector<double>& com_ml_m,
+                                       const std::vector<double>& com_ap_m,
+                                       const std::vector<double>& xcom_ml_m,
+                                       const std::vector<double>& xcom_ap_m,
+                                       const std::vector<FootContact>& contacts,
+                                       double min_loaded_fraction = kMinLoadedFraction);
 
 }  // namespace ankletune::gait

@@ -2,6 +2,7 @@
 // reductions, and time normalisation against closed-form signals.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -90,6 +91,61 @@ TEST(Cycles, AlternationViolationIsExcluded) {
   EXPECT_NE(s[10].exclusion_reason.find("0 contralateral"), std::string::npos)
       << s[10].exclusion_reason;
   EXPECT_EQ(Kept(s), 19u);
+}
+
+// drop_first_auto: of n detected strides, min(25, n - 175) are dropped.
+TEST(Cycles, AutoDropFirstLeavesTheStridesAsked) {
+  StrideOptions o;
+  o.drop_first_auto = true;
+  struct Case {
+    size_t strides, dropped;
+  };
+  for (const Case c : {Case{200, 25}, Case{230, 25}, Case{190, 15}, Case{175, 0}, Case{43, 0}}) {
+    const std::vector<Stride> s = SegmentStrides(Regular(c.strides), datasets::Side::kLeft, o);
+    ASSERT_EQ(s.size(), c.strides);
+    EXPECT_EQ(DropFirstFor(c.strides, o), c.dropped) << c.strides;
+    const StrideReport r = Summarise(s, o);
+    EXPECT_EQ(r.dropped_first, c.dropped) << c.strides;
+    EXPECT_EQ(r.kept, std::min<size_t>(c.strides - c.dropped, 175u)) << c.strides;
+    // The first kept stride is the one after the dropped ones.
+    EXPECT_TRUE(s[c.dropped].kept) << c.strides;
+    if (c.dropped > 0) {
+      EXPECT_FALSE(s[c.dropped - 1].kept) << c.strides;
+    }
+    // Fewer than 25 dropped is said, with the numbers.
+    EXPECT_EQ(r.drop_note.empty(), c.dropped == 25u) << r.drop_note;
+  }
+  const StrideReport r = Summarise(SegmentStrides(Regular(43), datasets::Side::kLeft, o), o);
+  EXPECT_NE(r.drop_note.find("0 of 43 detected strides dropped"), std::string::npos) << r.drop_note;
+  // An explicit smaller count stays an upper bound.
+  o.drop_first = 5;
+  EXPECT_EQ(DropFirstFor(200, o), 5u);
+  EXPECT_EQ(DropFirstFor(178, o), 3u);
+  // Without auto, exactly drop_first.
+  o.drop_first_auto = false;
+  EXPECT_EQ(DropFirstFor(43, o), 5u);
+}
+
+TEST(Cycles, FootContactsRunFromStrikeToTheSameFootsToeOff) {
+  GaitEvents ev = Regular(4);  // 5 strikes per foot, toe-off 0.9 s after each
+  const std::vector<FootContact> all = FootContacts(ev, datasets::Side::kRight);
+  ASSERT_EQ(all.size(), 5u);
+  for (size_t i = 0; i < all.size(); ++i) {
+    EXPECT_EQ(all[i].side, datasets::Side::kRight);
+    EXPECT_NEAR(all[i].strike_s, 1.75 + 1.5 * static_cast<double>(i), kTolerance);
+    EXPECT_NEAR(all[i].toe_off_s, all[i].strike_s + 0.9, kTolerance);
+  }
+  // A missed toe-off: that strike's stance is incomplete (the next toe-off
+  // comes after the next strike), so it is no contact; likewise the last
+  // strike when the record ends before its toe-off.
+  ev.toe_off_s[0].erase(ev.toe_off_s[0].begin() + 2);
+  ev.toe_off_s[0].pop_back();
+  const std::vector<FootContact> left = FootContacts(ev, datasets::Side::kLeft);
+  ASSERT_EQ(left.size(), 3u);
+  EXPECT_NEAR(left[0].strike_s, 1.0, kTolerance);
+  EXPECT_NEAR(left[1].strike_s, 2.5, kTolerance);
+  EXPECT_NEAR(left[2].strike_s, 5.5, kTolerance);
+  EXPECT_NEAR(left[2].toe_off_s, 6.4, kTolerance);
 }
 
 TEST(Cycles, InvalidOptionsAreRejected) {

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "datasets/input_error.h"
@@ -64,6 +66,64 @@ TEST(Mos, UnloadedCycleIsSkippedAndExcludedStridesIgnored) {
   EXPECT_TRUE(m.ml_m.empty());
   EXPECT_EQ(m.skipped, 1u);
   EXPECT_THROW(MarginsOfStability(t, zero, zero, zero, zero, {0.0}, {}), datasets::InputError);
+}
+
+// Per foot contact: the same hand-built stance as above, cut at the toe-off.
+TEST(Mos, PerStepMarginsAndWhatTheyAreMadeOf) {
+  std::vector<double> t, cop_ml, cop_ap, x_ml, x_ap, com_ml, com_ap;
+  for (int i = 0; i < 200; ++i) {
+    const double ti = 0.01 * i;
+    const double phase = ti - std::floor(ti);
+    t.push_back(ti);
+    const bool loaded = phase < 0.595;  // samples 0..59 of each second
+    cop_ml.push_back(loaded ? -0.10 : datasets::kNaN);
+    cop_ap.push_back(loaded ? 0.5 : datasets::kNaN);
+    x_ml.push_back(-0.06 * std::sin(M_PI * std::min(phase, 0.6) / 0.6));
+    x_ap.push_back(0.5 - 0.2 * (1.0 - phase));
+    com_ml.push_back(0.0);
+    com_ap.push_back(0.25 + ti);
+  }
+  const datasets::Side L = datasets::Side::kLeft;
+  // Contact 1: exactly the loaded samples. Contact 2: strike to 0.99 s
+  // after, 60 of 100 samples loaded (just the default 60 %).
+  const std::vector<FootContact> contacts = {{L, 0.0, 0.59}, {L, 1.0, 1.99}};
+  const std::vector<StepMargin> m =
+      MarginsPerStep(t, cop_ml, cop_ap, com_ml, com_ap, x_ml, x_ap, contacts);
+  ASSERT_EQ(m.size(), 2u);
+  EXPECT_EQ(m[0].samples, 60u);
+  EXPECT_NEAR(m[0].loaded_fraction, 1.0, kTolerance);
+  EXPECT_EQ(m[1].samples, 100u);
+  EXPECT_NEAR(m[1].loaded_fraction, 0.6, kTolerance);
+  for (size_t k = 0; k < 2; ++k) {
+    ASSERT_TRUE(m[k].skipped.empty()) << m[k].skipped;
+    EXPECT_NEAR(m[k].ml_m, 0.04, 1e-9);
+    EXPECT_NEAR(m[k].ap_m, 0.2, kTolerance);
+    EXPECT_EQ(m[k].lateral_sign, -1.0);
+    EXPECT_NEAR(m[k].ml_signed_m, 0.10, kTolerance);
+    // At the strike sample: CoM (0, 0.25 + t), XcoM (0, 0.3), CoP (−0.1, 0.5).
+    const double ts = static_cast<double>(k);
+    EXPECT_NEAR(m[k].com_m[0], 0.0, kTolerance);
+    EXPECT_NEAR(m[k].com_m[1], 0.25 + ts, kTolerance);
+    EXPECT_NEAR(m[k].xcom_m[0], 0.0, kTolerance);
+    EXPECT_NEAR(m[k].xcom_m[1], 0.3, kTolerance);
+    EXPECT_NEAR(m[k].cop_m[0], -0.10, kTolerance);
+    EXPECT_NEAR(m[k].cop_m[1], 0.5, kTolerance);
+  }
+  // Asking for 70 % of the contact loaded skips the second, saying why.
+  const std::vector<StepMargin> strict =
+      MarginsPerStep(t, cop_ml, cop_ap, com_ml, com_ap, x_ml, x_ap, contacts, 0.7);
+  EXPECT_TRUE(strict[0].skipped.empty());
+  EXPECT_NE(strict[1].skipped.find("60 %"), std::string::npos) << strict[1].skipped;
+  EXPECT_TRUE(std::isnan(strict[1].ml_m));
+  // A contact outside the record has no samples.
+  const std::vector<StepMargin> outside =
+      MarginsPerStep(t, cop_ml, cop_ap, com_ml, com_ap, x_ml, x_ap, {{L, 5.0, 5.6}});
+  EXPECT_EQ(outside[0].samples, 0u);
+  EXPECT_FALSE(outside[0].skipped.empty());
+  EXPECT_THROW(MarginsPerStep(t, cop_ml, cop_ap, com_ml, com_ap, x_ml, x_ap, contacts, 0.0),
+               datasets::InputError);
+  EXPECT_THROW(MarginsPerStep(t, cop_ml, cop_ap, com_ml, {0.0}, x_ml, x_ap, contacts),
+               datasets::InputError);
 }
 
 }  // namespace

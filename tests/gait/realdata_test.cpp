@@ -10,15 +10,23 @@
 //   - Moore: walking speed from the foot markers matches the belt speed
 //     within 5 %, ankle quasi-stiffness of each side over controlled
 //     dorsiflexion is that of a human ankle, and Lyapunov exponents come
-//     from fewer than 150 strides with the reduction stated, never padded.
+//     from fewer than 150 strides with the reduction stated, never padded;
+//   - the analysis as `ankletune analyze` runs it (drop-first auto, short
+//     trials per step): l, CoM, XcoM and MOS per step on the overground
+//     trial's three plate contacts, checked against a plainer computation
+//     written here; Lyapunov exponents of the Moore trial with its default
+//     options; the Moore right CoP (unusable in the recording) said so.
 // Skips with a message when the recordings are absent.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "datasets/c3d_reader.h"
 #include "datasets/force_plate.h"
@@ -42,6 +50,17 @@ constexpr double kFrameTolerance = 2.0;      // frames, the issue's agreement
 constexpr double kSpeedTolerance = 0.05;     // relative
 constexpr double kThresholdN = 20.0;         // the in-test strike detector
 constexpr size_t kMinSwingFrames = 5;        // 50 ms of swing before a strike
+// The coordinate method (Zeni 2008) marks the heel's forward extreme, which
+// comes before the plate's load onset (here by 40-60 ms); the issue's
+// 2-frame agreement is for the force-plate method.
+constexpr double kMarkerFrameTolerance = 8.0;
+// The analysis filters the markers (4th-order 5 Hz) and smooths the CoP
+// (10-sample moving average, which also trims ~5 samples off each end of a
+// contact); the reference below uses neither. Seen: ML 2.4 mm, AP 8 mm,
+// CoM 0.3 mm apart.
+constexpr double kComTolerance_m = 0.002;
+constexpr double kMosMlTolerance_m = 0.005;
+constexpr double kMosApTolerance_m = 0.015;
 
 std::filesystem::path Real(const char* name) {
   return std::filesystem::path(ANKLETUNE_REALDATA_DIR) / name;
@@ -426,6 +445,215 @@ TEST(RealDataMoore, StabilityMeasuresPerStep) {
                 gait::kDirectionNames[d], ly.result->n_strides, ly.result->reduction.c_str(),
                 ly.result->lambda_s.mean, ly.result->lambda_l.mean);
   }
+}
+
+// --- The analysis as `ankletune analyze` runs it --------------------------------
+
+// app/cmd_analyze.cpp's defaults.
+gait::AnalysisOptions CommandLineOptions() {
+  gait::AnalysisOptions o;
+  o.strides.drop_first_auto = true;
+  o.allow_short_trial = true;
+  return o;
+}
+
+// Session (ML, AP, VT) plates from the C3D.
+std::vector<datasets::ForcePlateGeometry> SessionPlates(const Imported& im, const char* file) {
+  auto plates = datasets::ReadForcePlateGeometry(datasets::c3d::ReadC3d(Real(file)));
+  for (auto& p : plates) {
+    for (auto& corner : p.corners_m) corner = ToSession(corner, im.report.axes);
+  }
+  return plates;
+}
+
+bool OnAPlate(const std::vector<datasets::ForcePlateGeometry>& plates, double ml_m, double ap_m) {
+  for (const auto& p : plates) {
+    if (p.Contains(datasets::Vec3{ml_m, ap_m, p.Centre().z})) return true;
+  }
+  return false;
+}
+
+// A plainer margin of one contact: raw pelvis centroid (eq. 1), central
+// difference velocity, XcoM = p + v·√(l/g), the imported CoP on the point
+// clock, min / max over [strike, toe-off] (eqs. 7-8).
+struct PlainMargins {
+  double ml_m = std::nan(""), ap_m = std::nan("");
+  double com_at_strike_m[2] = {std::nan(""), std::nan("")};
+};
+PlainMargins PlainContactMargins(const Session& s, Side side, double l_m, double strike_s,
+                                 double toe_off_s) {
+  PlainMargins out;
+  const auto& t = s.markers.time_s;
+  EXPECT_EQ(s.cop.time_s.size(), t.size());
+  std::array<const datasets::MarkerTrajectory*, 4> pelvis{};
+  for (size_t m = 0; m < 4; ++m) pelvis[m] = s.MarkerForRole(gait::kPelvisRoles[m]);
+  auto com = [&](size_t i, int axis) {
+    double sum = 0.0;
+    for (const auto* p : pelvis) sum += axis == 0 ? p->position_m[i].x : p->position_m[i].y;
+    return sum / 4.0;
+  };
+  const double tau_s = std::sqrt(l_m / datasets::units::kGravity_m_per_s2);
+  const auto& foot = side == Side::kLeft ? s.cop.left : s.cop.right;
+  double ml = 1e9, ap = -1.0;
+  for (size_t i = 1; i + 1 < t.size(); ++i) {
+    if (t[i] < strike_s - 1e-9 || t[i] > toe_off_s + 1e-9) continue;
+    if (std::isnan(out.com_at_strike_m[0])) {
+      out.com_at_strike_m[0] = com(i, 0);
+      out.com_at_strike_m[1] = com(i, 1);
+    }
+    if (std::isnan(foot.cop_ml_m[i])) continue;
+    double x[2];
+    for (int axis = 0; axis < 2; ++axis) {
+      const double v = (com(i + 1, axis) - com(i - 1, axis)) / (t[i + 1] - t[i - 1]);
+      x[axis] = com(i, axis) + v * tau_s;
+    }
+    ml = std::min(ml, std::fabs(foot.cop_ml_m[i] - x[0]));
+    ap = std::max(ap, std::fabs(foot.cop_ap_m[i] - x[1]));
+  }
+  if (ap >= 0.0) {
+    out.ml_m = ml;
+    out.ap_m = ap;
+  }
+  return out;
+}
+
+// The overground trial has one stride on the plates: no stride-based
+// measures, but l and CoM / XcoM / MOS for each of its three plate contacts.
+TEST(RealDataPiG, ShortTrialGivesMarginsPerStep) {
+  SKIP_IF_ABSENT("PiG_Motion3_FF.c3d");
+  const Imported im = Import("PiG_Motion3_FF.c3d", "pig_overground.toml");
+  const Session& s = im.session;
+  const nlohmann::json an = gait::AnalyzeSession(s, CommandLineOptions());
+  ASSERT_TRUE(an.contains("short_trial")) << an["warnings"].dump();
+  EXPECT_FALSE(an["quasi_stiffness"]["computed"].get<bool>());
+  EXPECT_EQ(an["lyapunov"]["error"].get<std::string>().rfind("not available", 0), 0u);
+  EXPECT_FALSE(an.contains("mean_curves"));
+
+  const double l = an["com"]["l_m"].get<double>();
+  EXPECT_GT(l, 0.8);
+  EXPECT_LT(l, 1.1);
+
+  const auto plates = SessionPlates(im, "PiG_Motion3_FF.c3d");
+  size_t with_margins = 0;
+  for (const auto& c : an["steps"]["contacts"]) {
+    if (!c.contains("mos_ml_mm")) continue;
+    ++with_margins;
+    const Side side = c["side"] == "left" ? Side::kLeft : Side::kRight;
+    const double ml_m = datasets::units::MmToM(c["mos_ml_mm"].get<double>());
+    const double ap_m = datasets::units::MmToM(c["mos_ap_mm"].get<double>());
+    // ML: the XcoM passes medial of the stance foot's CoP, closer than a
+    // step width; AP: overground the XcoM runs v·√(l/g) ≈ 0.4 m ahead of the
+    // CoM, so over a stance the gap reaches foot length + that, below 1 m.
+    EXPECT_GT(ml_m, 0.0);
+    EXPECT_LT(ml_m, 0.2);
+    EXPECT_GT(ap_m, 0.1);
+    EXPECT_LT(ap_m, 1.0);
+    // The CoP at the strike is on a plate.
+    EXPECT_TRUE(OnAPlate(plates, datasets::units::MmToM(c["cop_mm"][0].get<double>()),
+                         datasets::units::MmToM(c["cop_mm"][1].get<double>())))
+        << c.dump();
+    // The recorded strike and toe-off of this contact bound the reference.
+    const auto hs = Recorded(s, side, EventKind::kFootStrike);
+    const auto to = Recorded(s, side, EventKind::kToeOff);
+    const double strike = c["strike_s"].get<double>();
+    ASSERT_LE(Nearest(hs, strike), kFrameTolerance / s.meta.marker_rate_hz + 1e-9);
+    const auto off = std::upper_bound(to.begin(), to.end(), strike);
+    ASSERT_NE(off, to.end());
+    const PlainMargins ref = PlainContactMargins(s, side, l, strike, *off);
+    EXPECT_NEAR(ml_m, ref.ml_m, kMosMlTolerance_m) << c.dump();
+    EXPECT_NEAR(ap_m, ref.ap_m, kMosApTolerance_m) << c.dump();
+    EXPECT_NEAR(datasets::units::MmToM(c["com_mm"][0].get<double>()), ref.com_at_strike_m[0], kComTolerance_m);
+    EXPECT_NEAR(datasets::units::MmToM(c["com_mm"][1].get<double>()), ref.com_at_strike_m[1], kComTolerance_m);
+    // XcoM ahead of the CoM in the walking direction (+AP), by v·√(l/g).
+    EXPECT_GT(c["xcom_mm"][1].get<double>() - c["com_mm"][1].get<double>(),
+              1e3 * 0.5 * s.meta.speed_m_per_s * std::sqrt(l / datasets::units::kGravity_m_per_s2));
+  }
+  EXPECT_EQ(with_margins, 3u);  // the three clean steps on the plates
+  EXPECT_EQ(an["mos"]["left"]["n_cycles"].get<size_t>() + an["mos"]["right"]["n_cycles"].get<size_t>(), 3u);
+}
+
+// Marker-method strikes: one near every recorded strike they cover.
+TEST(RealDataPiG, MarkerStrikesNearRecordedEvents) {
+  SKIP_IF_ABSENT("PiG_Motion3_FF.c3d");
+  const Imported im = Import("PiG_Motion3_FF.c3d", "pig_overground.toml");
+  const Session& s = im.session;
+  const gait::GaitEvents ev = gait::DetectEvents(s, gait::EventMethod::kMarkers);
+  size_t checked = 0;
+  for (int side = 0; side < 2; ++side) {
+    const auto rec = Recorded(s, side == 0 ? Side::kLeft : Side::kRight, EventKind::kFootStrike);
+    for (double t : ev.foot_strike_s[side]) {
+      EXPECT_LE(Nearest(rec, t), kMarkerFrameTolerance / s.meta.marker_rate_hz) << side << " " << t;
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 4u);
+}
+
+// Feet crossing the belts leave the force mat few strikes: the analysis
+// takes the markers' events, says so, and still finds l and the margins of
+// the contacts that have a CoP.
+TEST(RealDataTreadmill, AnalysisFallsBackToMarkerEvents) {
+  SKIP_IF_ABSENT("gaitalytics_treadmill_events.c3d");
+  const Imported im = Import("gaitalytics_treadmill_events.c3d", "gaitalytics_treadmill.toml");
+  const nlohmann::json an = gait::AnalyzeSession(im.session, CommandLineOptions());
+  EXPECT_EQ(an["events"]["method"], "markers");
+  EXPECT_NE(an["events"]["method_note"].get<std::string>().find("force mat"), std::string::npos);
+  const double l = an["com"]["l_m"].get<double>();
+  EXPECT_GT(l, 0.8);
+  EXPECT_LT(l, 1.1);
+  const auto plates = SessionPlates(im, "gaitalytics_treadmill_events.c3d");
+  size_t with_margins = 0;
+  for (const auto& c : an["steps"]["contacts"]) {
+    if (!c.contains("mos_ml_mm")) continue;
+    ++with_margins;
+    EXPECT_GT(c["mos_ml_mm"].get<double>(), 0.0);
+    EXPECT_LT(c["mos_ml_mm"].get<double>(), 200.0);
+    // On a treadmill the CoM stays put: XcoM ≈ CoM, and the AP margin is
+    // about half a foot plus the CoM's sway, the paper's 140-300 mm range.
+    EXPECT_GT(c["mos_ap_mm"].get<double>(), 100.0);
+    EXPECT_LT(c["mos_ap_mm"].get<double>(), 400.0);
+    EXPECT_TRUE(OnAPlate(plates, datasets::units::MmToM(c["cop_mm"][0].get<double>()),
+                         datasets::units::MmToM(c["cop_mm"][1].get<double>())))
+        << c.dump();
+  }
+  EXPECT_GE(with_margins, 2u);
+}
+
+// The 60 s Moore trial with the command's defaults: no strides dropped (25
+// would leave 18), Lyapunov exponents from one reduced window with the note,
+// and the right side's unusable CoP stated instead of margins.
+TEST(RealDataMoore, DefaultAnalysisStatesTheReductions) {
+  SKIP_IF_ABSENT("moore2013_UnpertPre_data.csv");
+  const Imported im = Import("moore2013_UnpertPre_data.csv", "moore2013_treadmill.toml");
+  const Session& s = im.session;
+  const nlohmann::json an = gait::AnalyzeSession(s, CommandLineOptions());
+  EXPECT_FALSE(an.contains("short_trial"));
+  const auto& left = an["strides"]["summary"]["left"];
+  EXPECT_EQ(left["dropped_first"].get<size_t>(), 0u);
+  const size_t recorded = Recorded(s, Side::kLeft, EventKind::kFootStrike).size();
+  EXPECT_GE(left["kept"].get<size_t>() + 2, recorded - 1);  // all but edge strides
+  EXPECT_NE(left["drop_note"].get<std::string>().find("0 of"), std::string::npos);
+
+  const auto& ly = an["lyapunov"];
+  const size_t n = ly["strides"].get<size_t>();
+  EXPECT_LT(n, 150u);
+  EXPECT_GE(n, 30u);
+  EXPECT_NE(ly["note"].get<std::string>().find("fewer strides than 150"), std::string::npos);
+  for (const char* d : {"ml", "ap", "vt"}) {
+    ASSERT_TRUE(ly[d].contains("lambda_s")) << d << ": " << ly[d].dump();
+    EXPECT_EQ(ly[d]["window_strides"].get<size_t>(), n) << d;  // reduced, not padded
+    EXPECT_EQ(ly[d]["n_windows"].get<size_t>(), 1u) << d;
+    EXPECT_GT(ly[d]["lambda_s"]["mean"].get<double>(), ly[d]["lambda_l"]["mean"].get<double>()) << d;
+  }
+
+  // Right: the import dropped ~99 % of the right CoP; no margins, a note.
+  EXPECT_EQ(an["mos"]["right"]["n_cycles"].get<size_t>(), 0u);
+  EXPECT_NE(an["mos"]["right"]["note"].get<std::string>().find("no right-side margins"), std::string::npos);
+  EXPECT_LT(an["steps"]["right"]["cop_stance_coverage"].get<double>(), 0.05);
+  // Left: clean, margins for (nearly) every stride.
+  EXPECT_GT(an["steps"]["left"]["cop_stance_coverage"].get<double>(), 0.8);
+  EXPECT_GE(an["mos"]["left"]["n_cycles"].get<size_t>(), n - 2);
+  EXPECT_FALSE(an["mos"]["left"].contains("note"));
 }
 
 }  // namespace
