@@ -4,6 +4,8 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "datasets/atomic_file.h"
@@ -499,7 +501,20 @@ File ParseC3d(std::string_view bytes, const std::string& name) {
 }
 
 File ReadC3d(const std::filesystem::path& path) {
-  const std::string bytes = datasets::ReadFile(path);
+  // One read of the known size: a treadmill trial is several MB, and the
+  // stream-buffer copy of datasets::ReadFile doubled the import time.
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) {
+    throw InputError(path.string() + ": cannot open file (" +
+                     (std::filesystem::exists(path) ? "permission denied" : "no such file") + ")");
+  }
+  const std::streamoff size = in.tellg();
+  std::string bytes(static_cast<size_t>(std::max<std::streamoff>(size, 0)), '\0');
+  in.seekg(0);
+  if (size > 0 && !in.read(bytes.data(), size)) {
+    throw InputError(path.string() + ": read error after " + std::to_string(in.gcount()) + " of " +
+                     std::to_string(size) + " bytes");
+  }
   return ParseC3d(bytes, path.string());
 }
 

@@ -678,9 +678,11 @@ json AnalyzeSession(const datasets::Session& session, const AnalysisOptions& opt
   json& ly = out["lyapunov"];
   const size_t ly_strides = ly.value("strides", static_cast<size_t>(0));
   if (ly_strides < window) {
-    std::string how;
+    std::string how, why_not = ly.value("error", std::string());
     for (const char* d : kDirectionNames) {
-      if (ly.contains(d) && ly[d].contains("reduction") && !ly[d]["reduction"].get<std::string>().empty()) {
+      if (!ly.contains(d)) continue;
+      if (why_not.empty()) why_not = ly[d].value("error", std::string());
+      if (ly[d].contains("reduction") && !ly[d]["reduction"].get<std::string>().empty()) {
         how = ly[d]["reduction"].get<std::string>();
         break;
       }
@@ -688,7 +690,7 @@ json AnalyzeSession(const datasets::Session& session, const AnalysisOptions& opt
     std::string note = "fewer strides than " + std::to_string(window) + " were available: " +
                        std::to_string(ly_strides) + " consecutive kept " + SideName(ps) +
                        " strides; " +
-                       (how.empty() ? std::string("no Lyapunov exponents (see error)")
+                       (how.empty() ? "no Lyapunov exponents: " + why_not
                                     : how + " (windows reduced, never padded)");
     ly["note"] = note;
     out["warnings"].push_back("lyapunov: " + note);

@@ -5,9 +5,11 @@
 #include "datasets/c3d_reader.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "datasets/input_error.h"
@@ -254,6 +256,42 @@ TEST(C3dErrors, NotAC3dFile) {
   bytes[0] = 2;
   bytes[1] = 'X';
   EXPECT_NE(ErrorOf(bytes).find("not a C3D file"), std::string::npos);
+}
+
+// ReadC3d reads the file in one piece: the same File as parsing the bytes,
+// and a missing file is an error naming it.
+TEST(C3dFile, ReadFromDiskEqualsParsedBytesAndMissingFileIsNamed) {
+  const std::string bytes = SmallSpec(C3dProc::kDec, false).Build();
+  const std::filesystem::path path = std::filesystem::temp_directory_path() /
+                                     ("ankletune_c3d_read_" + std::to_string(::getpid()) + ".c3d");
+  {
+    std::ofstream out(path, std::ios::binary);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  }
+  const File from_disk = ReadC3d(path);
+  const File parsed = ParseC3d(bytes, path.string());
+  std::filesystem::remove(path);
+  ASSERT_EQ(from_disk.points.size(), parsed.points.size());
+  for (size_t i = 0; i < parsed.points.size(); ++i) {
+    const bool valid = !std::isnan(parsed.points[i].x);
+    EXPECT_EQ(!std::isnan(from_disk.points[i].x), valid) << i;
+    if (valid) {
+      EXPECT_EQ(from_disk.points[i].x, parsed.points[i].x) << i;
+    }
+  }
+  ASSERT_EQ(from_disk.analog.size(), parsed.analog.size());
+  for (size_t i = 0; i < parsed.analog.size(); ++i) EXPECT_EQ(from_disk.analog[i], parsed.analog[i]) << i;
+  ASSERT_FALSE(parsed.analog.empty());
+
+  const std::filesystem::path missing = path.string() + ".absent";
+  try {
+    ReadC3d(missing);
+    ADD_FAILURE() << "no error for a missing file";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(missing.string()), std::string::npos) << what;
+    EXPECT_NE(what.find("no such file"), std::string::npos) << what;
+  }
 }
 
 std::filesystem::path RealFile(const char* name) {
