@@ -360,7 +360,9 @@ struct Builder {
           const double c = IsNum(fit->value("intercept", json())) ? (*fit)["intercept"].get<double>() : kNaN;
           if (!(std::isfinite(a) && std::isfinite(b) && std::isfinite(slope) && std::isfinite(c) && b > a)) continue;
           char buf[64];
-          std::snprintf(buf, sizeof(buf), " %s = %.3f", fs.label, slope);
+          // A slope that rounds to zero is shown as 0.000, not -0.000.
+          const double shown = std::fabs(slope) < 5e-4 ? 0.0 : slope;
+          std::snprintf(buf, sizeof(buf), " %s = %.3f", fs.label, shown);
           title += buf;
           const std::string file = stem + "_" + fs.key + ".dat";
           f.data[file] = Fmt(a) + " " + Fmt(slope * a + c) + "\n" + Fmt(b) + " " + Fmt(slope * b + c) + "\n";
@@ -830,8 +832,10 @@ void WriteReport(const std::vector<ResultDir>& results, const std::filesystem::p
       "figure{margin:1.5em 0;page-break-inside:avoid}figcaption{font-size:90%}img{max-width:100%}"
       ".files{font-size:85%;color:#555}@media print{.files{display:none}}</style></head><body>\n" + body +
       // Records each image's decoded width so a headless browser's DOM dump
-      // shows whether every image loaded (0 = broken).
-      "<script>window.addEventListener('load',function(){var ims=document.images,ok=0;"
+      // shows whether every image loaded (0 = broken), and the page's own
+      // load time (navigation start to load event, browser start-up excluded).
+      "<script>window.addEventListener('load',function(){document.body.setAttribute('data-load-ms',performance.now().toFixed(0));"
+      "var ims=document.images,ok=0;"
       "for(var i=0;i<ims.length;i++){ims[i].setAttribute('data-natural-width',ims[i].naturalWidth);if(ims[i].naturalWidth>0)ok++;}"
       "var s=document.querySelectorAll('figure svg'),p=0;for(var j=0;j<s.length;j++){if(s[j].querySelectorAll('path').length>0)p++;}"
       "document.body.setAttribute('data-images-ok',ok+'/'+ims.length);document.body.setAttribute('data-svgs-with-paths',p+'/'+s.length);"

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <cstdio>
+#include <cstring>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -16,6 +17,8 @@ std::string MarkedCell(double value, bool improved, double p_value, double alpha
   if (!std::isfinite(value)) return "–";
   char buf[64];
   std::snprintf(buf, sizeof(buf), "%.*f", decimals, value);
+  // A value that rounds to zero prints as 0.000, not -0.000.
+  if (buf[0] == '-' && std::strspn(buf + 1, "0.") == std::strlen(buf + 1)) std::memmove(buf, buf + 1, std::strlen(buf));
   std::string s = buf;
   if (improved) s = "**" + s + "**";
   // NaN p (no test) never earns the asterisk.

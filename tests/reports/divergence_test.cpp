@@ -155,6 +155,8 @@ TEST(DivergenceFigure, BrokenFitIsLeftOutNotDrawn) {
   json a = json::parse(datasets::ReadFile(d / "analysis.json"));
   a["lyapunov"]["ml"]["divergence"]["long_fit"]["slope"] = nullptr;      // not a number
   a["lyapunov"]["ml"]["divergence"]["short_fit"]["to_strides"] = -1.0;  // empty range
+  a["lyapunov"]["ap"]["divergence"] = a["lyapunov"]["ml"]["divergence"];
+  a["lyapunov"]["ap"]["divergence"]["short_fit"] = {{"from_strides", 0.0}, {"to_strides", 0.5}, {"slope", -1e-4}, {"intercept", 0.0}};
   datasets::WriteFileAtomic(d / "analysis.json", a.dump());
   const ReportContent c = BuildReport({DetectResults(d)});
   const Figure* ml = Find(c, "divergence_ml");
@@ -162,6 +164,10 @@ TEST(DivergenceFigure, BrokenFitIsLeftOutNotDrawn) {
   EXPECT_EQ(ml->data.count(ml->name + "_t1_long_fit.dat"), 0u);
   EXPECT_EQ(ml->data.count(ml->name + "_t1_short_fit.dat"), 0u);
   EXPECT_EQ(ml->commands.find("λ_S ="), std::string::npos);
+  // A slope that rounds to zero prints without a minus sign.
+  const Figure* ap = Find(c, "divergence_ap");
+  ASSERT_NE(ap, nullptr);
+  EXPECT_NE(ap->commands.find("λ_S = 0.000 /stride"), std::string::npos) << ap->commands;
 }
 
 bool HaveGnuplot() { return std::system("gnuplot -V > /dev/null 2>&1") == 0; }

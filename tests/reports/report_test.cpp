@@ -1,5 +1,6 @@
 #include "reports/report.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -180,6 +181,37 @@ TEST_F(Reports, LutInversionErrorMapFromTheGrid) {
   EXPECT_NE(inv->commands.find("set cbrange [-0.03:0.03]"), std::string::npos) << inv->commands;
   EXPECT_NE(inv->caption.find("0.006 N·m"), std::string::npos);
   for (const auto& n : c.notes) EXPECT_EQ(n.find("LUT inversion error"), std::string::npos) << n;
+}
+
+// The λ table's asterisks from the comparison gait/ wrote: a cell carries *
+// exactly when that trial's rank-sum p_s / p_l is below alpha.
+TEST_F(Reports, LambdaAsterisksFollowTheComparisonPValues) {
+  constexpr double kAlpha = 0.01;
+  const ResultDir r = DetectResults(*comparison_);
+  const ReportContent c = BuildReport({r});
+  std::string table;
+  size_t checked = 0;
+  for (const auto& t : r.comparison["trials"]) {
+    if (t.value("is_baseline", false)) continue;
+    for (const char* d : {"ml", "ap", "vt"}) {
+      const auto& l = t["lyapunov"][d];
+      for (const char* w : {"s", "l"}) {
+        const std::string key = std::string("p_") + w;
+        if (!l.contains(key) || !l[key].is_number()) continue;
+        const double mean = l[std::string("lambda_") + w]["mean"].get<double>();
+        char cell[32];
+        std::snprintf(cell, sizeof(cell), "%.3f", std::fabs(mean) < 5e-4 ? 0.0 : mean);  // no "-0.000"
+        const bool star = l[key].get<double>() < kAlpha;
+        // The cell as the table writes it: optional bold, then * or not.
+        const std::string bold = l.value(std::string("improved_") + w, false) ? "**" : "";
+        const std::string expected = bold + cell + bold + (star ? "*" : "");
+        EXPECT_NE(c.markdown.find("| " + expected + " "), std::string::npos)
+            << t["subject"] << " " << t["controller"] << " " << d << " " << expected;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 0u);
 }
 
 // Headless Debian chromium opens the report: every inline SVG has plotted

@@ -19,6 +19,10 @@ TEST(MarkedCell, BoldWhenImprovedAsteriskWhenPBelowAlpha) {
   EXPECT_EQ(MarkedCell(1.25, false, std::numeric_limits<double>::quiet_NaN()), "1.250");
   EXPECT_EQ(MarkedCell(12.345, false, 0.001, 0.01, 1), "12.3*");
   EXPECT_EQ(MarkedCell(std::numeric_limits<double>::quiet_NaN(), true, 0.001), "–");
+  // Rounding to zero drops the sign.
+  EXPECT_EQ(MarkedCell(-0.0003, true, 0.5), "**0.000**");
+  EXPECT_EQ(MarkedCell(-0.0006, false, 0.5), "-0.001");
+  EXPECT_EQ(MarkedCell(-0.04, false, 0.5, 0.01, 1), "0.0");
   // A looser alpha turns the asterisk on.
   EXPECT_EQ(MarkedCell(0.5, false, 0.03, 0.05), "0.500*");
 }
