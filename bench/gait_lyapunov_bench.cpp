@@ -1,11 +1,11 @@
 // Speed of the maximum-Lyapunov-exponent chain (issue 6 targets):
-//   BM_Series15000   one 15 000-point series (150 strides × 100 samples):
-//                    AMI delay + FNN fractions for d = 1…5 + Rosenstein
-//                    divergence at d = 5 tracked 10 strides, λ_S and λ_L;
-//                    target ≤ 50 ms on one core.
+//   BM_Series15000   one 15 000-point series (150 strides × 100 samples)
+//                    through ComputeLyapunov: AMI delay + FNN fractions for
+//                    d = 1…5 + Rosenstein divergence at d = 5 tracked 10
+//                    strides, λ_S and λ_L; target ≤ 50 ms on one core.
 //   BM_Trial         a whole trial: 3 directions × 25 windows of 150 strides
-//                    out of 175, automatic τ and d per window, 2 threads;
-//                    target ≤ 2 s.
+//                    out of 175, τ and d chosen once per trial and direction
+//                    (the default), 1 or 2 threads; target ≤ 2 s.
 // Also the parts alone, to see where the time goes.
 #include <benchmark/benchmark.h>
 
@@ -34,20 +34,21 @@ const std::vector<double>& Series(int direction, size_t strides) {
 }
 
 void BM_Series15000(benchmark::State& state) {
+  // Through ComputeLyapunov, as `ankletune lyapunov` runs it: τ from AMI,
+  // FNN fractions for d = 1 … 5 (the threshold set so that d = 5 is the
+  // choice: fractions 0.99, 0.32, 0.017, 0.0012, 0 on this series), the
+  // divergence at d = 5 tracked 10 strides, λ_S and λ_L.
   const std::vector<double>& x = Series(1, 150);
-  FnnOptions fnn;
-  fnn.max_dim = 5;
-  fnn.stop_at_threshold = false;  // the whole FNN curve d = 1 … 5
+  LyapunovOptions o;
+  o.fnn.max_dim = 5;
+  o.fnn.threshold = 0.0005;
   for (auto _ : state) {
-    const AmiDelay tau = FirstMinimumDelay(x, AmiOptions{});
-    const double fractions = FalseNearestNeighbours(x, tau.delay, fnn).fraction.back();
-    DivergenceOptions o;
-    o.dim = 5;
-    o.delay = tau.delay;
-    const DivergenceCurve c = RosensteinDivergence(x, o);
-    const double ls = FitDivergenceSlope(c, 0.0, 1.0);
-    const double ll = FitDivergenceSlope(c, 4.0, 10.0);
-    benchmark::DoNotOptimize(fractions + ls + ll);
+    const LyapunovResult r = ComputeLyapunov(x, o);
+    if (r.dim != 5 || r.fnn_fraction.size() != 5) {
+      state.SkipWithError("FNN did not choose d = 5");
+      break;
+    }
+    benchmark::DoNotOptimize(r.lambda_s + r.lambda_l);
   }
 }
 BENCHMARK(BM_Series15000)->Unit(benchmark::kMillisecond);

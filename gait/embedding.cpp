@@ -79,8 +79,9 @@ inline double NextAbove(double v) {
 class ExcludingNearest {
  public:
   using DistanceType = double;
-  ExcludingNearest(size_t query_index, size_t exclusion)
-      : query_(query_index), exclusion_(exclusion) {}
+  ExcludingNearest(size_t query_index, size_t exclusion, size_t lo = 0,
+                   size_t hi = std::numeric_limits<size_t>::max())
+      : query_(query_index), exclusion_(exclusion), lo_(lo), hi_(hi) {}
 
   // Starts from a known candidate (outside the window, indexed).
   void Seed(double dist2, size_t index) {
@@ -91,7 +92,7 @@ class ExcludingNearest {
 
   bool addPoint(double dist2, size_t index) {
     const size_t gap = index > query_ ? index - query_ : query_ - index;
-    if (gap <= exclusion_) return true;
+    if (gap <= exclusion_ || index < lo_ || index >= hi_) return true;
     if (dist2 < best_ || (dist2 == best_ && index < best_index_)) {
       best_ = dist2;
       best_index_ = index;
@@ -105,10 +106,56 @@ class ExcludingNearest {
   double dist2() const { return best_; }
 
  private:
-  size_t query_, exclusion_;
+  size_t query_, exclusion_, lo_, hi_;
   double best_ = std::numeric_limits<double>::infinity();
   double worst_ = std::numeric_limits<double>::infinity();
   size_t best_index_ = kNoNeighbour;
+};
+
+// Seeds `result` with the closer of the usable hints (inside [lo, hi),
+// outside the exclusion window).
+void SeedHints(const Embedding& e, ExcludingNearest* result, const double* query,
+               size_t query_index, size_t exclusion, size_t lo, size_t hi, size_t hint,
+               size_t second_hint) {
+  double best2 = std::numeric_limits<double>::infinity();
+  size_t best = kNoNeighbour;
+  for (const size_t h : {hint, second_hint}) {
+    if (h < lo || h >= hi) continue;
+    const size_t gap = h > query_index ? h - query_index : query_index - h;
+    if (gap <= exclusion) continue;
+    // Same arithmetic (and order) as nanoflann's L2_Simple_Adaptor, so an
+    // equal-distance point found by the tree compares exactly.
+    const double* p = e.point(h);
+    double d2 = 0.0;
+    for (size_t m = 0; m < e.dim; ++m) {
+      const double diff = query[m] - p[m];
+      d2 += diff * diff;
+    }
+    if (d2 < best2 || (d2 == best2 && h < best)) {
+      best2 = d2;
+      best = h;
+    }
+  }
+  if (best != kNoNeighbour) result->Seed(best2, best);
+}
+
+// Two ExcludingNearest searches fed by one walk: the walk is bounded by the
+// looser of the two, each keeps its own answer.
+class TwoNearest {
+ public:
+  using DistanceType = double;
+  TwoNearest(ExcludingNearest* a, ExcludingNearest* b) : a_(a), b_(b) {}
+  bool addPoint(double dist2, size_t index) {
+    if (dist2 < a_->worstDist()) a_->addPoint(dist2, index);
+    if (dist2 < b_->worstDist()) b_->addPoint(dist2, index);
+    return true;
+  }
+  double worstDist() const { return std::max(a_->worstDist(), b_->worstDist()); }
+  bool full() const { return a_->full() || b_->full(); }
+
+ private:
+  ExcludingNearest* a_;
+  ExcludingNearest* b_;
 };
 
 }  // namespace
@@ -116,6 +163,7 @@ class ExcludingNearest {
 struct NeighbourIndex::Impl {
   virtual ~Impl() = default;
   virtual void Search(ExcludingNearest* result, const double* query) const = 0;
+  virtual void Search(TwoNearest* result, const double* query) const = 0;
 };
 
 namespace {
@@ -129,6 +177,9 @@ struct TreeImpl final : NeighbourIndex::Impl {
         tree(static_cast<int>(e.dim), adaptor,
              nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize)) {}
   void Search(ExcludingNearest* result, const double* query) const override {
+    tree.findNeighbors(*result, query, nanoflann::SearchParams());
+  }
+  void Search(TwoNearest* result, const double* query) const override {
     tree.findNeighbors(*result, query, nanoflann::SearchParams());
   }
 };
@@ -150,6 +201,11 @@ struct SortedLineImpl final : NeighbourIndex::Impl {
     for (size_t p = 0; p < count; ++p) value[p] = e.coords[index[p]];
   }
   void Search(ExcludingNearest* result, const double* query) const override {
+    Scan(result, query);
+  }
+  void Search(TwoNearest* result, const double* query) const override { Scan(result, query); }
+  template <class Result>
+  void Scan(Result* result, const double* query) const {
     const double q = query[0];
     const size_t start = static_cast<size_t>(
         std::lower_bound(value.begin(), value.end(), q) - value.begin());
@@ -198,30 +254,41 @@ NeighbourIndex::~NeighbourIndex() = default;
 
 size_t NeighbourIndex::Nearest(const double* query, size_t query_index, size_t exclusion,
                                double* dist2, size_t hint, size_t second_hint) const {
-  ExcludingNearest result(query_index, exclusion);
-  double best2 = std::numeric_limits<double>::infinity();
-  size_t best = kNoNeighbour;
-  for (const size_t h : {hint, second_hint}) {
-    if (h >= n_indexed_) continue;
-    const size_t gap = h > query_index ? h - query_index : query_index - h;
-    if (gap <= exclusion) continue;
-    // Same arithmetic (and order) as nanoflann's L2_Simple_Adaptor, so an
-    // equal-distance point found by the tree compares exactly.
-    const double* p = embedding_->point(h);
-    double d2 = 0.0;
-    for (size_t m = 0; m < embedding_->dim; ++m) {
-      const double diff = query[m] - p[m];
-      d2 += diff * diff;
-    }
-    if (d2 < best2 || (d2 == best2 && h < best)) {
-      best2 = d2;
-      best = h;
-    }
-  }
-  if (best != kNoNeighbour) result.Seed(best2, best);
+  return Search(query, query_index, exclusion, 0, n_indexed_, dist2, hint, second_hint);
+}
+
+size_t NeighbourIndex::NearestInRange(const double* query, size_t query_index, size_t exclusion,
+                                      size_t lo, size_t hi, double* dist2, size_t hint) const {
+  return Search(query, query_index, exclusion, lo, std::min(hi, n_indexed_), dist2, hint,
+                kNoNeighbour);
+}
+
+size_t NeighbourIndex::Search(const double* query, size_t query_index, size_t exclusion, size_t lo,
+                              size_t hi, double* dist2, size_t hint, size_t second_hint) const {
+  ExcludingNearest result(query_index, exclusion, lo, hi);
+  SeedHints(*embedding_, &result, query, query_index, exclusion, lo, hi, hint, second_hint);
   impl_->Search(&result, query);
   if (dist2 != nullptr) *dist2 = result.dist2();
   return result.index();
+}
+
+NeighbourIndex::Pair NeighbourIndex::NearestTwo(const double* query, size_t query_index,
+                                                size_t exclusion_a, size_t hint_a,
+                                                size_t second_hint_a, size_t exclusion_b,
+                                                size_t limit_b, size_t hint_b) const {
+  limit_b = std::min(limit_b, n_indexed_);
+  ExcludingNearest a(query_index, exclusion_a, 0, n_indexed_);
+  ExcludingNearest b(query_index, exclusion_b, 0, limit_b);
+  SeedHints(*embedding_, &a, query, query_index, exclusion_a, 0, n_indexed_, hint_a, second_hint_a);
+  SeedHints(*embedding_, &b, query, query_index, exclusion_b, 0, limit_b, hint_b, kNoNeighbour);
+  TwoNearest both(&a, &b);
+  impl_->Search(&both, query);
+  Pair out;
+  out.a = a.index();
+  out.a_dist2 = a.dist2();
+  out.b = b.index();
+  out.b_dist2 = b.dist2();
+  return out;
 }
 
 }  // namespace ankletune::gait

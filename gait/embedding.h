@@ -52,11 +52,34 @@ class NeighbourIndex {
   size_t Nearest(const double* query, size_t query_index, size_t exclusion, double* dist2,
                  size_t hint = kNoNeighbour, size_t second_hint = kNoNeighbour) const;
 
+  // The same restricted to candidates j ∈ [lo, hi) (the reference range of
+  // one of several overlapping windows indexed together): the exact nearest
+  // of that subset, ties → smaller index; the returned index is the point's
+  // own (not relative to lo).
+  size_t NearestInRange(const double* query, size_t query_index, size_t exclusion, size_t lo,
+                        size_t hi, double* dist2, size_t hint = kNoNeighbour) const;
+
+  // Two searches in one tree walk, for callers that need both answers for
+  // the same query (FNN's neighbour and Rosenstein's at one dimension):
+  // search a is Nearest(query, query_index, exclusion_a, …, hint_a), search
+  // b the same with exclusion_b among indices < limit_b. Each answer is
+  // exactly its own search's; the walk visits what the looser of the two
+  // bounds requires.
+  struct Pair {
+    size_t a = kNoNeighbour, b = kNoNeighbour;
+    double a_dist2 = 0.0, b_dist2 = 0.0;
+  };
+  Pair NearestTwo(const double* query, size_t query_index, size_t exclusion_a, size_t hint_a,
+                  size_t second_hint_a, size_t exclusion_b, size_t limit_b, size_t hint_b) const;
+
   size_t size() const { return n_indexed_; }
 
   struct Impl;  // the k-d tree, defined in embedding.cpp
 
  private:
+  size_t Search(const double* query, size_t query_index, size_t exclusion, size_t lo, size_t hi,
+                double* dist2, size_t hint, size_t second_hint) const;
+
   const Embedding* embedding_ = nullptr;
   std::unique_ptr<Impl> impl_;
   size_t n_indexed_ = 0;

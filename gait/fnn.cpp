@@ -30,7 +30,9 @@ double SeriesSd(const std::vector<double>& x) {
 // true neighbour usually stays one, so it bounds the search well) and this
 // dimension's out.
 double Fraction(const std::vector<double>& x, size_t dim, size_t delay, double r_a,
-                const FnnOptions& o, std::vector<size_t>* nn) {
+                const FnnOptions& o, std::vector<size_t>* nn,
+                const DivergencePairsRequest* pairs = nullptr,
+                std::vector<size_t>* pairs_out = nullptr) {
   const size_t span = dim * delay;  // x(n + dτ) must exist
   if (x.size() <= span + o.theiler + 2) {
     throw InputError("FNN: series of " + std::to_string(x.size()) +
@@ -43,10 +45,29 @@ double Fraction(const std::vector<double>& x, size_t dim, size_t delay, double r
   size_t valid = 0, false_count = 0;
   const double a_limit2 = o.a_tol * o.a_tol * r_a * r_a;
   nn->resize(count, kNoNeighbour);
-  size_t hint = kNoNeighbour;
+  // Rosenstein's reference points at this d are the first n_ref of the
+  // same embedding (span (d − 1)τ, then M samples tracked).
+  size_t n_ref = 0;
+  if (pairs_out != nullptr) pairs_out->clear();
+  if (pairs != nullptr && x.size() > (dim - 1) * delay + pairs->tracked_samples &&
+      x.size() - (dim - 1) * delay - pairs->tracked_samples <= count) {
+    n_ref = x.size() - (dim - 1) * delay - pairs->tracked_samples;
+    pairs_out->assign(n_ref, kNoNeighbour);
+  }
+  size_t hint = kNoNeighbour, pair_hint = kNoNeighbour;
   for (size_t n = 0; n < count; ++n) {
     double r2 = 0.0;
-    const size_t r = index.Nearest(e.point(n), n, o.theiler, &r2, hint, (*nn)[n]);
+    size_t r = kNoNeighbour;
+    if (n < n_ref) {
+      const NeighbourIndex::Pair both = index.NearestTwo(e.point(n), n, o.theiler, hint, (*nn)[n],
+                                                         pairs->exclusion, n_ref, pair_hint);
+      r = both.a;
+      r2 = both.a_dist2;
+      pair_hint = both.b == kNoNeighbour ? kNoNeighbour : both.b + 1;
+      if (both.b != kNoNeighbour && both.b_dist2 > 0.0) (*pairs_out)[n] = both.b;
+    } else {
+      r = index.Nearest(e.point(n), n, o.theiler, &r2, hint, (*nn)[n]);
+    }
     (*nn)[n] = r;
     hint = r == kNoNeighbour ? kNoNeighbour : r + 1;
     if (r == kNoNeighbour || !(r2 > 0.0)) continue;
@@ -86,17 +107,21 @@ double FalseNeighbourFraction(const std::vector<double>& x, size_t dim, size_t d
 }
 
 FnnResult FalseNearestNeighbours(const std::vector<double>& x, size_t delay,
-                                 const FnnOptions& options) {
+                                 const FnnOptions& options, const DivergencePairsRequest* pairs) {
   std::string error;
   if (!options.IsValid(&error)) throw InputError(error);
   if (delay == 0) throw InputError("FNN: delay must be ≥ 1");
   const double r_a = SeriesSd(x);
   FnnResult out;
   std::vector<size_t> nn;
+  std::vector<size_t> candidate_pairs;
   for (size_t d = 1; d <= options.max_dim; ++d) {
-    out.fraction.push_back(Fraction(x, d, delay, r_a, options, &nn));
+    // Pairs only until d is chosen: any dimension may turn out to be it.
+    const DivergencePairsRequest* request = out.dim == 0 ? pairs : nullptr;
+    out.fraction.push_back(Fraction(x, d, delay, r_a, options, &nn, request, &candidate_pairs));
     if (out.dim == 0 && out.fraction.back() < options.threshold) {
       out.dim = d;
+      if (pairs != nullptr) out.divergence_pairs = std::move(candidate_pairs);
       if (options.stop_at_threshold) return out;
     }
   }

@@ -28,16 +28,31 @@ struct FnnOptions {
   bool IsValid(std::string* error) const;
 };
 
+// Asks FalseNearestNeighbours for a by-product: Rosenstein's neighbour
+// pairs (gait/rosenstein.h) at the chosen d, found in the same tree walks as
+// the FNN neighbours (NeighbourIndex::NearestTwo), so that ComputeLyapunov
+// does not search the same embedding twice. Same pairs as
+// RosensteinDivergence's own search.
+struct DivergencePairsRequest {
+  size_t exclusion = 0;        // samples
+  size_t tracked_samples = 0;  // M
+};
+
 struct FnnResult {
   size_t dim = 0;
   std::vector<double> fraction;  // fraction[k] is for d = k + 1 (up to the chosen d,
                                  // or max_dim without stop_at_threshold)
+  // With a DivergencePairsRequest: k(j) for the reference points j = 0 …
+  // N − (d − 1)τ − M − 1 at the chosen d (kNoNeighbour: none, or at
+  // distance 0); empty when not asked or the sizes do not allow it.
+  std::vector<size_t> divergence_pairs;
 };
 
 // Throws datasets::InputError on NaN, constant series, a series too short for
 // max_dim, or when no d ≤ max_dim falls below the threshold.
 FnnResult FalseNearestNeighbours(const std::vector<double>& x, size_t delay,
-                                 const FnnOptions& options);
+                                 const FnnOptions& options,
+                                 const DivergencePairsRequest* pairs = nullptr);
 
 // The false fraction of one dimension (exposed for tests and diagnostics).
 double FalseNeighbourFraction(const std::vector<double>& x, size_t dim, size_t delay,

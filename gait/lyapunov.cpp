@@ -15,6 +15,24 @@ using datasets::InputError;
 
 std::string Range(double a, double b) { return std::to_string(a) + ":" + std::to_string(b); }
 
+DivergenceOptions DivergenceFor(size_t dim, size_t delay, const LyapunovOptions& o) {
+  DivergenceOptions d;
+  d.dim = dim;
+  d.delay = delay;
+  d.samples_per_stride = o.samples_per_stride;
+  d.tracked_strides = o.tracked_strides;
+  d.exclusion_samples = o.exclusion_samples;
+  return d;
+}
+
+// λ_S, λ_L and the curve into r.
+void FitCurve(DivergenceCurve curve, const LyapunovOptions& o, LyapunovResult* r) {
+  r->n_pairs = curve.n_pairs;
+  r->lambda_s = FitDivergenceSlope(curve, o.short_from, o.short_to);
+  r->lambda_l = FitDivergenceSlope(curve, o.long_from, o.long_to);
+  r->divergence = std::move(curve.mean_log_distance);
+}
+
 DivergenceSummary SummariseDivergence(const std::vector<LyapunovResult>& windows,
                                       const LyapunovOptions& o) {
   DivergenceSummary s;
@@ -93,25 +111,25 @@ LyapunovResult ComputeLyapunov(const std::vector<double>& x, const LyapunovOptio
     r.delay = a.delay;
     r.ami = std::move(a.ami);
   }
+  std::vector<size_t> pairs;
   if (options.dim) {
     r.dim = *options.dim;
     r.dim_auto = false;
   } else {
-    FnnResult f = FalseNearestNeighbours(x, r.delay, options.fnn);
+    // The divergence's neighbour pairs come out of FNN's own walks of the
+    // embedding at the chosen d (identical to a separate search).
+    DivergencePairsRequest request;
+    const DivergenceOptions probe = DivergenceFor(1, r.delay, options);
+    request.exclusion = probe.exclusion();
+    request.tracked_samples = probe.tracked_samples();
+    FnnResult f = FalseNearestNeighbours(x, r.delay, options.fnn, &request);
     r.dim = f.dim;
     r.fnn_fraction = std::move(f.fraction);
+    pairs = std::move(f.divergence_pairs);
   }
-  DivergenceOptions d;
-  d.dim = r.dim;
-  d.delay = r.delay;
-  d.samples_per_stride = options.samples_per_stride;
-  d.tracked_strides = options.tracked_strides;
-  d.exclusion_samples = options.exclusion_samples;
-  DivergenceCurve curve = RosensteinDivergence(x, d);
-  r.n_pairs = curve.n_pairs;
-  r.lambda_s = FitDivergenceSlope(curve, options.short_from, options.short_to);
-  r.lambda_l = FitDivergenceSlope(curve, options.long_from, options.long_to);
-  r.divergence = std::move(curve.mean_log_distance);
+  const DivergenceOptions d = DivergenceFor(r.dim, r.delay, options);
+  FitCurve(pairs.empty() ? RosensteinDivergence(x, d) : RosensteinDivergenceFromPairs(x, d, pairs),
+           options, &r);
   return r;
 }
 
@@ -127,6 +145,74 @@ bool WindowOptions::IsValid(std::string* error) const {
   if (threads < 1) return fail("threads must be ≥ 1");
   return true;
 }
+
+namespace {
+
+void RunWindowsAlone(const std::vector<double>& x, size_t first_stride, size_t n_win, size_t win,
+                     size_t sps, const WindowOptions& windows,
+                     const LyapunovOptions& window_options, bool delay_auto, bool dim_auto,
+                     std::vector<LyapunovResult>* results_out,
+                     std::vector<std::string>* failures_out) {
+  std::vector<LyapunovResult>& results = *results_out;
+  std::vector<std::string>& failures = *failures_out;
+  auto run = [&](size_t w) {
+    const size_t start = (first_stride + w * windows.step_strides) * sps;
+    const std::vector<double> segment(x.begin() + static_cast<long>(start),
+                                      x.begin() + static_cast<long>(start + win * sps));
+    try {
+      results[w] = ComputeLyapunov(segment, window_options);
+      results[w].delay_auto = delay_auto;
+      results[w].dim_auto = dim_auto;
+    } catch (const std::exception& e) {
+      failures[w] = e.what();
+    }
+  };
+  const unsigned n_threads = std::min<unsigned>(windows.threads, static_cast<unsigned>(n_win));
+  if (n_threads <= 1) {
+    for (size_t w = 0; w < n_win; ++w) run(w);
+  } else {
+    // Windows are independent; interleave them over the workers.
+    std::vector<std::thread> workers;
+    for (unsigned t = 0; t < n_threads; ++t) {
+      workers.emplace_back([&, t] {
+        for (size_t w = t; w < n_win; w += n_threads) run(w);
+      });
+    }
+    for (auto& th : workers) th.join();
+  }
+}
+
+WindowedLyapunov Collect(size_t first_stride, size_t n_win, size_t win,
+                         const WindowOptions& windows, const LyapunovOptions& options,
+                         std::vector<LyapunovResult> results,
+                         const std::vector<std::string>& failures, WindowedLyapunov out) {
+  std::vector<double> delay, dim, ls, ll;
+  for (size_t w = 0; w < n_win; ++w) {
+    const size_t s0 = first_stride + w * windows.step_strides;
+    if (!failures[w].empty()) {
+      out.skipped.push_back("window " + std::to_string(w) + " (strides " + std::to_string(s0) +
+                            "-" + std::to_string(s0 + win - 1) + "): " + failures[w]);
+      continue;
+    }
+    out.window_start_stride.push_back(s0);
+    delay.push_back(static_cast<double>(results[w].delay));
+    dim.push_back(static_cast<double>(results[w].dim));
+    ls.push_back(results[w].lambda_s);
+    ll.push_back(results[w].lambda_l);
+    out.windows.push_back(std::move(results[w]));
+  }
+  if (out.windows.empty()) {
+    throw InputError("lyapunov windows: every window failed; first: " + out.skipped.front());
+  }
+  out.delay = ComputeMeanSd(delay, "delay");
+  out.dim = ComputeMeanSd(dim, "dimension");
+  out.lambda_s = ComputeMeanSd(ls, "lambda_s");
+  out.lambda_l = ComputeMeanSd(ll, "lambda_l");
+  out.divergence = SummariseDivergence(out.windows, options);
+  return out;
+}
+
+}  // namespace
 
 WindowedLyapunov ComputeWindowedLyapunov(const std::vector<double>& x, size_t n_strides,
                                          const LyapunovOptions& options,
@@ -204,56 +290,39 @@ WindowedLyapunov ComputeWindowedLyapunov(const std::vector<double>& x, size_t n_
 
   std::vector<LyapunovResult> results(n_win);
   std::vector<std::string> failures(n_win);
-  auto run = [&](size_t w) {
-    const size_t start = (first_stride + w * windows.step_strides) * sps;
-    const std::vector<double> segment(x.begin() + static_cast<long>(start),
-                                      x.begin() + static_cast<long>(start + win * sps));
-    try {
-      results[w] = ComputeLyapunov(segment, window_options);
-      results[w].delay_auto = delay_auto;
-      results[w].dim_auto = dim_auto;
-    } catch (const std::exception& e) {
-      failures[w] = e.what();
+  if (window_options.delay && window_options.dim) {
+    // One embedding for every window: their divergence curves share one
+    // neighbour search (gait/rosenstein.h), each equal to the window's own.
+    const size_t begin = first_stride * sps;
+    const size_t end = (first_stride + (n_win - 1) * windows.step_strides + win) * sps;
+    const std::vector<double> covered(x.begin() + static_cast<long>(begin),
+                                      x.begin() + static_cast<long>(end));
+    std::vector<WindowDivergence> curves = RosensteinDivergenceWindows(
+        covered, DivergenceFor(*window_options.dim, *window_options.delay, window_options),
+        win * sps, windows.step_strides * sps, n_win, windows.threads);
+    for (size_t w = 0; w < n_win; ++w) {
+      LyapunovResult& r = results[w];
+      r.delay = *window_options.delay;
+      r.dim = *window_options.dim;
+      r.delay_auto = delay_auto;
+      r.dim_auto = dim_auto;
+      r.n_points = win * sps;
+      if (!curves[w].curve) {
+        failures[w] = curves[w].error;
+        continue;
+      }
+      try {
+        FitCurve(std::move(*curves[w].curve), window_options, &r);
+      } catch (const std::exception& e) {
+        failures[w] = e.what();
+      }
     }
-  };
-  const unsigned n_threads = std::min<unsigned>(windows.threads, static_cast<unsigned>(n_win));
-  if (n_threads <= 1) {
-    for (size_t w = 0; w < n_win; ++w) run(w);
   } else {
-    // Windows are independent; interleave them over the workers.
-    std::vector<std::thread> workers;
-    for (unsigned t = 0; t < n_threads; ++t) {
-      workers.emplace_back([&, t] {
-        for (size_t w = t; w < n_win; w += n_threads) run(w);
-      });
-    }
-    for (auto& th : workers) th.join();
+    RunWindowsAlone(x, first_stride, n_win, win, sps, windows, window_options, delay_auto,
+                    dim_auto, &results, &failures);
   }
-
-  std::vector<double> delay, dim, ls, ll;
-  for (size_t w = 0; w < n_win; ++w) {
-    const size_t s0 = first_stride + w * windows.step_strides;
-    if (!failures[w].empty()) {
-      out.skipped.push_back("window " + std::to_string(w) + " (strides " + std::to_string(s0) +
-                            "-" + std::to_string(s0 + win - 1) + "): " + failures[w]);
-      continue;
-    }
-    out.window_start_stride.push_back(s0);
-    delay.push_back(static_cast<double>(results[w].delay));
-    dim.push_back(static_cast<double>(results[w].dim));
-    ls.push_back(results[w].lambda_s);
-    ll.push_back(results[w].lambda_l);
-    out.windows.push_back(std::move(results[w]));
-  }
-  if (out.windows.empty()) {
-    throw InputError("lyapunov windows: every window failed; first: " + out.skipped.front());
-  }
-  out.delay = ComputeMeanSd(delay, "delay");
-  out.dim = ComputeMeanSd(dim, "dimension");
-  out.lambda_s = ComputeMeanSd(ls, "lambda_s");
-  out.lambda_l = ComputeMeanSd(ll, "lambda_l");
-  out.divergence = SummariseDivergence(out.windows, options);
-  return out;
+  return Collect(first_stride, n_win, win, windows, options, std::move(results), failures,
+                 std::move(out));
 }
 
 }  // namespace ankletune::gait

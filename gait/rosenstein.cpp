@@ -1,11 +1,13 @@
 #include "gait/rosenstein.h"
 
+#include <algorithm>
 #include <array>
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <thread>
 
 #include "datasets/input_error.h"
 #include "gait/embedding.h"
@@ -199,9 +201,9 @@ class LogSum {
   double full_ = 0.0;
 };
 
-void CheckSeries(const std::vector<double>& x) {
+void CheckSeries(const double* x, size_t n) {
   double lo = 0.0, hi = 0.0;
-  for (size_t i = 0; i < x.size(); ++i) {
+  for (size_t i = 0; i < n; ++i) {
     if (!std::isfinite(x[i])) {
       throw InputError("divergence: sample " + std::to_string(i) + " is not finite");
     }
@@ -209,6 +211,80 @@ void CheckSeries(const std::vector<double>& x) {
     if (i == 0 || x[i] > hi) hi = x[i];
   }
   if (!(hi > lo)) throw InputError("divergence: the series is constant");
+}
+
+struct Sizes {
+  size_t d, tau, m_track, exclusion, span, n_ref;
+};
+
+// Validates one series (or window) of n samples; the sizes it implies.
+Sizes CheckInput(const double* x, size_t n, const DivergenceOptions& o) {
+  CheckSeries(x, n);
+  Sizes s;
+  s.d = o.dim;
+  s.tau = o.delay;
+  s.m_track = o.tracked_samples();
+  s.exclusion = o.exclusion();
+  s.span = (s.d - 1) * s.tau;
+  // Usable references need a neighbour outside the exclusion window on at
+  // least one side, so the candidate set must exceed it.
+  const size_t needed = s.span + s.m_track + s.exclusion + 2;
+  if (n < needed) {
+    throw InputError("divergence: series of " + std::to_string(n) +
+                     " samples is too short: d = " + std::to_string(s.d) + ", τ = " +
+                     std::to_string(s.tau) + ", tracking " + std::to_string(s.m_track) +
+                     " samples and excluding ±" + std::to_string(s.exclusion) +
+                     " need at least " + std::to_string(needed));
+  }
+  s.n_ref = n - s.span - s.m_track;
+  return s;
+}
+
+// The curve of one series x[0 … n) from the neighbour k(j) of each of its
+// reference points (kNoNeighbour: none, or at distance 0).
+DivergenceCurve CurveFromNeighbours(const double* x, size_t n, const Sizes& s,
+                                    const std::vector<size_t>& k, double samples_per_stride) {
+  // Unit-SD copy: distances near 1 keep LogSum's block products in range;
+  // ln ‖·‖ of the original series is ln ‖·‖ of the copy + ln SD.
+  double mean = 0.0;
+  for (size_t i = 0; i < n; ++i) mean += x[i];
+  mean /= static_cast<double>(n);
+  double ss = 0.0;
+  for (size_t i = 0; i < n; ++i) ss += (x[i] - mean) * (x[i] - mean);
+  const double sd = std::sqrt(ss / static_cast<double>(n));
+  std::vector<double> z(n);
+  for (size_t i = 0; i < n; ++i) z[i] = (x[i] - mean) / sd;
+
+  LogSum log_sum(z, s.m_track + 1, s.d, s.tau);
+  DivergenceCurve out;
+  out.samples_per_stride = samples_per_stride;
+  out.n_reference_points = s.n_ref;
+  for (size_t j = 0; j < s.n_ref; ++j) {
+    if (k[j] == kNoNeighbour) continue;
+    ++out.n_pairs;
+    // ‖s(j+i) − s(k+i)‖² = Σ_m (x(j+i+mτ) − x(k+i+mτ))²: one pass of squared
+    // scalar differences, then one pass of d shifted sums.
+    log_sum.Add(j, k[j]);
+  }
+  if (out.n_pairs == 0) throw InputError("divergence: no neighbour pair with distance > 0");
+  out.mean_log_distance.resize(s.m_track + 1);
+  log_sum.Flush();
+  const double ln_sd = std::log(sd);
+  // ln ‖·‖ = ½ ln ‖·‖²
+  for (size_t i = 0; i <= s.m_track; ++i) out.mean_log_distance[i] = 0.5 * log_sum.Mean(i) + ln_sd;
+  return out;
+}
+
+// Runs f(t) for t = 0 … n_threads − 1 on that many threads (inline for one).
+template <class F>
+void RunThreads(unsigned n_threads, const F& f) {
+  if (n_threads <= 1) {
+    f(0u);
+    return;
+  }
+  std::vector<std::thread> workers;
+  for (unsigned t = 0; t < n_threads; ++t) workers.emplace_back([&f, t] { f(t); });
+  for (auto& w : workers) w.join();
 }
 
 }  // namespace
@@ -242,59 +318,141 @@ DivergenceCurve RosensteinDivergence(const std::vector<double>& x,
                                      const DivergenceOptions& options) {
   std::string error;
   if (!options.IsValid(&error)) throw InputError("divergence: " + error);
-  CheckSeries(x);
-  const size_t d = options.dim, tau = options.delay;
-  const size_t m_track = options.tracked_samples();
-  const size_t exclusion = options.exclusion();
-  const size_t span = (d - 1) * tau;
-  // Usable references need a neighbour outside the exclusion window on at
-  // least one side, so the candidate set must exceed it.
-  const size_t needed = span + m_track + exclusion + 2;
-  if (x.size() < needed) {
-    throw InputError("divergence: series of " + std::to_string(x.size()) +
-                     " samples is too short: d = " + std::to_string(d) + ", τ = " +
-                     std::to_string(tau) + ", tracking " + std::to_string(m_track) +
-                     " samples and excluding ±" + std::to_string(exclusion) +
-                     " need at least " + std::to_string(needed));
-  }
-  // Unit-SD copy: distances near 1 keep LogSum's block products in range;
-  // ln ‖·‖ of the original series is ln ‖·‖ of the copy + ln SD.
-  double mean = 0.0;
-  for (double v : x) mean += v;
-  mean /= static_cast<double>(x.size());
-  double ss = 0.0;
-  for (double v : x) ss += (v - mean) * (v - mean);
-  const double sd = std::sqrt(ss / static_cast<double>(x.size()));
-  std::vector<double> z(x.size());
-  for (size_t i = 0; i < x.size(); ++i) z[i] = (x[i] - mean) / sd;
-
-  const Embedding e = DelayEmbed(z, d, tau);
-  const size_t n_ref = e.n_points - m_track;
-  const NeighbourIndex index(e, n_ref);
-
-  LogSum log_sum(z, m_track + 1, d, tau);
-  DivergenceCurve out;
-  out.samples_per_stride = options.samples_per_stride;
-  out.n_reference_points = n_ref;
+  const Sizes s = CheckInput(x.data(), x.size(), options);
+  // Neighbours in the series' own units: the pairs do not depend on its
+  // scale, and overlapping windows of one trial then find exactly the same
+  // pairs in a shared index (RosensteinDivergenceWindows).
+  const Embedding e = DelayEmbed(x, s.d, s.tau);
+  const NeighbourIndex index(e, s.n_ref);
+  std::vector<size_t> k(s.n_ref, kNoNeighbour);
   size_t hint = kNoNeighbour;
-  for (size_t j = 0; j < n_ref; ++j) {
+  for (size_t j = 0; j < s.n_ref; ++j) {
     double r2 = 0.0;
     // Neighbouring trajectories stay neighbours: k(j − 1) + 1 is a good
     // first bound for k(j).
-    const size_t k = index.Nearest(e.point(j), j, exclusion, &r2, hint);
-    hint = k == kNoNeighbour ? kNoNeighbour : k + 1;
-    if (k == kNoNeighbour || !(r2 > 0.0)) continue;
-    ++out.n_pairs;
-    // ‖s(j+i) − s(k+i)‖² = Σ_m (x(j+i+mτ) − x(k+i+mτ))²: one pass of squared
-    // scalar differences, then one pass of d shifted sums.
-    log_sum.Add(j, k);
+    const size_t found = index.Nearest(e.point(j), j, s.exclusion, &r2, hint);
+    hint = found == kNoNeighbour ? kNoNeighbour : found + 1;
+    if (found != kNoNeighbour && r2 > 0.0) k[j] = found;
   }
-  if (out.n_pairs == 0) throw InputError("divergence: no neighbour pair with distance > 0");
-  out.mean_log_distance.resize(m_track + 1);
-  log_sum.Flush();
-  const double ln_sd = std::log(sd);
-  // ln ‖·‖ = ½ ln ‖·‖²
-  for (size_t i = 0; i <= m_track; ++i) out.mean_log_distance[i] = 0.5 * log_sum.Mean(i) + ln_sd;
+  return CurveFromNeighbours(x.data(), x.size(), s, k, options.samples_per_stride);
+}
+
+DivergenceCurve RosensteinDivergenceFromPairs(const std::vector<double>& x,
+                                              const DivergenceOptions& options,
+                                              const std::vector<size_t>& k) {
+  std::string error;
+  if (!options.IsValid(&error)) throw InputError("divergence: " + error);
+  const Sizes s = CheckInput(x.data(), x.size(), options);
+  if (k.size() != s.n_ref) {
+    throw InputError("divergence: " + std::to_string(k.size()) + " neighbour pairs given for " +
+                     std::to_string(s.n_ref) + " reference points");
+  }
+  return CurveFromNeighbours(x.data(), x.size(), s, k, options.samples_per_stride);
+}
+
+std::vector<WindowDivergence> RosensteinDivergenceWindows(const std::vector<double>& x,
+                                                          const DivergenceOptions& options,
+                                                          size_t window_samples,
+                                                          size_t step_samples, size_t n_windows,
+                                                          unsigned threads) {
+  std::string error;
+  if (!options.IsValid(&error)) throw InputError("divergence: " + error);
+  if (n_windows == 0 || step_samples == 0 || threads == 0 ||
+      (n_windows - 1) * step_samples + window_samples > x.size()) {
+    throw InputError("divergence windows: " + std::to_string(n_windows) + " windows of " +
+                     std::to_string(window_samples) + " samples, step " +
+                     std::to_string(step_samples) + ", do not fit " +
+                     std::to_string(x.size()) + " samples (threads " +
+                     std::to_string(threads) + ")");
+  }
+  std::vector<WindowDivergence> out(n_windows);
+  std::vector<Sizes> sizes(n_windows);
+  bool all_valid = true;
+  for (size_t w = 0; w < n_windows; ++w) {
+    try {
+      sizes[w] = CheckInput(x.data() + w * step_samples, window_samples, options);
+    } catch (const InputError& e) {
+      out[w].error = e.what();
+      all_valid = false;
+    }
+  }
+  const unsigned n_threads = static_cast<unsigned>(std::min<size_t>(threads, n_windows));
+  // A hole or a flat stretch, or windows that do not overlap enough for one
+  // index over their union to be theirs: the windows that can be analysed
+  // are, one by one.
+  if (!all_valid || step_samples > sizes.front().n_ref) {
+    RunThreads(n_threads, [&](unsigned t) {
+      for (size_t w = t; w < n_windows; w += n_threads) {
+        if (!out[w].error.empty()) continue;
+        const std::vector<double> segment(
+            x.begin() + static_cast<long>(w * step_samples),
+            x.begin() + static_cast<long>(w * step_samples + window_samples));
+        try {
+          out[w].curve = RosensteinDivergence(segment, options);
+        } catch (const InputError& e) {
+          out[w].error = e.what();
+        }
+      }
+    });
+    return out;
+  }
+  // Every window's reference points (and candidates) are the points
+  // o_w … o_w + n_ref − 1 of one embedding of x, o_w = w · step. One index
+  // over their union; for each point j, the nearest neighbour over the
+  // union of the windows that contain j is the answer for every one of
+  // them that also contains it (it is the nearest of a superset, and ties
+  // go to the smaller index in both); the windows left over, on either
+  // side, form two smaller runs searched the same way. A point needs about
+  // two searches instead of one per window.
+  const Sizes& s = sizes.front();
+  const size_t n_ref = s.n_ref;
+  const size_t last_start = (n_windows - 1) * step_samples;
+  const Embedding e = DelayEmbed(x, s.d, s.tau);
+  const NeighbourIndex index(e, last_start + n_ref);
+  std::vector<std::vector<size_t>> k(n_windows, std::vector<size_t>(n_ref, kNoNeighbour));
+  const size_t n_points = last_start + n_ref;
+  RunThreads(n_threads, [&](unsigned t) {
+    const size_t begin = n_points * t / n_threads, end = n_points * (t + 1) / n_threads;
+    // Per window, the previous point's neighbour + 1: a good first bound.
+    std::vector<size_t> hint(n_windows, kNoNeighbour);
+    std::vector<std::pair<size_t, size_t>> runs;
+    for (size_t j = begin; j < end; ++j) {
+      // Windows whose reference range [w · step, w · step + n_ref) holds j.
+      const size_t wa = j < n_ref ? 0 : (j - n_ref) / step_samples + 1;
+      const size_t wb = std::min(n_windows - 1, j / step_samples);
+      runs.assign(1, {wa, wb});
+      while (!runs.empty()) {
+        const auto [a, b] = runs.back();
+        runs.pop_back();
+        const size_t lo = a * step_samples, hi = b * step_samples + n_ref;
+        double r2 = 0.0;
+        const size_t found = index.NearestInRange(e.point(j), j, s.exclusion, lo, hi, &r2, hint[a]);
+        if (found == kNoNeighbour) {
+          for (size_t w = a; w <= b; ++w) hint[w] = kNoNeighbour;
+          continue;  // none in the union, so none in any of its windows
+        }
+        // Windows of [a, b] that contain `found`.
+        const size_t ka = std::max(a, found < n_ref ? 0 : (found - n_ref) / step_samples + 1);
+        const size_t kb = std::min(b, found / step_samples);
+        for (size_t w = ka; w <= kb; ++w) {
+          if (r2 > 0.0) k[w][j - w * step_samples] = found - w * step_samples;
+          hint[w] = found + 1;
+        }
+        if (ka > a) runs.emplace_back(a, ka - 1);
+        if (kb < b) runs.emplace_back(kb + 1, b);
+      }
+    }
+  });
+  RunThreads(n_threads, [&](unsigned t) {
+    for (size_t w = t; w < n_windows; w += n_threads) {
+      try {
+        out[w].curve = CurveFromNeighbours(x.data() + w * step_samples, window_samples, sizes[w],
+                                           k[w], options.samples_per_stride);
+      } catch (const InputError& err) {
+        out[w].error = err.what();
+      }
+    }
+  });
   return out;
 }
 

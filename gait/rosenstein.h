@@ -17,6 +17,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,36 @@ struct DivergenceCurve {
 // short to embed, exclude and track (message states the sizes needed).
 DivergenceCurve RosensteinDivergence(const std::vector<double>& x,
                                      const DivergenceOptions& options);
+
+// The same curve from neighbour pairs found elsewhere (FNN's by-product,
+// gait/fnn.h DivergencePairsRequest): k[j] for every reference point j =
+// 0 … N − (d − 1)τ − M − 1 of the raw embedding, kNoNeighbour where none.
+// Validates x as RosensteinDivergence does; throws InputError if k has the
+// wrong size.
+DivergenceCurve RosensteinDivergenceFromPairs(const std::vector<double>& x,
+                                              const DivergenceOptions& options,
+                                              const std::vector<size_t>& k);
+
+// One window of RosensteinDivergenceWindows: its curve, or why it has none.
+struct WindowDivergence {
+  std::optional<DivergenceCurve> curve;
+  std::string error;
+};
+
+// The curves of n_windows overlapping windows of x, window w being
+// x[w · step_samples, w · step_samples + window_samples): each exactly
+// (same pairs, same arithmetic) what RosensteinDivergence gives for that
+// window alone, but the neighbour search is shared (one index over the
+// union of the windows' reference points, see rosenstein.cpp), which is
+// most of the cost when windows overlap as the paper's do. A window that
+// fails (NaN, constant, too short) carries its error; then the others are
+// computed one by one. Throws InputError on bad options or windows that do
+// not fit x.
+std::vector<WindowDivergence> RosensteinDivergenceWindows(const std::vector<double>& x,
+                                                          const DivergenceOptions& options,
+                                                          size_t window_samples,
+                                                          size_t step_samples, size_t n_windows,
+                                                          unsigned threads = 1);
 
 // Least-squares slope of the curve over [from_strides, to_strides]; throws
 // InputError if the range is outside the curve or holds < 2 samples.

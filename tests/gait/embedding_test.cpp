@@ -29,10 +29,10 @@ TEST(Embedding, CoordinatesAreDelayedSamples) {
 // Brute force: the first index with the smallest squared distance among
 // indexed points outside the window.
 size_t BruteNearest(const Embedding& e, size_t n_indexed, size_t q, size_t exclusion,
-                    double* best2) {
+                    double* best2, size_t lo = 0) {
   size_t best = kNoNeighbour;
   *best2 = std::numeric_limits<double>::infinity();
-  for (size_t j = 0; j < n_indexed; ++j) {
+  for (size_t j = lo; j < n_indexed; ++j) {
     const size_t gap = j > q ? j - q : q - j;
     if (gap <= exclusion) continue;
     double d2 = 0;
@@ -68,6 +68,27 @@ void ExpectSameAsBruteForce(const std::vector<double>& x, size_t dim, size_t del
     }
   }
   EXPECT_EQ(mismatches, 0u) << "d = " << dim << ", exclusion = " << exclusion;
+
+  // Restricted to a range of candidates, and two searches in one walk
+  // (exclusion 0 over everything, `exclusion` below a limit).
+  const size_t lo = n_indexed / 5, hi = n_indexed - n_indexed / 4;
+  size_t range_mismatches = 0, two_mismatches = 0;
+  for (size_t q = 0; q < e.n_points; q += 3) {
+    double r2 = 0, b2 = 0;
+    const size_t r = index.NearestInRange(e.point(q), q, exclusion, lo, hi, &r2,
+                                          (q * 31) % (n_indexed + 3));
+    if (r != BruteNearest(e, hi, q, exclusion, &b2, lo)) ++range_mismatches;
+    const NeighbourIndex::Pair two =
+        index.NearestTwo(e.point(q), q, 0, (q * 13) % n_indexed, kNoNeighbour, exclusion, hi,
+                         (q * 7) % n_indexed);
+    double a2 = 0, c2 = 0;
+    if (two.a != BruteNearest(e, n_indexed, q, 0, &a2) ||
+        two.b != BruteNearest(e, hi, q, exclusion, &c2)) {
+      ++two_mismatches;
+    }
+  }
+  EXPECT_EQ(range_mismatches, 0u) << "d = " << dim << ", exclusion = " << exclusion;
+  EXPECT_EQ(two_mismatches, 0u) << "d = " << dim << ", exclusion = " << exclusion;
 }
 
 TEST(Embedding, KdTreeMatchesBruteForceOnNoisyOscillation) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "datasets/input_error.h"
+#include "gait/rosenstein.h"
 #include "tests/gait/stability_signals.h"
 
 namespace ankletune::gait {
@@ -61,6 +62,24 @@ TEST(Lyapunov, GaitLikeDelayAndDimensionInPaperRanges) {
     // A stable orbit: no long-term divergence, positive short-term.
     EXPECT_NEAR(r.lambda_l, 0.0, 0.05) << "direction " << k;
     EXPECT_GT(r.lambda_s, 0.0) << "direction " << k;
+  }
+}
+
+// With automatic d the divergence reuses FNN's walks of the embedding for
+// its neighbour pairs; the curve must be bit for bit the separate search's.
+TEST(Lyapunov, AutomaticDimensionGivesTheSeparateSearchesCurve) {
+  const std::vector<double> x = Vt(5);
+  LyapunovOptions o;
+  const LyapunovResult r = ComputeLyapunov(x, o);
+  ASSERT_TRUE(r.dim_auto);
+  DivergenceOptions d;
+  d.dim = r.dim;
+  d.delay = r.delay;
+  const DivergenceCurve separate = RosensteinDivergence(x, d);
+  EXPECT_EQ(r.n_pairs, separate.n_pairs);
+  ASSERT_EQ(r.divergence.size(), separate.mean_log_distance.size());
+  for (size_t i = 0; i < r.divergence.size(); ++i) {
+    ASSERT_EQ(r.divergence[i], separate.mean_log_distance[i]) << "i = " << i;
   }
 }
 

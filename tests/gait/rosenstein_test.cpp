@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "datasets/input_error.h"
@@ -63,6 +64,80 @@ TEST(Rosenstein, CurveMatchesBruteForce) {
   for (size_t i = 0; i < ref.size(); ++i) {
     EXPECT_NEAR(c.mean_log_distance[i], ref[i], kCurveTolerance) << "i = " << i;
   }
+}
+
+// Overlapping windows through one shared neighbour search: each window's
+// curve is exactly (same pairs, same bits) the window analysed alone.
+// Lorenz neighbours lie anywhere in time, so many fall outside a given
+// window and the per-window restriction of the search is exercised.
+void ExpectWindowsEqualAlone(const std::vector<double>& x, const DivergenceOptions& o,
+                             size_t window, size_t step, size_t n_windows, unsigned threads) {
+  const std::vector<WindowDivergence> shared =
+      RosensteinDivergenceWindows(x, o, window, step, n_windows, threads);
+  ASSERT_EQ(shared.size(), n_windows);
+  for (size_t w = 0; w < n_windows; ++w) {
+    const std::vector<double> segment(x.begin() + static_cast<long>(w * step),
+                                      x.begin() + static_cast<long>(w * step + window));
+    SCOPED_TRACE("window " + std::to_string(w));
+    bool alone_ok = true;
+    DivergenceCurve alone;
+    try {
+      alone = RosensteinDivergence(segment, o);
+    } catch (const datasets::InputError& e) {
+      alone_ok = false;
+      EXPECT_EQ(shared[w].error, e.what());
+    }
+    ASSERT_EQ(shared[w].curve.has_value(), alone_ok) << shared[w].error;
+    if (!alone_ok) continue;
+    EXPECT_EQ(shared[w].curve->n_pairs, alone.n_pairs);
+    ASSERT_EQ(shared[w].curve->mean_log_distance.size(), alone.mean_log_distance.size());
+    for (size_t i = 0; i < alone.mean_log_distance.size(); ++i) {
+      ASSERT_EQ(shared[w].curve->mean_log_distance[i], alone.mean_log_distance[i]) << "i = " << i;
+    }
+  }
+}
+
+TEST(Rosenstein, SharedWindowSearchEqualsEachWindowAlone) {
+  const std::vector<double> x = testing::LorenzX(3000, 1000);
+  DivergenceOptions o;
+  o.dim = 3;
+  o.delay = 11;
+  o.samples_per_stride = 100;
+  o.tracked_strides = 2;
+  o.exclusion_samples = 50;
+  ExpectWindowsEqualAlone(x, o, 1500, 60, 10, 1);
+  ExpectWindowsEqualAlone(x, o, 1500, 60, 10, 2);
+  ExpectWindowsEqualAlone(x, o, 2000, 1, 7, 1);  // step of one sample
+  o.dim = 1;                                      // the sorted-line index
+  ExpectWindowsEqualAlone(x, o, 1200, 150, 6, 1);
+  // Against the definition too, for one window.
+  o.dim = 3;
+  const std::vector<WindowDivergence> shared = RosensteinDivergenceWindows(x, o, 1500, 60, 10);
+  const std::vector<double> window3(x.begin() + 180, x.begin() + 180 + 1500);
+  const std::vector<double> ref = BruteDivergence(window3, 3, 11, 200, 50);
+  for (size_t i = 0; i < ref.size(); ++i) {
+    EXPECT_NEAR(shared[3].curve->mean_log_distance[i], ref[i], kCurveTolerance) << "i = " << i;
+  }
+}
+
+TEST(Rosenstein, SharedWindowsWithAHoleOrNoOverlap) {
+  std::vector<double> x = testing::LorenzX(3000, 1000);
+  DivergenceOptions o;
+  o.dim = 3;
+  o.delay = 11;
+  o.samples_per_stride = 100;
+  o.tracked_strides = 2;
+  o.exclusion_samples = 50;
+  // Windows 1500 long: n_ref = 1500 − 22 − 200 = 1278 < step 1400, so the
+  // windows do not overlap enough to share; each is then analysed alone.
+  ExpectWindowsEqualAlone(x, o, 1500, 1400, 2, 1);
+  // A NaN in the last window only: that window reports it, the others are as alone.
+  x[2000] = std::nan("");  // window 9 (540 … 2039) only
+  ExpectWindowsEqualAlone(x, o, 1500, 60, 10, 2);
+  const std::vector<WindowDivergence> holed = RosensteinDivergenceWindows(x, o, 1500, 60, 10);
+  EXPECT_NE(holed[9].error.find("not finite"), std::string::npos) << holed[9].error;
+  EXPECT_TRUE(holed[0].curve.has_value());
+  EXPECT_THROW(RosensteinDivergenceWindows(x, o, 1500, 60, 30), datasets::InputError);
 }
 
 TEST(Rosenstein, LorenzLargestExponent) {
