@@ -23,8 +23,11 @@ struct ReportArgs {
 void Run(const ReportArgs& a) {
   std::vector<reports::ResultDir> results;
   for (const auto& d : a.dirs) results.push_back(reports::DetectResults(d));
-  reports::WriteReport(results, a.out, a.options);
-  std::printf("wrote %s/report.html, report.md, figures/\n", a.out.c_str());
+  const reports::ReportContent c = reports::WriteReport(results, a.out, a.options);
+  std::printf("wrote %s/report.html, report.md, figures/ (%zu figures, %zu notes)\n", a.out.c_str(),
+              c.figures.size(), c.notes.size());
+  // Skipped figures are not errors, but a job log should show them.
+  for (const auto& n : c.notes) std::printf("note: %s\n", n.c_str());
 }
 
 void Setup(CLI::App& root) {

@@ -747,8 +747,8 @@ ReportContent BuildReport(const std::vector<ResultDir>& results, const ReportOpt
   return b.content;
 }
 
-void WriteReport(const std::vector<ResultDir>& results, const std::filesystem::path& out,
-                 const ReportOptions& options) {
+ReportContent WriteReport(const std::vector<ResultDir>& results, const std::filesystem::path& out,
+                          const ReportOptions& options) {
   ReportContent c = BuildReport(results, options);
   datasets::AtomicDirectory dir(out);
   const std::filesystem::path fig_dir = dir.staging() / "figures";
@@ -844,6 +844,7 @@ void WriteReport(const std::vector<ResultDir>& results, const std::filesystem::p
   datasets::WriteFileAtomic(dir.staging() / "report.html", html);
   datasets::WriteFileAtomic(dir.staging() / "report.md", md);
   dir.Commit();
+  return c;
 }
 
 }  // namespace ankletune::reports

@@ -38,9 +38,11 @@ std::string ControllerColour(const std::string& controller, const std::vector<st
 // Figures and tables for the results (no files written).
 ReportContent BuildReport(const std::vector<ResultDir>& results, const ReportOptions& options = {});
 
-// Builds and writes the report into `out` (replaced atomically). Throws
-// datasets::InputError for bad options, std::runtime_error if gnuplot fails.
-void WriteReport(const std::vector<ResultDir>& results, const std::filesystem::path& out,
+// Builds and writes the report into `out` (replaced atomically) and returns
+// what it holds: the figures drawn and every note (skipped inputs, figures
+// gnuplot could not draw). Throws datasets::InputError for bad options,
+// std::runtime_error if gnuplot can draw none of the figures.
+ReportContent WriteReport(const std::vector<ResultDir>& results, const std::filesystem::path& out,
                  const ReportOptions& options = {});
 
 }  // namespace ankletune::reports

@@ -187,7 +187,11 @@ TEST(DegenerateInputs, EveryFigureDrawnInOneGnuplotRun) {
   const std::vector<ResultDir> in = {DetectResults(WriteReducedComparison()), DetectResults(WriteOneVariableTuning(4)),
                                      DetectResults(WriteOneVariableTuning(1)), DetectResults(WriteConstantLut())};
   const fs::path out = Root() / "out";
-  WriteReport(in, out);
+  const ReportContent written = WriteReport(in, out);
+  for (const auto& n : written.notes) EXPECT_EQ(n.find("not drawn"), std::string::npos) << n;
+  size_t svgs = 0;
+  for (const auto& e : fs::directory_iterator(out / "figures")) svgs += e.path().extension() == ".svg";
+  EXPECT_EQ(svgs, written.figures.size());
   const std::string md = datasets::ReadFile(out / "report.md");
   EXPECT_EQ(md.find("not drawn"), std::string::npos) << md;
   for (const char* stem : {"delta_lambda", "mos_bars", "tuning_history", "cost_landscape", "lut1_surface", "lut1_coverage", "lut_cv"}) {
@@ -204,14 +208,27 @@ TEST(DegenerateInputs, EveryFigureDrawnInOneGnuplotRun) {
 
 TEST(DegenerateInputs, AFigureGnuplotFailsOnIsDroppedWithANote) {
   if (!HaveGnuplot()) GTEST_SKIP() << "gnuplot not installed";
-  // A gnuplot that crashes on any script drawing the MOS bars.
+  // A gnuplot that crashes on any script drawing the MOS bars, leaving half
+  // an SVG behind as a crashing gnuplot does.
   const fs::path wrapper = Root() / "crashing_gnuplot";
-  datasets::WriteFileAtomic(wrapper, "#!/bin/sh\nif grep -q mos_bars \"$1\"; then echo 'Segmentation fault' >&2; exit 139; fi\nexec gnuplot \"$@\"\n");
+  datasets::WriteFileAtomic(wrapper,
+                            "#!/bin/sh\nif grep -q mos_bars \"$1\"; then\n"
+                            "  for f in $(grep -o '[0-9]*_mos_bars.svg' \"$1\" | head -n 1); do echo '<svg' > \"$f\"; done\n"
+                            "  echo 'Segmentation fault' >&2; exit 139\nfi\nexec gnuplot \"$@\"\n");
   ASSERT_EQ(::chmod(wrapper.c_str(), 0755), 0);
   ReportOptions o;
   o.gnuplot = wrapper.string();
   const fs::path out = Root() / "out_wrapped";
-  WriteReport({DetectResults(WriteReducedComparison())}, out, o);
+  const ReportContent written = WriteReport({DetectResults(WriteReducedComparison())}, out, o);
+  ASSERT_EQ(written.figures.size(), 1u);
+  EXPECT_NE(written.figures[0].name.find("delta_lambda"), std::string::npos);
+  // Nothing of the failed figure's output stays (its data and script may).
+  for (const auto& e : fs::directory_iterator(out / "figures")) {
+    const std::string n = e.path().filename().string();
+    if (n.find("mos_bars") == std::string::npos) continue;
+    EXPECT_NE(e.path().extension(), ".svg") << n;
+    EXPECT_NE(e.path().extension(), ".png") << n;
+  }
   const std::string md = datasets::ReadFile(out / "report.md");
   EXPECT_NE(md.find("mos_bars not drawn: gnuplot failed (exit status 139)"), std::string::npos) << md;
   EXPECT_NE(md.find("delta_lambda.svg"), std::string::npos);
