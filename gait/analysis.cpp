@@ -230,6 +230,8 @@ json MmValues(const std::vector<double>& values_m) {
 // Per side: how much of the foot's stance the CoP covers, and a sentence
 // when margins are missing for some contacts (the Moore right belt: the
 // recording's right CoP is not under the right foot, the import dropped it).
+// `note` is set (for warnings and mos.<side>.note) only when fewer than half
+// the contacts have margins: one contact cut by the record's end is no news.
 json StepSideJson(const Steps& st, int side, std::string* note) {
   size_t samples = 0, loaded = 0, computed = 0;
   for (const StepMargin& m : st.margins) {
@@ -258,6 +260,7 @@ json StepSideJson(const Steps& st, int side, std::string* note) {
     *note = buf;
   }
   if (!note->empty()) j["note"] = *note;
+  if (2 * computed >= n) note->clear();
   return j;
 }
 
