@@ -737,13 +737,16 @@ ReportContent BuildReport(const std::vector<ResultDir>& results, const ReportOpt
     if (r.Has(ResultKind::kComparison))
       for (const json& t : r.comparison["trials"]) b.controllers.push_back(t.value("controller", ""));
   }
-  for (const ResultDir& r : results) {
+  // Per-trial figures, then the divergence curves of all trials together,
+  // then the study-level ones.
+  for (const ResultDir& r : results)
     if (r.Has(ResultKind::kAnalysis)) b.Analysis(r);
+  b.Divergence(results);
+  for (const ResultDir& r : results) {
     if (r.Has(ResultKind::kComparison)) b.Comparison(r);
     if (r.Has(ResultKind::kLut)) b.Lut(r);
     if (r.Has(ResultKind::kTuning)) b.Tuning(r);
   }
-  b.Divergence(results);
   return b.content;
 }
 
