@@ -116,8 +116,13 @@ FnnResult FalseNearestNeighbours(const std::vector<double>& x, size_t delay,
   std::vector<size_t> nn;
   std::vector<size_t> candidate_pairs;
   for (size_t d = 1; d <= options.max_dim; ++d) {
-    // Pairs only until d is chosen: any dimension may turn out to be it.
-    const DivergencePairsRequest* request = out.dim == 0 ? pairs : nullptr;
+    // Pairs only until d is chosen, and only where this d is likely to be
+    // it (the previous fraction within 10× of the threshold): the walk for
+    // two answers costs more than for one. A wrong guess costs speed only,
+    // the divergence then searches on its own.
+    const bool likely_chosen =
+        !out.fraction.empty() && out.fraction.back() < 10.0 * options.threshold;
+    const DivergencePairsRequest* request = out.dim == 0 && likely_chosen ? pairs : nullptr;
     out.fraction.push_back(Fraction(x, d, delay, r_a, options, &nn, request, &candidate_pairs));
     if (out.dim == 0 && out.fraction.back() < options.threshold) {
       out.dim = d;

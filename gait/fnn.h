@@ -44,7 +44,9 @@ struct FnnResult {
                                  // or max_dim without stop_at_threshold)
   // With a DivergencePairsRequest: k(j) for the reference points j = 0 …
   // N − (d − 1)τ − M − 1 at the chosen d (kNoNeighbour: none, or at
-  // distance 0); empty when not asked or the sizes do not allow it.
+  // distance 0); empty when not asked, when the sizes do not allow it, or
+  // when the chosen d was not expected (the previous dimension's fraction
+  // was above 10× the threshold): the caller then searches itself.
   std::vector<size_t> divergence_pairs;
 };
 

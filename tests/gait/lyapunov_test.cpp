@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "datasets/input_error.h"
+#include "gait/embedding.h"
 #include "gait/rosenstein.h"
 #include "tests/gait/stability_signals.h"
 
@@ -81,6 +82,21 @@ TEST(Lyapunov, AutomaticDimensionGivesTheSeparateSearchesCurve) {
   for (size_t i = 0; i < r.divergence.size(); ++i) {
     ASSERT_EQ(r.divergence[i], separate.mean_log_distance[i]) << "i = " << i;
   }
+  // The by-product itself (asked for explicitly, so it cannot silently be
+  // skipped): FNN's pairs give the separate search's curve.
+  DivergencePairsRequest request;
+  request.exclusion = d.exclusion();
+  request.tracked_samples = d.tracked_samples();
+  const FnnResult f = FalseNearestNeighbours(x, r.delay, FnnOptions{}, &request);
+  ASSERT_EQ(f.dim, r.dim);
+  ASSERT_FALSE(f.divergence_pairs.empty()) << "fractions: " << f.fraction.size();
+  const DivergenceCurve from_pairs = RosensteinDivergenceFromPairs(x, d, f.divergence_pairs);
+  EXPECT_EQ(from_pairs.n_pairs, separate.n_pairs);
+  for (size_t i = 0; i < separate.mean_log_distance.size(); ++i) {
+    ASSERT_EQ(from_pairs.mean_log_distance[i], separate.mean_log_distance[i]) << "i = " << i;
+  }
+  EXPECT_THROW(RosensteinDivergenceFromPairs(x, d, std::vector<size_t>(10, kNoNeighbour)),
+               datasets::InputError);
 }
 
 TEST(Lyapunov, RejectsFitRangesBeyondTrackedStrides) {
