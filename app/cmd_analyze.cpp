@@ -115,6 +115,14 @@ void Run(const AnalyzeArgs& a) {
                     ? q["at_60pct_stance_ci_nm_per_deg"][1].get<double>() : 0.0,
                 q["mean_20_85_nm_per_deg"].get<double>());
   }
+  if (analysis.contains("controlled_dorsiflexion") &&
+      analysis["controlled_dorsiflexion"].value("computed", false)) {
+    const auto& cd = analysis["controlled_dorsiflexion"];
+    std::printf("controlled dorsiflexion (%s): %.2f N·m/deg median [IQR %.2f, %.2f] over %zu stances\n",
+                cd["side"].get<std::string>().c_str(), cd["median_nm_per_deg"].get<double>(),
+                cd["iqr_nm_per_deg"][0].get<double>(), cd["iqr_nm_per_deg"][1].get<double>(),
+                cd["n_stances"].get<size_t>());
+  }
   if (analysis.contains("short_trial")) {
     std::printf("short trial: analysed per step (%s)\n",
                 analysis["short_trial"]["reason"].get<std::string>().c_str());

@@ -348,6 +348,81 @@ void AppendShortTrialStability(const SessionAnalysis& a, const Steps& st,
                       " (Lyapunov exponents need a run of consecutive strides)"}};
 }
 
+// ---- Quasi-stiffness over controlled dorsiflexion (the human ankle's
+// ---- second rocker): from the plantarflexion peak of loading response
+// ---- (within the first 30 % of stance) to the dorsiflexion peak before
+// ---- toe-off, the least-squares slope of moment on angle, per stance.
+constexpr double kLoadingResponseFraction = 0.3;
+constexpr size_t kMinPhaseSamples = 5;
+
+json ControlledDorsiflexionJson(const PreprocessedSession& pre,
+                                const std::vector<std::pair<double, double>>& stances,
+                                const std::string& basis, int side) {
+  const auto& t = pre.prosthesis_time_s;
+  std::vector<double> k, start_pct, end_pct;
+  size_t skipped = 0;
+  for (const auto& [strike_s, toe_off_s] : stances) {
+    const auto lo = std::lower_bound(t.begin(), t.end(), strike_s);
+    const auto hi = std::upper_bound(t.begin(), t.end(), toe_off_s);
+    const size_t i0 = static_cast<size_t>(lo - t.begin()), i1 = static_cast<size_t>(hi - t.begin());
+    if (i1 <= i0 + 2 * kMinPhaseSamples) {
+      ++skipped;
+      continue;
+    }
+    const size_t early = i0 + std::max<size_t>(1, static_cast<size_t>(kLoadingResponseFraction * static_cast<double>(i1 - i0)));
+    size_t a = i0, b = i0;
+    for (size_t i = i0; i < early; ++i) a = pre.ankle_angle_rad[i] < pre.ankle_angle_rad[a] ? i : a;
+    b = a;
+    for (size_t i = a; i < i1; ++i) b = pre.ankle_angle_rad[i] > pre.ankle_angle_rad[b] ? i : b;
+    std::vector<double> x, y;
+    for (size_t i = a; i <= b && i < i1; ++i) {
+      if (!std::isfinite(pre.ankle_angle_rad[i]) || !std::isfinite(pre.ankle_moment_nm[i])) continue;
+      x.push_back(pre.ankle_angle_rad[i] * kDegPerRad);
+      y.push_back(pre.ankle_moment_nm[i]);
+    }
+    if (x.size() < kMinPhaseSamples || b < a + kMinPhaseSamples) {
+      ++skipped;
+      continue;
+    }
+    k.push_back(LeastSquaresSlope(x, y));
+    const double stance = toe_off_s - strike_s;
+    start_pct.push_back(100.0 * (t[a] - strike_s) / stance);
+    end_pct.push_back(100.0 * (t[b] - strike_s) / stance);
+  }
+  json j;
+  j["side"] = SideName(side);
+  j["basis"] = basis;
+  j["method"] = "least-squares slope of moment on angle from the plantarflexion peak in the first 30 % "
+                "of stance to the dorsiflexion peak before toe-off, per stance";
+  j["units"] = "N·m/deg";
+  j["n_stances"] = k.size();
+  j["skipped"] = skipped;
+  if (k.empty()) {
+    j["computed"] = false;
+    j["reason"] = "no stance with a controlled-dorsiflexion phase of at least " +
+                  std::to_string(kMinPhaseSamples) + " samples";
+    return j;
+  }
+  std::vector<double> sorted = k;
+  std::sort(sorted.begin(), sorted.end());
+  const auto quantile = [&](double q) {
+    const double pos = q * static_cast<double>(sorted.size() - 1);
+    const size_t i = static_cast<size_t>(pos);
+    const double w = pos - static_cast<double>(i);
+    return i + 1 < sorted.size() ? sorted[i] * (1.0 - w) + sorted[i + 1] * w : sorted[i];
+  };
+  const MeanSd m = ComputeMeanSd(k, "controlled-dorsiflexion quasi-stiffness");
+  j["computed"] = true;
+  j["median_nm_per_deg"] = quantile(0.5);
+  j["iqr_nm_per_deg"] = {quantile(0.25), quantile(0.75)};
+  j["mean_nm_per_deg"] = m.mean;
+  j["sd_nm_per_deg"] = m.sd;
+  j["per_stance_nm_per_deg"] = k;
+  j["phase_start_pct_of_stance"] = ComputeMeanSd(start_pct, "phase start").mean;
+  j["phase_end_pct_of_stance"] = ComputeMeanSd(end_pct, "phase end").mean;
+  return j;
+}
+
 }  // namespace
 
 bool AnalysisOptions::IsValid(std::string* error) const {
@@ -643,6 +718,25 @@ json AnalyzeSession(const datasets::Session& session, const AnalysisOptions& opt
         {"reason", short_trial  ? "not available: " + a.short_trial
                    : have_ankle ? std::string("no quasi-stiffness estimator was given (AnalysisOptions)")
                                 : std::string("no prosthesis log")}};
+  }
+
+  // The ankle's own stiffness over controlled dorsiflexion: what a human
+  // ankle (a lab's able-bodied trial) or a passive foot shows, per stance.
+  if (have_ankle) {
+    std::vector<std::pair<double, double>> stances;
+    std::string basis;
+    if (short_trial) {
+      for (const FootContact& c : FootContacts(a.events, static_cast<datasets::Side>(ps))) {
+        stances.emplace_back(c.strike_s, c.toe_off_s);
+      }
+      basis = "every complete " + std::string(SideName(ps)) + " foot contact (short trial)";
+    } else {
+      for (const Stride& s : a.strides[ps]) {
+        if (s.kept && std::isfinite(s.toe_off_s)) stances.emplace_back(s.start_s, s.toe_off_s);
+      }
+      basis = "the kept " + std::string(SideName(ps)) + " strides, foot strike to detected toe-off";
+    }
+    out["controlled_dorsiflexion"] = ControlledDorsiflexionJson(a.pre, stances, basis, ps);
   }
 
   // ---- STABILITY: the stability measures (gait/stability.h) append their

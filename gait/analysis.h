@@ -33,6 +33,12 @@
 //   mos.basis, com.basis      short trial: margins per contact, l over every
 //                             detected prosthetic-side strike
 //   lyapunov.note             "fewer strides than 150 were available: ..."
+//   controlled_dorsiflexion   (sessions with an ankle log) {side, basis, method,
+//       units, computed (+ reason), n_stances, skipped, median_nm_per_deg,
+//       iqr_nm_per_deg [q1, q3], mean_nm_per_deg, sd_nm_per_deg,
+//       per_stance_nm_per_deg[], phase_start/end_pct_of_stance}: the human
+//       ankle's quasi-stiffness (moment-angle slope from the plantarflexion
+//       peak of loading response to the dorsiflexion peak of stance)
 #pragma once
 
 #include <functional>

@@ -59,6 +59,10 @@ constexpr double kMarkerFrameTolerance = 8.0;
 // contact); the reference below uses neither. Seen: ML 2.4 mm, AP 8 mm,
 // CoM 0.3 mm apart.
 constexpr double kComTolerance_m = 0.002;
+// Controlled-dorsiflexion stiffness, analysis vs raw: the 2nd-order 5 Hz
+// filter rounds the phase's end points, and detected events differ from
+// the recorded ones by a frame or two.
+constexpr double kStiffnessTolerance = 0.05;  // relative; seen 0.2-0.8 %
 constexpr double kMosMlTolerance_m = 0.005;
 constexpr double kMosApTolerance_m = 0.015;
 
@@ -212,6 +216,8 @@ void ExpectSingleFootCopInsidePlates(const Imported& im, const char* file) {
   EXPECT_GT(checked, 50u);
 }
 
+gait::AnalysisOptions CommandLineOptions();
+
 // --- PiG overground -----------------------------------------------------------
 
 TEST(RealDataPiG, ForcePlateStrikesMatchRecordedEvents) {
@@ -353,6 +359,19 @@ TEST(RealDataMoore, HumanAnkleQuasiStiffnessPerSide) {
     // the import would give a negative slope or one 57× off.
     EXPECT_GT(k[side == Side::kLeft ? 0 : 1], 1.0) << datasets::ToString(side);
     EXPECT_LT(k[side == Side::kLeft ? 0 : 1], 15.0) << datasets::ToString(side);
+    // The analysis (filtered signals, force-mat events) finds the same
+    // stiffness as this raw, recorded-event computation.
+    gait::AnalysisOptions ao = CommandLineOptions();
+    ao.stability = false;
+    const nlohmann::json an = gait::AnalyzeSession(im.session, ao);
+    const auto& cd = an["controlled_dorsiflexion"];
+    ASSERT_TRUE(cd["computed"].get<bool>()) << cd.dump();
+    EXPECT_EQ(cd["side"], datasets::ToString(side));
+    EXPECT_GE(cd["n_stances"].get<size_t>(), 30u);
+    EXPECT_NEAR(cd["median_nm_per_deg"].get<double>() / k[side == Side::kLeft ? 0 : 1], 1.0,
+                kStiffnessTolerance)
+        << datasets::ToString(side) << ": analysis " << cd["median_nm_per_deg"] << ", raw "
+        << k[side == Side::kLeft ? 0 : 1];
   }
   // Healthy gait is near symmetric.
   EXPECT_LT(std::max(k[0], k[1]) / std::min(k[0], k[1]), 2.0);
