@@ -3,7 +3,9 @@
 // the recording physically implies, computed here independently where
 // possible, never a number copied from a run.
 //   - force-plate foot strikes (gait::DetectEvents and a plain threshold
-//     detector written here) agree with the recorded events within 2 frames;
+//     detector written here) agree with the recorded events within 2 frames,
+//     marker-method strikes within 8 frames (they mark the heel's forward
+//     extreme, before the load onset);
 //   - the CoP of a single-foot contact lies inside the plate outline;
 //   - recorded events alternate between the feet;
 //   - the pendulum length l (CoM to heel at foot strike) is 0.8-1.1 m;
@@ -591,11 +593,8 @@ TEST(RealDataPiG, ShortTrialGivesMarginsPerStep) {
   EXPECT_EQ(an["mos"]["left"]["n_cycles"].get<size_t>() + an["mos"]["right"]["n_cycles"].get<size_t>(), 3u);
 }
 
-// Marker-method strikes: one near every recorded strike they cover.
-TEST(RealDataPiG, MarkerStrikesNearRecordedEvents) {
-  SKIP_IF_ABSENT("PiG_Motion3_FF.c3d");
-  const Imported im = Import("PiG_Motion3_FF.c3d", "pig_overground.toml");
-  const Session& s = im.session;
+// Marker-method strikes: each one near a recorded strike of its foot.
+size_t ExpectMarkerStrikesNearRecorded(const Session& s) {
   const gait::GaitEvents ev = gait::DetectEvents(s, gait::EventMethod::kMarkers);
   size_t checked = 0;
   for (int side = 0; side < 2; ++side) {
@@ -605,7 +604,18 @@ TEST(RealDataPiG, MarkerStrikesNearRecordedEvents) {
       ++checked;
     }
   }
-  EXPECT_GE(checked, 4u);
+  return checked;
+}
+
+TEST(RealDataPiG, MarkerStrikesNearRecordedEvents) {
+  SKIP_IF_ABSENT("PiG_Motion3_FF.c3d");
+  EXPECT_GE(ExpectMarkerStrikesNearRecorded(Import("PiG_Motion3_FF.c3d", "pig_overground.toml").session), 4u);
+}
+
+TEST(RealDataTreadmill, MarkerStrikesNearRecordedEvents) {
+  SKIP_IF_ABSENT("gaitalytics_treadmill_events.c3d");
+  const Imported im = Import("gaitalytics_treadmill_events.c3d", "gaitalytics_treadmill.toml");
+  EXPECT_GE(ExpectMarkerStrikesNearRecorded(im.session), 16u);  // 12 s, ~10 strikes a foot
 }
 
 // Feet crossing the belts leave the force mat few strikes: the analysis
