@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <utility>
 
 #include <nanoflann.hpp>
 
@@ -194,11 +195,14 @@ struct SortedLineImpl final : NeighbourIndex::Impl {
   std::vector<double> value;  // sorted
   std::vector<size_t> index;  // point index of value[p]
   SortedLineImpl(const Embedding& e, size_t count) : value(count), index(count) {
-    for (size_t i = 0; i < count; ++i) index[i] = i;
-    std::sort(index.begin(), index.end(), [&](size_t a, size_t b) {
-      return e.coords[a] < e.coords[b] || (e.coords[a] == e.coords[b] && a < b);
-    });
-    for (size_t p = 0; p < count; ++p) value[p] = e.coords[index[p]];
+    // (value, index) pairs sort by value, then index, without indirection.
+    std::vector<std::pair<double, size_t>> sorted(count);
+    for (size_t i = 0; i < count; ++i) sorted[i] = {e.coords[i], i};
+    std::sort(sorted.begin(), sorted.end());
+    for (size_t p = 0; p < count; ++p) {
+      value[p] = sorted[p].first;
+      index[p] = sorted[p].second;
+    }
   }
   void Search(ExcludingNearest* result, const double* query) const override {
     Scan(result, query);
