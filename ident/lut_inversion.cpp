@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <functional>
+#include <utility>
 
 namespace ankletune::ident {
 namespace {
@@ -15,6 +16,16 @@ InversionResult Solve(const std::function<double(double)>& f,
                       const std::function<double(double)>& df, double lo, double hi) {
   InversionResult r;
   double f_lo = f(lo), f_hi = f(hi);
+  // A root on an end: the bracket update below keys on the sign of f_lo and
+  // would walk away from a zero there.
+  for (const auto& [end, f_end] : {std::pair{lo, f_lo}, std::pair{hi, f_hi}}) {
+    if (std::abs(f_end) <= kInversionTolerance_nm) {
+      r.value = end;
+      r.residual_nm = f_end;
+      r.converged = true;
+      return r;
+    }
+  }
   const bool bracketed = (f_lo <= 0.0 && f_hi >= 0.0) || (f_lo >= 0.0 && f_hi <= 0.0);
   if (bracketed) {
     double v = 0.5 * (lo + hi);

@@ -47,5 +47,20 @@ TEST(LutInversion, UnloadedAngleMatchesClosedForm) {
   }
 }
 
+// A root exactly on an end of the searched interval is that end, not the
+// other one: the moment the surface takes at x_lo (and at x_hi) is asked for.
+TEST(LutInversion, RootOnAnEndOfTheIntervalIsFound) {
+  const BsplineSurface s = Bilinear();
+  for (double q : {-0.3, 0.0, 0.2}) {
+    for (double end : {s.x_min(), s.x_max()}) {
+      const double m = kA + kB * end + kC * q + kD * end * q;
+      const InversionResult r = SolveMotorPosition(s, q, s.Evaluate(end, q), s.x_min(), s.x_max());
+      EXPECT_TRUE(r.converged);
+      EXPECT_FALSE(r.extrapolated);
+      EXPECT_NEAR(r.value, end, kRootTolerance) << "q " << q << " end " << end << " M " << m;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace ankletune::ident
