@@ -25,8 +25,8 @@ namespace datasets = ankletune::datasets;
 namespace fs = std::filesystem;
 
 const fs::path kBinary = fs::path(ANKLETUNE_BINARY_DIR) / "app" / "ankletune";
-const std::vector<std::string> kStages = {"generate", "fit_lut", "analyze", "compare",
-                                          "tune",     "export",  "push",    "summary"};
+const std::vector<std::string> kStages = {"generate", "fit_lut", "analyze", "compare", "tune",
+                                          "export",   "push",    "report",  "summary"};
 
 struct Result {
   int exit_code = -1;
@@ -55,7 +55,8 @@ std::string Job(int generation) {
         "[tune]\nsource = \"logged\"\nevaluations = 8\nfresh_seeds = 2\n"
         "[tune.variables.K_d_nm_per_deg]\nlower = 8.0\nupper = 22.0\nstart = 15.0\n\n"
         "[export]\nformat = \"bin\"\nsubject = \"S1\"\ngeneration = " << generation << "\n\n"
-        "[push]\niface = \"sim\"\nlog = true\n";
+        "[push]\niface = \"sim\"\nlog = true\n\n"
+        "[report]\ntitle = \"reduced demo\"\n";
   return os.str();
 }
 
@@ -100,8 +101,11 @@ TEST_F(RunJobTest, ChainsCachesAndRerunsOnlyDownstreamStages) {
     EXPECT_TRUE(fs::exists(out / s / "stamp.txt")) << s;
   }
 
-  // No [report] table: the report stage must not run.
-  EXPECT_FALSE(Has(first.output, "report:")) << first.output;
+  // The report opens with the job's title and embeds its figures.
+  const std::string html = datasets::ReadFile(out / "report" / "out" / "report.html");
+  EXPECT_TRUE(Has(html, "reduced demo"));
+  EXPECT_TRUE(Has(html, "<svg") || Has(html, "data:image/png;base64,"));
+  EXPECT_TRUE(fs::exists(out / "report" / "out" / "report.md"));
 
   // Each stage's outputs.
   for (const char* session : {"tc_63", "ac10_63", "ac20_63"}) {
