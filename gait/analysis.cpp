@@ -489,7 +489,8 @@ SessionAnalysis RunAnalysis(const datasets::Session& session, const AnalysisOpti
   }
   if (a.report[ps].kept < options.min_kept_strides) {
     std::ostringstream m;
-    m << "only " << a.report[ps].kept << " strides kept on the " << SideName(ps)
+    m << "only " << a.report[ps].kept << (a.report[ps].kept == 1 ? " stride" : " strides")
+      << " kept on the " << SideName(ps)
       << " (prosthetic) side with --events " << ToString(a.method) << " ("
       << a.report[ps].total << " detected, first " << a.report[ps].dropped_first
       << " dropped); at least " << options.min_kept_strides << " needed";

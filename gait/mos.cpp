@@ -90,6 +90,17 @@ SideMargins MarginsOfStability(const std::vector<double>& time_s,
       ++out.skipped;
       continue;
     }
+    // A stance the CoP covers only in part (the foot shared a plate, or
+    // stepped off it) would give a margin of part of a stance.
+    if (std::isfinite(s.toe_off_s)) {
+      const Scan stance = ScanInterval(time_s, cop_ml_m, cop_ap_m, xcom_ml_m, xcom_ap_m, com_ml_m,
+                                       s.start_s, s.toe_off_s, true);
+      if (stance.samples > 0 && static_cast<double>(stance.loaded) <
+                                    kMinLoadedFraction * static_cast<double>(stance.samples)) {
+        ++out.skipped;
+        continue;
+      }
+    }
     cycles.emplace_back(s.start_s, sc);
   }
   std::vector<double> lateral;

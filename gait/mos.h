@@ -35,7 +35,10 @@ struct SideMargins {
   std::vector<double> ml_m, ap_m, ml_signed_m;  // one per analysed cycle
   std::vector<double> cycle_start_s;
   double lateral_sign = 1.0;
-  size_t skipped = 0;  // kept cycles without a loaded, finite sample
+  // Kept cycles without a loaded, finite sample, or whose stance (strike to
+  // the stride's toe-off, when known) the CoP covers less than
+  // kMinLoadedFraction of (see MarginsPerStep).
+  size_t skipped = 0;
 };
 
 // cop_ml/cop_ap: this foot's CoP (NaN when unloaded); xcom_*, com_ml: on the

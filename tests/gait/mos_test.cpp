@@ -68,6 +68,26 @@ TEST(Mos, UnloadedCycleIsSkippedAndExcludedStridesIgnored) {
   EXPECT_THROW(MarginsOfStability(t, zero, zero, zero, zero, {0.0}, {}), datasets::InputError);
 }
 
+// A kept stride whose stance (strike to its toe-off) the CoP covers only
+// in part is skipped; without a known toe-off nothing can be said.
+TEST(Mos, PartlyCoveredStanceIsSkipped) {
+  std::vector<double> t, cop, zero;
+  for (int i = 0; i < 100; ++i) {
+    t.push_back(0.01 * i);
+    cop.push_back(i < 30 ? 0.1 : datasets::kNaN);  // 30 of the 61 stance samples
+    zero.push_back(0.0);
+  }
+  Stride s = Kept(0.0, 1.0);
+  s.toe_off_s = 0.6;
+  const SideMargins partial = MarginsOfStability(t, cop, cop, zero, zero, zero, {s});
+  EXPECT_TRUE(partial.ml_m.empty());
+  EXPECT_EQ(partial.skipped, 1u);
+  s.toe_off_s = 0.45;  // 30 of 46: 65 %, enough
+  EXPECT_EQ(MarginsOfStability(t, cop, cop, zero, zero, zero, {s}).ml_m.size(), 1u);
+  s.toe_off_s = datasets::kNaN;
+  EXPECT_EQ(MarginsOfStability(t, cop, cop, zero, zero, zero, {s}).ml_m.size(), 1u);
+}
+
 // Per foot contact: the same hand-built stance as above, cut at the toe-off.
 TEST(Mos, PerStepMarginsAndWhatTheyAreMadeOf) {
   std::vector<double> t, cop_ml, cop_ap, x_ml, x_ap, com_ml, com_ap;
