@@ -73,6 +73,8 @@ double ProsthesisDevice::Step(double dt_s, double q_rad, double tibia_rate_rad_p
     command_m_ = out.motor_position_command_m;
     faults_ = out.faults;
     last_.ankle_moment_nm = out.ankle_moment_nm;
+    last_.gait_percent = out.gait_percent;
+    last_.stride_length_m = controller_.state().tibia.stride_length_m;
   }
 
   // Low-level position loop, semi-implicit Euler, with speed and power caps.

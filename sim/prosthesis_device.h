@@ -47,6 +47,8 @@ struct DeviceSample {
   double ankle_moment_nm = 0.0;       // the controller's LUT1 estimate
   double spring_moment_nm = 0.0;      // the true spring moment (applied)
   double motor_power_w = 0.0;         // |F_spring x'|
+  double gait_percent = 0.0;          // the tibia controller's phase estimate
+  double stride_length_m = 0.0;       // its stride length estimate L_s (eq. (4))
 };
 
 class ProsthesisDevice {

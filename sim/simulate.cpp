@@ -6,6 +6,8 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <cstdio>
+#include <cstdlib>
 
 #include "ankletune_version.h"
 #include "sim/prosthesis_device.h"
@@ -19,7 +21,10 @@ constexpr double kStrikeForceN = 50.0;   // loaded above this ...
 constexpr double kLiftForceN = 20.0;     // ... unloaded below this (hysteresis)
 constexpr double kCopMinForceN = 20.0;   // CoP undefined below (NaN, as a mat)
 constexpr double kStallTimeS = 4.0;
-constexpr double kDebounceS = 0.03;      // no left strike for this long: a fall
+constexpr double kDebounceS = 0.03;      // a strike must persist this long
+// An unloading shorter than this is a heel bounce, not a toe-off (gait/'s
+// force-mat events merge swings shorter than 0.15 s the same way).
+constexpr double kLiftDebounceS = 0.12;
 constexpr std::uint64_t kDeviceSeedSalt = 0x9E3779B97F4A7C15ull;
 
 struct FootContactSum {
@@ -176,7 +181,8 @@ SimulationResult Simulate(const SimulationConfig& config, const ProgressCallback
     // Harness: lateral damping of the trunk and a torsional spring-damper
     // about the vertical, never vertical support (see README.md).
     double* f = d->xfrc_applied + 6 * pelvis;
-    f[0] = -config.harness_damping_n_s_per_m * d->subtree_linvel[3 * pelvis];
+    f[0] = -config.harness_damping_n_s_per_m * d->subtree_linvel[3 * pelvis] -
+           config.harness_centering_n_per_m * d->subtree_com[3 * pelvis];
     {
       const double* rp = d->xmat + 9 * pelvis;
       const double yaw = std::atan2(-rp[1], rp[4]);
@@ -234,7 +240,7 @@ SimulationResult Simulate(const SimulationConfig& config, const ProgressCallback
         continue;
       }
       if (pending_since[s] < 0.0) pending_since[s] = d->time;
-      if (d->time - pending_since[s] < kDebounceS) continue;
+      if (d->time - pending_since[s] < (loaded[s] ? kLiftDebounceS : kDebounceS)) continue;
       const double event_time = pending_since[s];
       pending_since[s] = -1.0;
       loaded[s] = !loaded[s];

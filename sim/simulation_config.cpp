@@ -46,6 +46,9 @@ bool SimulationConfig::Validate(std::string* error) const {
   if (!(harness_damping_n_s_per_m >= 0.0 && harness_damping_n_s_per_m <= 2000.0))
     return fail("model.harness_damping_n_s_per_m = " + Str(harness_damping_n_s_per_m) +
                 ": expected 0 to 2000");
+  if (!(harness_centering_n_per_m >= 0.0 && harness_centering_n_per_m <= 1000.0))
+    return fail("model.harness_centering_n_per_m = " + Str(harness_centering_n_per_m) +
+                ": expected 0 to 1000");
   if (!(speed_m_per_s >= 0.4 && speed_m_per_s <= 1.0))
     return fail("walking.speed_m_per_s = " + Str(speed_m_per_s) +
                 ": expected 0.4 to 1.0 m/s (the walker's tuned range)");
@@ -86,6 +89,7 @@ bool SimulationConfig::Validate(std::string* error) const {
 controllers::ParameterBlock SimulationConfig::MakeParameterBlock() const {
   controllers::ParameterBlock block =
       parameter_image ? *parameter_image : controllers::MakeDefaultParameterBlock();
+  if (!parameter_image) ApplySubjectCalibration(calibration, &block);
   block.admittance.k_d_nm_per_rad = static_cast<float>(k_d_nm_per_rad);
   block.admittance.feedback_gain_k = static_cast<float>(feedback_gain_k);
   block.admittance.b_d_nms_per_rad = static_cast<float>(b_d_nms_per_rad);

@@ -14,7 +14,7 @@
 //                parameter_image = "fitted.bin"  (a sealed parameter block,
 //                                                 e.g. from deploy/, for LUTs)
 //   [trial]      strides = 200, seed = 1, warmup_strides = 5
-//   [model]      harness_damping_n_s_per_m = 150.0,
+//   [model]      harness_damping_n_s_per_m = 300.0, harness_centering_n_per_m = 100.0,
 //                harness_yaw_stiffness_nm_per_rad = 60.0,
 //                harness_yaw_damping_nms_per_rad = 15.0, belt_damping_n_s_per_m,
 //                belt_mass_kg, motor_bandwidth_hz, controller_rate_hz,
@@ -30,6 +30,7 @@
 #include "controllers/parameter_block.h"
 #include "datasets/session.h"
 #include "sim/prosthesis_device.h"
+#include "sim/subject_calibration.h"
 #include "sim/walking_controller.h"
 
 namespace ankletune::sim {
@@ -42,7 +43,9 @@ struct SimulationConfig {
   double belt_damping_n_s_per_m = 500.0;
   // The experiment's safety harness, modelled as lateral (ML) damping of the
   // trunk against the lab frame; it never carries weight. See README.md.
-  double harness_damping_n_s_per_m = 150.0;
+  double harness_damping_n_s_per_m = 300.0;
+  // The harness rope's weak pull back toward the belts' centre line (ML).
+  double harness_centering_n_per_m = 100.0;
   double harness_yaw_stiffness_nm_per_rad = 60.0;
   double harness_yaw_damping_nms_per_rad = 15.0;
   double speed_m_per_s = 0.65;
@@ -53,6 +56,9 @@ struct SimulationConfig {
   // LUTs and the rest of the block; the AC fields above override it.
   std::optional<controllers::ParameterBlock> parameter_image;
   std::string parameter_image_path;  // for the session notes
+  // The subject-specific TC settings and gait LUT for this walker, applied
+  // when there is no parameter image (sim/subject_calibration.h).
+  SubjectCalibration calibration;
   int strides = 200;          // recorded strides (left foot strike to strike)
   // Walked before recording starts; the prosthesis takes over from a
   // biological ankle model over them.

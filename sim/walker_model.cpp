@@ -48,7 +48,8 @@ void AppendLeg(std::ostringstream& os, const WalkerGeometry& g, const char* p, i
      << "  <site name='" << p << "tibia_imu' pos='0 0.05 " << Num(-0.6 * g.shank_length_m)
      << "' size='0.01'/>\n"
      << "  <body name='" << p << "foot' pos='0 0 " << Num(-g.shank_length_m) << "'>\n"
-     << "   <joint name='" << p << "ankle' axis='1 0 0' range='" << (side < 0 ? "-0.34 0.25" : "-0.6 0.5") << "'/>\n"
+     << "   <joint name='" << p << "ankle' axis='1 0 0' range='" << (side < 0 ? "-0.34 0.25" : "-0.6 0.5")
+     << "' solreflimit='0.002 1'/>\n"
      << "   <geom name='" << p << "foot' type='box' size='0.04 "
      << Num(0.5 * (g.heel_back_m + g.toe_front_m)) << " 0.02' pos='0 "
      << Num(0.5 * (g.toe_front_m - g.heel_back_m)) << " " << Num(-g.ankle_height_m + 0.03)

@@ -19,6 +19,9 @@ constexpr double kMaxSwingFraction = 2.0;
 constexpr double kMinStepWidthM = 0.10;
 constexpr double kSpeedFilterS = 0.7;  // about half a stride
 constexpr double kMaxStepWidthM = 0.40;
+constexpr double kLandingPhase = 0.9;    // of the planned swing: foot at the belt
+constexpr double kDescentMPerS = 0.15;   // then sinks at this speed until the strike
+constexpr double kMaxDescentM = 0.03;
 
 // Joint PD gains (N·m/rad, N·m·s/rad).
 constexpr double kTorsoKp = 900.0, kTorsoKd = 90.0;
@@ -266,9 +269,17 @@ void WalkingController::Step(const mjModel* m, mjData* d, const FootLoad feet[2]
     lowest_z -= geom_.contact_radius_m;
     const double ankle_z = d->xpos[3 * o.foot_body + 2];
     const double belt_top_z = d->xpos[3 * o.belt_body + 2];
+    // Lift: a bump that peaks early in swing and returns to the belt with
+    // zero vertical speed at kLandingPhase; after it the target sinks at
+    // kDescentMPerS until the strike, so a late strike lands gently instead
+    // of being driven into the belt (the old profile hit at 0.45 m/s and
+    // bounced the heel on rigid ground).
+    const double u = std::clamp(phi / kLandingPhase, 0.0, 1.0);
+    const double bump = std::sin(kPi * std::pow(u, 0.7));
+    const double late_s = std::max(0.0, (phi - kLandingPhase) * noisy_swing_s_);
     const double sole_z = belt_top_z + (swing_start_sole_z_ - belt_top_z) * (1.0 - s) +
-                          opt_.clearance_m * std::sin(kPi * std::pow(std::clamp(phi, 0.0, 1.0), 0.76)) -
-                          0.003 * s;
+                          opt_.clearance_m * bump * bump - 0.002 * s -
+                          std::min(kDescentMPerS * late_s, kMaxDescentM);
     double target[3];
     target[0] = swing_start_[0] + (land_x - swing_start_[0]) * s;
     target[1] = swing_start_[1] + (land_y - swing_start_[1]) * s;

@@ -42,7 +42,7 @@ struct WalkingOptions {
   double step_half_width_m = 0.08;     // w0
   double placement_speed_gain_s = 0.4;   // c_v
   double lateral_velocity_gain_s = 0.3; // c_vx
-  double lateral_position_gain = 0.3;    // c_px
+  double lateral_position_gain = 0.1;    // c_px
   double speed_integral_gain = 0.08;     // d0_y change per (m/s error · step)
   double clearance_m = 0.09;   // lowest foot point above the belt at mid-swing
   double trunk_lean_rad = 0.05;
