@@ -27,6 +27,32 @@ constexpr double kDebounceS = 0.03;      // a strike must persist this long
 constexpr double kLiftDebounceS = 0.12;
 constexpr std::uint64_t kDeviceSeedSalt = 0x9E3779B97F4A7C15ull;
 
+// The belt deflection as the lab reads it: low-passed at the gait
+// pipeline's 5 Hz cut-off (gait/pipeline.h), so the peak is the load's, not
+// a heel-strike transient's. Second-order Butterworth (bilinear transform).
+class DeflectionFilter {
+ public:
+  DeflectionFilter(double cutoff_hz, double rate_hz) {
+    const double k = std::tan(3.14159265358979323846 * cutoff_hz / rate_hz);
+    const double norm = 1.0 / (1.0 + std::sqrt(2.0) * k + k * k);
+    b0_ = k * k * norm;
+    a1_ = 2.0 * (k * k - 1.0) * norm;
+    a2_ = (1.0 - std::sqrt(2.0) * k + k * k) * norm;
+  }
+  void Reset(double x) { x1_ = x2_ = y1_ = y2_ = x; }
+  double Step(double x) {
+    const double y = b0_ * (x + 2.0 * x1_ + x2_) - a1_ * y1_ - a2_ * y2_;
+    x2_ = x1_; x1_ = x;
+    y2_ = y1_; y1_ = y;
+    return y;
+  }
+
+ private:
+  double b0_ = 0.0, a1_ = 0.0, a2_ = 0.0;
+  double x1_ = 0.0, x2_ = 0.0, y1_ = 0.0, y2_ = 0.0;
+};
+constexpr double kDeflectionCutoffHz = 5.0;
+
 struct FootContactSum {
   double fz_n = 0.0, moment_x = 0.0, moment_y = 0.0;
 };
@@ -136,6 +162,18 @@ SimulationResult Simulate(const SimulationConfig& config, const ProgressCallback
   int next_cop = 0;
   double last_left_strike_s = 0.0;
   std::vector<double> left_strike_times;
+  double stride_peak_m[2] = {0.0, 0.0};
+  DeflectionFilter deflection_filter[2] = {DeflectionFilter(kDeflectionCutoffHz, 1.0 / dt),
+                                           DeflectionFilter(kDeflectionCutoffHz, 1.0 / dt)};
+  // Deflection is read from the unloaded belt's rest (its own weight's sink
+  // tared away, as the lab zeroes the VST before the subject steps on).
+  double belt_tare_m[2] = {0.0, 0.0};
+  for (int b = 0; b < 2; ++b) {
+    const double k = b == 0 ? config.k_left_n_per_m : config.k_right_n_per_m;
+    if (std::isfinite(k)) belt_tare_m[b] = config.belt_mass_kg * 9.81 / k;
+    deflection_filter[b].Reset(-d->xpos[3 * belt_body[b] + 2] - belt_tare_m[b]);
+  }
+  std::vector<double> stride_peaks_m[2];
   const double max_time_s =
       (config.warmup_strides + config.strides + 2) * 2.0 * kStallTimeS;
 
@@ -261,6 +299,12 @@ SimulationResult Simulate(const SimulationConfig& config, const ProgressCallback
       }
       if (recording) {
         left_strike_times.push_back(event_time - t0);
+        // Each stride's deepest sink of each belt (the first strike opens
+        // the first stride).
+        if (left_strike_times.size() > 1) {
+          for (int b = 0; b < 2; ++b) stride_peaks_m[b].push_back(stride_peak_m[b]);
+        }
+        stride_peak_m[0] = stride_peak_m[1] = 0.0;
         if (progress) progress(static_cast<int>(left_strike_times.size()) - 1, config.strides);
       }
     }
@@ -292,9 +336,10 @@ SimulationResult Simulate(const SimulationConfig& config, const ProgressCallback
     const long long k = step - record_step0;
     const double y_shift = -config.speed_m_per_s * t;  // treadmill frame
     for (int s = 0; s < 2; ++s) {
-      const double deflection = -d->xpos[3 * belt_body[s] + 2];
-      double& peak = s == 0 ? summary.peak_deflection_left_m : summary.peak_deflection_right_m;
+      const double deflection = -d->xpos[3 * belt_body[s] + 2] - belt_tare_m[s];
+      double& peak = s == 0 ? summary.max_deflection_left_m : summary.max_deflection_right_m;
       peak = std::max(peak, deflection);
+      stride_peak_m[s] = std::max(stride_peak_m[s], deflection_filter[s].Step(deflection));
     }
     summary.peak_motor_power_w = std::max(summary.peak_motor_power_w, device.last().motor_power_w);
     if (k % 10 == 0) {  // 100 Hz
@@ -336,6 +381,13 @@ SimulationResult Simulate(const SimulationConfig& config, const ProgressCallback
     summary.mean_stride_time_s =
         (left_strike_times.back() - left_strike_times.front()) / summary.strides;
   summary.device_faults = device.faults();
+  for (int b = 0; b < 2; ++b) {
+    if (stride_peaks_m[b].empty()) continue;
+    double sum_m = 0.0;
+    for (double v : stride_peaks_m[b]) sum_m += v;
+    (b == 0 ? summary.peak_deflection_left_m : summary.peak_deflection_right_m) =
+        sum_m / static_cast<double>(stride_peaks_m[b].size());
+  }
   return result;
 }
 

@@ -43,8 +43,15 @@ struct SimulationSummary {
   double simulated_time_s = 0.0; // warm-up included (for speed figures)
   double mean_speed_m_per_s = 0.0;
   double mean_stride_time_s = 0.0;
-  double peak_deflection_left_m = 0.0;   // deepest sink of each belt
+  // Peak belt deflection: the mean over recorded strides (left strike to
+  // left strike) of each stride's deepest sink of the belt, the sink
+  // low-passed at the gait pipeline's 5 Hz (as the lab's filtered
+  // deflection reads it), so a heel-strike transient does not stand for the
+  // trial; max_* is the deepest unfiltered sink of the trial.
+  double peak_deflection_left_m = 0.0;
   double peak_deflection_right_m = 0.0;
+  double max_deflection_left_m = 0.0;
+  double max_deflection_right_m = 0.0;
   double peak_motor_power_w = 0.0;
   std::uint32_t device_faults = 0;       // latched controller faults at the end
 };

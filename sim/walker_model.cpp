@@ -19,6 +19,12 @@ std::mutex& CompileMutex() {
   return mutex;
 }
 
+// The prosthesis' ankle: bearing and ball-screw drive friction reflected to
+// the joint. Without it the unloaded foot (about 0.03 kg m^2 with the
+// rotor's reflected inertia) rings at 15-30 Hz on the series spring under
+// the AC's 30 Hz motor loop and slaps the belt at the next strike.
+constexpr double kProsthesisAnkleDampingNmsPerRad = 3.0;
+
 std::string Num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.10g", v);
@@ -49,7 +55,9 @@ void AppendLeg(std::ostringstream& os, const WalkerGeometry& g, const char* p, i
      << "' size='0.01'/>\n"
      << "  <body name='" << p << "foot' pos='0 0 " << Num(-g.shank_length_m) << "'>\n"
      << "   <joint name='" << p << "ankle' axis='1 0 0' range='" << (side < 0 ? "-0.34 0.25" : "-0.6 0.5")
-     << "' solreflimit='0.002 1'/>\n"
+     << "' solreflimit='0.002 1'"
+     << (side < 0 ? " damping='" + Num(kProsthesisAnkleDampingNmsPerRad) + "'" : std::string())
+     << "/>\n"
      << "   <geom name='" << p << "foot' type='box' size='0.04 "
      << Num(0.5 * (g.heel_back_m + g.toe_front_m)) << " 0.02' pos='0 "
      << Num(0.5 * (g.toe_front_m - g.heel_back_m)) << " " << Num(-g.ankle_height_m + 0.03)
