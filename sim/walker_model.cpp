@@ -65,10 +65,10 @@ void AppendLeg(std::ostringstream& os, const WalkerGeometry& g, const char* p, i
      << "   <geom name='" << p << "heel' type='sphere' size='" << Num(r) << "' pos='0 "
      << Num(-g.heel_back_m + r) << " " << Num(sole_z) << "' mass='0.001' contype='1'/>\n"
      << "   <geom name='" << p << "toe_in' type='sphere' size='" << Num(r) << "' pos='"
-     << Num(-side * 0.03) << " " << Num(g.toe_front_m - r) << " " << Num(sole_z)
+     << Num(-side * 0.03) << " " << Num(g.forefoot_contact_m) << " " << Num(sole_z)
      << "' mass='0.001' contype='1'/>\n"
      << "   <geom name='" << p << "toe_out' type='sphere' size='" << Num(r) << "' pos='"
-     << Num(side * 0.03) << " " << Num(g.toe_front_m - r) << " " << Num(sole_z)
+     << Num(side * 0.03) << " " << Num(g.forefoot_contact_m) << " " << Num(sole_z)
      << "' mass='0.001' contype='1'/>\n"
      << "   <site name='" << (side < 0 ? "LHEE" : "RHEE") << "' pos='0 "
      << Num(-g.heel_back_m) << " " << Num(-g.ankle_height_m + 0.04) << "' size='0.008'/>\n"
@@ -107,6 +107,7 @@ WalkerGeometry MakeWalkerGeometry(double mass_kg, double leg_length_m) {
   const double foot_length_m = 0.152 * height_m;
   g.heel_back_m = 0.22 * foot_length_m;
   g.toe_front_m = 0.78 * foot_length_m;
+  g.forefoot_contact_m = 0.62 * foot_length_m;  // 0.16 m at 0.9 m leg length
   g.hip_half_width_m = 0.05 * height_m;  // hip joint centres ≈ 0.17 m apart
   g.trunk_length_m = 0.288 * height_m;
   return g;

@@ -37,7 +37,12 @@ struct WalkerGeometry {
   double shank_length_m = 0.0;
   double ankle_height_m = 0.0;     // ankle axis above the sole
   double heel_back_m = 0.0;        // heel behind the ankle axis
-  double toe_front_m = 0.0;        // toe contact in front of the ankle axis
+  double toe_front_m = 0.0;        // toe tip in front of the ankle axis
+  // Forefoot contact (sphere centres) in front of the ankle axis: under the
+  // forefoot, not at the tip, since the foot rolls over its forefoot and the
+  // toes carry little load; this sets the moment at which the heel rises
+  // (about body weight times this lever in single support).
+  double forefoot_contact_m = 0.0;
   double hip_half_width_m = 0.0;   // hip joint centre from the midline
   double trunk_length_m = 0.0;
   double contact_radius_m = 0.02;
