@@ -1,6 +1,8 @@
-// Simulation speed: simulated seconds per wall-clock second for walking
-// trials on rigid and compliant ground with the TC and the AC in the loop
-// (the issue asks for >= 50x real time on one core, 200 strides in <= 6 s).
+// Simulation speed: a whole 200-stride trial (5 warm-up strides, recording,
+// session) on rigid and compliant ground with the TC and the AC in the
+// loop, timed in CPU seconds of the one thread that runs it; the counter
+// real_time_factor is simulated seconds per CPU second (the issue asks for
+// >= 50x real time on one core, 200 strides in <= 6 s).
 #include <benchmark/benchmark.h>
 
 #include "sim/simulate.h"
@@ -27,16 +29,16 @@ void BM_SimulateWalk(benchmark::State& state) {
     simulated_s += result.summary.simulated_time_s;
     benchmark::DoNotOptimize(result.session.prosthesis.size());
   }
-  state.counters["sim_s_per_wall_s"] =
+  state.counters["real_time_factor"] =
       benchmark::Counter(simulated_s, benchmark::Counter::kIsRate);
 }
 
 // strides, terrain kN/m (0 = rigid), K_d N m/deg (0 = TC)
 BENCHMARK(BM_SimulateWalk)
-    ->Args({20, 0, 0})
-    ->Args({20, 25, 15})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+    ->Args({200, 0, 0})
+    ->Args({200, 25, 15})
+    ->Args({200, 63, 20})
+    ->Unit(benchmark::kSecond);
 
 }  // namespace
 

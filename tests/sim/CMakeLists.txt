@@ -1,1 +1,1 @@
-ankletune_add_folder_tests(sim LIBS ankletune::sim)
+ankletune_add_folder_tests(sim LIBS ankletune::sim ankletune::gait ankletune::ident)

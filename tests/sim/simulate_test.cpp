@@ -146,47 +146,139 @@ double QuasiStiffnessAt60PercentStance(const datasets::Session& s) {
   return slopes[slopes.size() / 2];
 }
 
-// The issue's acceptance matrix: TC and AC (K_d = 10, 15, 20) on rigid, 63
-// and 25 kN/m, 200 strides each. About 5 s of CPU per trial when the walker
-// finishes. Disabled: the walker does not yet finish 200 strides with the
-// device in the loop (see sim/README.md); run with
-// --gtest_also_run_disabled_tests to see how far it gets.
-TEST(SimulateAcceptance, DISABLED_TwoHundredStridesOnEveryTerrainAndController) {
+// The issue's acceptance matrix: TC and AC (K_d = 10, 15, 20 N·m/deg) on
+// rigid, 63 and 25 kN/m belts, 5 seeds of 200 strides each, one ctest per
+// terrain x controller (5 trials, about 15-25 s of CPU each) so ctest -j
+// spreads them. Disabled (DISABLED_IssueMatrix): it does not pass yet (see
+// sim/README.md, "Known limits": falls on 25 kN/m, the prosthetic belt's
+// deflection 1.5 W/k, AC10 quasi-stiffness above K_d); run it with
+// --gtest_also_run_disabled_tests. SimulateRobustness below holds what
+// already passes.
+struct AcceptanceCase {
+  const char* name;
+  double k_n_per_m;   // +inf = rigid
+  double k_d_deg;     // 0 = TC
+};
+
+class SimulateAcceptance : public ::testing::TestWithParam<AcceptanceCase> {};
+
+// The series spring's passive rotational stiffness k r^2 (the ROA's 377 kN/m
+// on its 28 mm lever, controllers/sea_geometry.h): what the TC renders in
+// stance, where its motor holds the gait LUT's position (the paper: TC
+// quasi-stiffness about 5 N·m/deg).
+double SeaPassiveStiffnessNmPerRad() {
+  constexpr double kSpringNPerM = 377000.0, kLeverM = 0.028;
+  return kSpringNPerM * kLeverM * kLeverM;
+}
+
+TEST_P(SimulateAcceptance, TwoHundredStridesOnEveryTerrainAndController) {
   constexpr double kSpeedTolerance = 0.05;
   constexpr double kDeflectionTolerance = 0.30;
   constexpr double kQuasiStiffnessTolerance = 0.15;
-  for (double k : {std::numeric_limits<double>::infinity(), 63000.0, 25000.0}) {
-    double tc_stiffness = 0.0;
-    for (double kd_deg : {0.0, 10.0, 15.0, 20.0}) {
-      SimulationConfig c;
-      c.k_left_n_per_m = c.k_right_n_per_m = k;
-      if (kd_deg > 0.0) {
-        c.controller = datasets::ControllerKind::kAdmittance;
-        c.k_d_nm_per_rad = kd_deg / kRadPerDeg;
-      }
-      const SimulationResult r = Simulate(c);
-      const SimulationSummary& s = r.summary;
-      SCOPED_TRACE("k = " + std::to_string(k) + " N/m, K_d = " + std::to_string(kd_deg));
-      ASSERT_FALSE(s.fell) << s.fall_reason << " at " << s.fall_time_s << " s";
-      EXPECT_EQ(s.strides, 200);
-      EXPECT_NEAR(s.mean_speed_m_per_s, 0.65, kSpeedTolerance * 0.65);
-      EXPECT_GE(s.mean_stride_time_s, 1.2);
-      EXPECT_LE(s.mean_stride_time_s, 1.7);
-      if (std::isfinite(k)) {
-        const double expected_m = c.subject.mass_kg * 9.81 / k;
-        EXPECT_NEAR(s.peak_deflection_left_m, expected_m, kDeflectionTolerance * expected_m);
-        EXPECT_NEAR(s.peak_deflection_right_m, expected_m, kDeflectionTolerance * expected_m);
-      }
-      const double qs = QuasiStiffnessAt60PercentStance(r.session);
-      if (kd_deg == 0.0) {
-        tc_stiffness = qs;
-      } else {
-        EXPECT_NEAR(qs, c.k_d_nm_per_rad, kQuasiStiffnessTolerance * c.k_d_nm_per_rad);
-        EXPECT_GT(qs, tc_stiffness);
-      }
+  constexpr int kSeeds = 5;
+  const AcceptanceCase& p = GetParam();
+  for (int seed = 1; seed <= kSeeds; ++seed) {
+    SimulationConfig c;
+    c.seed = static_cast<std::uint64_t>(seed);
+    c.k_left_n_per_m = c.k_right_n_per_m = p.k_n_per_m;
+    if (p.k_d_deg > 0.0) {
+      c.controller = datasets::ControllerKind::kAdmittance;
+      c.k_d_nm_per_rad = p.k_d_deg / kRadPerDeg;
+    }
+    const SimulationResult r = Simulate(c);
+    const SimulationSummary& s = r.summary;
+    SCOPED_TRACE(std::string(p.name) + ", seed " + std::to_string(seed));
+    ASSERT_FALSE(s.fell) << s.fall_reason << " at " << s.fall_time_s << " s after "
+                         << s.strides << " strides";
+    EXPECT_EQ(s.strides, 200);
+    EXPECT_NEAR(s.mean_speed_m_per_s, 0.65, kSpeedTolerance * 0.65);
+    EXPECT_GE(s.mean_stride_time_s, 1.2);
+    EXPECT_LE(s.mean_stride_time_s, 1.7);
+    if (std::isfinite(p.k_n_per_m)) {
+      const double expected_m = c.subject.mass_kg * 9.81 / p.k_n_per_m;
+      EXPECT_NEAR(s.peak_deflection_left_m, expected_m, kDeflectionTolerance * expected_m);
+      EXPECT_NEAR(s.peak_deflection_right_m, expected_m, kDeflectionTolerance * expected_m);
+    }
+    const double qs = QuasiStiffnessAt60PercentStance(r.session);
+    const double tc_qs = SeaPassiveStiffnessNmPerRad();
+    if (p.k_d_deg == 0.0) {
+      EXPECT_NEAR(qs, tc_qs, kQuasiStiffnessTolerance * tc_qs);
+    } else {
+      EXPECT_NEAR(qs, c.k_d_nm_per_rad, kQuasiStiffnessTolerance * c.k_d_nm_per_rad);
+      EXPECT_GT(qs, (1.0 + kQuasiStiffnessTolerance) * tc_qs);
     }
   }
 }
+
+constexpr double kRigid = std::numeric_limits<double>::infinity();
+INSTANTIATE_TEST_SUITE_P(
+    DISABLED_IssueMatrix, SimulateAcceptance,
+    ::testing::Values(AcceptanceCase{"TC_rigid", kRigid, 0.0},
+                      AcceptanceCase{"TC_63", 63000.0, 0.0},
+                      AcceptanceCase{"TC_25", 25000.0, 0.0},
+                      AcceptanceCase{"AC10_rigid", kRigid, 10.0},
+                      AcceptanceCase{"AC10_63", 63000.0, 10.0},
+                      AcceptanceCase{"AC10_25", 25000.0, 10.0},
+                      AcceptanceCase{"AC15_rigid", kRigid, 15.0},
+                      AcceptanceCase{"AC15_63", 63000.0, 15.0},
+                      AcceptanceCase{"AC15_25", 25000.0, 15.0},
+                      AcceptanceCase{"AC20_rigid", kRigid, 20.0},
+                      AcceptanceCase{"AC20_63", 63000.0, 20.0},
+                      AcceptanceCase{"AC20_25", 25000.0, 20.0}),
+    [](const ::testing::TestParamInfo<AcceptanceCase>& param_info) {
+      return std::string(param_info.param.name);
+    });
+
+// What the walker already does on rigid and 63 kN/m belts with every
+// controller (seeds 1 and 2): 200 strides without a fall at the belt speed
+// with a human stride time, the TC rendering its series spring's stiffness
+// and the AC a stiffer ankle.
+class SimulateRobustness : public ::testing::TestWithParam<AcceptanceCase> {};
+
+TEST_P(SimulateRobustness, TwoHundredStridesWithoutAFall) {
+  constexpr double kSpeedTolerance = 0.05;
+  constexpr double kQuasiStiffnessTolerance = 0.15;
+  const AcceptanceCase& p = GetParam();
+  for (std::uint64_t seed : {1u, 2u}) {
+    SimulationConfig c;
+    c.seed = seed;
+    c.k_left_n_per_m = c.k_right_n_per_m = p.k_n_per_m;
+    if (p.k_d_deg > 0.0) {
+      c.controller = datasets::ControllerKind::kAdmittance;
+      c.k_d_nm_per_rad = p.k_d_deg / kRadPerDeg;
+    }
+    const SimulationResult r = Simulate(c);
+    const SimulationSummary& s = r.summary;
+    SCOPED_TRACE(std::string(p.name) + ", seed " + std::to_string(seed));
+    ASSERT_FALSE(s.fell) << s.fall_reason << " at " << s.fall_time_s << " s after "
+                         << s.strides << " strides";
+    EXPECT_EQ(s.strides, 200);
+    EXPECT_NEAR(s.mean_speed_m_per_s, 0.65, kSpeedTolerance * 0.65);
+    EXPECT_GE(s.mean_stride_time_s, 1.2);
+    EXPECT_LE(s.mean_stride_time_s, 1.7);
+    const double qs = QuasiStiffnessAt60PercentStance(r.session);
+    const double tc_qs = SeaPassiveStiffnessNmPerRad();
+    if (p.k_d_deg == 0.0) {
+      EXPECT_NEAR(qs, tc_qs, kQuasiStiffnessTolerance * tc_qs);
+    } else {
+      EXPECT_GT(qs, (1.0 + kQuasiStiffnessTolerance) * tc_qs);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    RigidAnd63, SimulateRobustness,
+    ::testing::Values(AcceptanceCase{"TC_rigid", kRigid, 0.0},
+                      AcceptanceCase{"TC_63", 63000.0, 0.0},
+                      AcceptanceCase{"AC10_rigid", kRigid, 10.0},
+                      AcceptanceCase{"AC10_63", 63000.0, 10.0},
+                      AcceptanceCase{"AC15_rigid", kRigid, 15.0},
+                      AcceptanceCase{"AC15_63", 63000.0, 15.0},
+                      AcceptanceCase{"AC20_rigid", kRigid, 20.0},
+                      AcceptanceCase{"AC20_63", 63000.0, 20.0}),
+    [](const ::testing::TestParamInfo<AcceptanceCase>& param_info) {
+      return std::string(param_info.param.name);
+    });
 
 }  // namespace
 }  // namespace ankletune::sim
