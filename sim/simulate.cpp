@@ -221,6 +221,8 @@ SimulationResult Simulate(const SimulationConfig& config, const ProgressCallback
     double* f = d->xfrc_applied + 6 * pelvis;
     f[0] = -config.harness_damping_n_s_per_m * d->subtree_linvel[3 * pelvis] -
            config.harness_centering_n_per_m * d->subtree_com[3 * pelvis];
+    f[1] = -config.harness_ap_damping_n_s_per_m *
+           (d->subtree_linvel[3 * pelvis + 1] - config.speed_m_per_s);
     {
       const double* rp = d->xmat + 9 * pelvis;
       const double yaw = std::atan2(-rp[1], rp[4]);

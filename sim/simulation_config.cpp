@@ -49,6 +49,9 @@ bool SimulationConfig::Validate(std::string* error) const {
   if (!(harness_centering_n_per_m >= 0.0 && harness_centering_n_per_m <= 1000.0))
     return fail("model.harness_centering_n_per_m = " + Str(harness_centering_n_per_m) +
                 ": expected 0 to 1000");
+  if (!(harness_ap_damping_n_s_per_m >= 0.0 && harness_ap_damping_n_s_per_m <= 500.0))
+    return fail("model.harness_ap_damping_n_s_per_m = " + Str(harness_ap_damping_n_s_per_m) +
+                ": expected 0 to 500");
   if (!(speed_m_per_s >= 0.4 && speed_m_per_s <= 1.0))
     return fail("walking.speed_m_per_s = " + Str(speed_m_per_s) +
                 ": expected 0.4 to 1.0 m/s (the walker's tuned range)");

@@ -15,6 +15,7 @@
 //                                                 e.g. from deploy/, for LUTs)
 //   [trial]      strides = 200, seed = 1, warmup_strides = 5
 //   [model]      harness_damping_n_s_per_m = 300.0, harness_centering_n_per_m = 100.0,
+//                harness_ap_damping_n_s_per_m = 60.0,
 //                harness_yaw_stiffness_nm_per_rad = 60.0,
 //                harness_yaw_damping_nms_per_rad = 15.0, belt_damping_n_s_per_m,
 //                belt_mass_kg, motor_bandwidth_hz, controller_rate_hz,
@@ -46,6 +47,9 @@ struct SimulationConfig {
   double harness_damping_n_s_per_m = 300.0;
   // The harness rope's weak pull back toward the belts' centre line (ML).
   double harness_centering_n_per_m = 100.0;
+  // Fore-aft damping of the trunk against the treadmill frame (the harness
+  // is tied to the lab, where a treadmill walker stays).
+  double harness_ap_damping_n_s_per_m = 60.0;
   double harness_yaw_stiffness_nm_per_rad = 60.0;
   double harness_yaw_damping_nms_per_rad = 15.0;
   double speed_m_per_s = 0.65;

@@ -184,6 +184,8 @@ SimulationConfig LoadSimulationConfig(const std::filesystem::path& path) {
       model.Number("harness_damping_n_s_per_m", c.harness_damping_n_s_per_m);
   c.harness_centering_n_per_m =
       model.Number("harness_centering_n_per_m", c.harness_centering_n_per_m);
+  c.harness_ap_damping_n_s_per_m =
+      model.Number("harness_ap_damping_n_s_per_m", c.harness_ap_damping_n_s_per_m);
   c.belt_damping_n_s_per_m = model.Number("belt_damping_n_s_per_m", c.belt_damping_n_s_per_m);
   c.belt_mass_kg = model.Number("belt_mass_kg", c.belt_mass_kg);
   c.device.motor_bandwidth_hz = model.Number("motor_bandwidth_hz", c.device.motor_bandwidth_hz);

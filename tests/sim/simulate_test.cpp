@@ -150,8 +150,8 @@ double QuasiStiffnessAt60PercentStance(const datasets::Session& s) {
 // rigid, 63 and 25 kN/m belts, 5 seeds of 200 strides each, one ctest per
 // terrain x controller (5 trials, about 15-25 s of CPU each) so ctest -j
 // spreads them. Disabled (DISABLED_IssueMatrix): it does not pass yet (see
-// sim/README.md, "Known limits": falls on 25 kN/m, the prosthetic belt's
-// deflection 1.5 W/k, AC10 quasi-stiffness above K_d); run it with
+// sim/README.md, "Known limits": the prosthetic belt's deflection 1.4-1.5
+// W/k, AC quasi-stiffness off K_d on rigid and 63 kN/m); run it with
 // --gtest_also_run_disabled_tests. SimulateRobustness below holds what
 // already passes.
 struct AcceptanceCase {
@@ -169,6 +169,23 @@ class SimulateAcceptance : public ::testing::TestWithParam<AcceptanceCase> {};
 double SeaPassiveStiffnessNmPerRad() {
   constexpr double kSpringNPerM = 377000.0, kLeverM = 0.028;
   return kSpringNPerM * kLeverM * kLeverM;
+}
+
+// The TC's stiffest rendering: with the stride-length blend at a = 1 its
+// moment feedback x_m = x_g + g M (eq. (2), g = 1e-5 m/(N·m)) adds motor
+// travel with the moment, M = k r (x_g + g M - x0 + r q) -> the spring's
+// stiffness divided by (1 - g k r).
+double TibiaControllerStiffestNmPerRad() {
+  constexpr double kSpringNPerM = 377000.0, kLeverM = 0.028, kFeedbackMPerNm = 1.0e-5;
+  return SeaPassiveStiffnessNmPerRad() / (1.0 - kFeedbackMPerNm * kSpringNPerM * kLeverM);
+}
+
+// The TC renders between the bare spring and its stiffest rendering, within
+// what the per-stride slope over 50-70 % of stance resolves.
+void ExpectTibiaControllerStiffness(double qs_nm_per_rad) {
+  constexpr double kEstimateTolerance = 0.10;
+  EXPECT_GE(qs_nm_per_rad, (1.0 - kEstimateTolerance) * SeaPassiveStiffnessNmPerRad());
+  EXPECT_LE(qs_nm_per_rad, (1.0 + kEstimateTolerance) * TibiaControllerStiffestNmPerRad());
 }
 
 TEST_P(SimulateAcceptance, TwoHundredStridesOnEveryTerrainAndController) {
@@ -200,12 +217,11 @@ TEST_P(SimulateAcceptance, TwoHundredStridesOnEveryTerrainAndController) {
       EXPECT_NEAR(s.peak_deflection_right_m, expected_m, kDeflectionTolerance * expected_m);
     }
     const double qs = QuasiStiffnessAt60PercentStance(r.session);
-    const double tc_qs = SeaPassiveStiffnessNmPerRad();
     if (p.k_d_deg == 0.0) {
-      EXPECT_NEAR(qs, tc_qs, kQuasiStiffnessTolerance * tc_qs);
+      ExpectTibiaControllerStiffness(qs);
     } else {
       EXPECT_NEAR(qs, c.k_d_nm_per_rad, kQuasiStiffnessTolerance * c.k_d_nm_per_rad);
-      EXPECT_GT(qs, (1.0 + kQuasiStiffnessTolerance) * tc_qs);
+      EXPECT_GT(qs, (1.0 + kQuasiStiffnessTolerance) * TibiaControllerStiffestNmPerRad());
     }
   }
 }
@@ -229,10 +245,10 @@ INSTANTIATE_TEST_SUITE_P(
       return std::string(param_info.param.name);
     });
 
-// What the walker already does on rigid and 63 kN/m belts with every
-// controller (seeds 1 and 2): 200 strides without a fall at the belt speed
-// with a human stride time, the TC rendering its series spring's stiffness
-// and the AC a stiffer ankle.
+// What the walker already does on every terrain with every controller
+// (seeds 1 and 2, about 8 s of CPU per case): 200 strides without a fall at
+// the belt speed with a human stride time, the TC rendering its series
+// spring's stiffness and the AC a stiffer ankle.
 class SimulateRobustness : public ::testing::TestWithParam<AcceptanceCase> {};
 
 TEST_P(SimulateRobustness, TwoHundredStridesWithoutAFall) {
@@ -257,25 +273,28 @@ TEST_P(SimulateRobustness, TwoHundredStridesWithoutAFall) {
     EXPECT_GE(s.mean_stride_time_s, 1.2);
     EXPECT_LE(s.mean_stride_time_s, 1.7);
     const double qs = QuasiStiffnessAt60PercentStance(r.session);
-    const double tc_qs = SeaPassiveStiffnessNmPerRad();
     if (p.k_d_deg == 0.0) {
-      EXPECT_NEAR(qs, tc_qs, kQuasiStiffnessTolerance * tc_qs);
+      ExpectTibiaControllerStiffness(qs);
     } else {
-      EXPECT_GT(qs, (1.0 + kQuasiStiffnessTolerance) * tc_qs);
+      EXPECT_GT(qs, (1.0 + kQuasiStiffnessTolerance) * TibiaControllerStiffestNmPerRad());
     }
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(
-    RigidAnd63, SimulateRobustness,
+    EveryTerrain, SimulateRobustness,
     ::testing::Values(AcceptanceCase{"TC_rigid", kRigid, 0.0},
                       AcceptanceCase{"TC_63", 63000.0, 0.0},
+                      AcceptanceCase{"TC_25", 25000.0, 0.0},
                       AcceptanceCase{"AC10_rigid", kRigid, 10.0},
                       AcceptanceCase{"AC10_63", 63000.0, 10.0},
+                      AcceptanceCase{"AC10_25", 25000.0, 10.0},
                       AcceptanceCase{"AC15_rigid", kRigid, 15.0},
                       AcceptanceCase{"AC15_63", 63000.0, 15.0},
+                      AcceptanceCase{"AC15_25", 25000.0, 15.0},
                       AcceptanceCase{"AC20_rigid", kRigid, 20.0},
-                      AcceptanceCase{"AC20_63", 63000.0, 20.0}),
+                      AcceptanceCase{"AC20_63", 63000.0, 20.0},
+                      AcceptanceCase{"AC20_25", 25000.0, 20.0}),
     [](const ::testing::TestParamInfo<AcceptanceCase>& param_info) {
       return std::string(param_info.param.name);
     });
