@@ -29,7 +29,7 @@ namespace ankletune::sim {
 
 struct SubjectCalibration {
   // Reference angle (deg, dorsiflexion positive) of the calibrated gait LUT.
-  double stance_angle_deg = 6.0;    // from heel strike to stance_end_percent
+  double stance_angle_deg = 4.0;    // from heel strike to stance_end_percent
   double swing_angle_deg = 4.0;     // from swing_start_percent to 92 %
   double stance_end_percent = 30.0;
   double swing_start_percent = 42.0;

@@ -150,8 +150,8 @@ double QuasiStiffnessAt60PercentStance(const datasets::Session& s) {
 // rigid, 63 and 25 kN/m belts, 5 seeds of 200 strides each, one ctest per
 // terrain x controller (5 trials, about 15-25 s of CPU each) so ctest -j
 // spreads them. Disabled (DISABLED_IssueMatrix): it does not pass yet (see
-// sim/README.md, "Known limits": the prosthetic belt's deflection 1.4-1.5
-// W/k, AC quasi-stiffness off K_d on rigid and 63 kN/m); run it with
+// sim/README.md, "Known limits": the prosthetic belt's deflection 1.35-1.6
+// W/k, AC15 on 63 kN/m 17 % above K_d); run it with
 // --gtest_also_run_disabled_tests. SimulateRobustness below holds what
 // already passes.
 struct AcceptanceCase {
