@@ -186,8 +186,8 @@ TEST(SimulatedAnalysis, SessionsAnalyseAndRespondToKdAndTerrain) {
 }
 
 // The paper's ranges. Disabled: not met yet (sim/README.md, "Known limits":
-// MOS_ML 55-90 mm with the walker's wide steps, λ_S about 0.5-1.4 and λ_L
-// below 0.03 /stride, AC quasi-stiffness 20-35 % above K_d on rigid ground).
+// MOS_ML 54-76 mm with the walker's wide steps, λ_S about 0.7-1.4 and λ_L
+// below 0.02 /stride; the quasi-stiffness part passes).
 TEST(SimulatedAnalysis, DISABLED_SessionsAnalyseInsideThePapersRanges) {
   CheckAdmittanceQuasiStiffnessTracksKdAndExceedsTheTibiaController();
   CheckMarginsOfStabilityAreInThePapersRanges();
