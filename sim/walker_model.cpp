@@ -19,6 +19,12 @@ std::mutex& CompileMutex() {
   return mutex;
 }
 
+// The prosthesis' ankle: bearing and ball-screw drive friction reflected to
+// the joint. Without it the unloaded foot (about 0.03 kg m^2 with the
+// rotor's reflected inertia) rings at 15-30 Hz on the series spring under
+// the AC's 30 Hz motor loop and slaps the belt at the next strike.
+constexpr double kProsthesisAnkleDampingNmsPerRad = 3.0;
+
 std::string Num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.10g", v);
@@ -48,7 +54,10 @@ void AppendLeg(std::ostringstream& os, const WalkerGeometry& g, const char* p, i
      << "  <site name='" << p << "tibia_imu' pos='0 0.05 " << Num(-0.6 * g.shank_length_m)
      << "' size='0.01'/>\n"
      << "  <body name='" << p << "foot' pos='0 0 " << Num(-g.shank_length_m) << "'>\n"
-     << "   <joint name='" << p << "ankle' axis='1 0 0' range='" << (side < 0 ? "-0.34 0.25" : "-0.6 0.5") << "'/>\n"
+     << "   <joint name='" << p << "ankle' axis='1 0 0' range='" << (side < 0 ? "-0.34 0.25" : "-0.6 0.5")
+     << "' solreflimit='0.002 1'"
+     << (side < 0 ? " damping='" + Num(kProsthesisAnkleDampingNmsPerRad) + "'" : std::string())
+     << "/>\n"
      << "   <geom name='" << p << "foot' type='box' size='0.04 "
      << Num(0.5 * (g.heel_back_m + g.toe_front_m)) << " 0.02' pos='0 "
      << Num(0.5 * (g.toe_front_m - g.heel_back_m)) << " " << Num(-g.ankle_height_m + 0.03)
@@ -56,10 +65,10 @@ void AppendLeg(std::ostringstream& os, const WalkerGeometry& g, const char* p, i
      << "   <geom name='" << p << "heel' type='sphere' size='" << Num(r) << "' pos='0 "
      << Num(-g.heel_back_m + r) << " " << Num(sole_z) << "' mass='0.001' contype='1'/>\n"
      << "   <geom name='" << p << "toe_in' type='sphere' size='" << Num(r) << "' pos='"
-     << Num(-side * 0.03) << " " << Num(g.toe_front_m - r) << " " << Num(sole_z)
+     << Num(-side * 0.03) << " " << Num(g.forefoot_contact_m) << " " << Num(sole_z)
      << "' mass='0.001' contype='1'/>\n"
      << "   <geom name='" << p << "toe_out' type='sphere' size='" << Num(r) << "' pos='"
-     << Num(side * 0.03) << " " << Num(g.toe_front_m - r) << " " << Num(sole_z)
+     << Num(side * 0.03) << " " << Num(g.forefoot_contact_m) << " " << Num(sole_z)
      << "' mass='0.001' contype='1'/>\n"
      << "   <site name='" << (side < 0 ? "LHEE" : "RHEE") << "' pos='0 "
      << Num(-g.heel_back_m) << " " << Num(-g.ankle_height_m + 0.04) << "' size='0.008'/>\n"
@@ -98,6 +107,7 @@ WalkerGeometry MakeWalkerGeometry(double mass_kg, double leg_length_m) {
   const double foot_length_m = 0.152 * height_m;
   g.heel_back_m = 0.22 * foot_length_m;
   g.toe_front_m = 0.78 * foot_length_m;
+  g.forefoot_contact_m = 0.62 * foot_length_m;  // 0.16 m at 0.9 m leg length
   g.hip_half_width_m = 0.05 * height_m;  // hip joint centres ≈ 0.17 m apart
   g.trunk_length_m = 0.288 * height_m;
   return g;
