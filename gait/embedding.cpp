@@ -39,18 +39,13 @@ Embedding DelayEmbed(const std::vector<double>& x, size_t dim, size_t delay) {
 
 namespace {
 
-// nanoflann's dataset interface over `count` rows of dim coordinates. It
-// reads the embedding while the tree is built, then a copy of the rows in
-// the tree's leaf order (TreeImpl), so a leaf scan reads consecutive memory
-// instead of one scattered row per point. kDim > 0 fixes the row stride.
-template <int kDim>
-struct RowsAdaptor {
-  const double* rows;
-  size_t dim;
+// nanoflann's dataset interface over the first `count` rows of an Embedding.
+struct EmbeddingAdaptor {
+  const Embedding* embedding;
   size_t count;
   size_t kdtree_get_point_count() const { return count; }
   double kdtree_get_pt(size_t idx, size_t m) const {
-    return rows[idx * (kDim > 0 ? static_cast<size_t>(kDim) : dim) + m];
+    return embedding->coords[idx * embedding->dim + m];
   }
   template <class BBox>
   bool kdtree_get_bbox(BBox&) const {
@@ -63,7 +58,7 @@ struct RowsAdaptor {
 // per query) and unrolls the metric; -1 (run-time dimension) above.
 template <int kDim>
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<
-    nanoflann::L2_Simple_Adaptor<double, RowsAdaptor<kDim>>, RowsAdaptor<kDim>, kDim, size_t>;
+    nanoflann::L2_Simple_Adaptor<double, EmbeddingAdaptor>, EmbeddingAdaptor, kDim, size_t>;
 constexpr size_t kMaxStaticDim = 10;
 constexpr size_t kLeafSize = 32;
 
@@ -164,25 +159,6 @@ class TwoNearest {
   ExcludingNearest* b_;
 };
 
-// The tree walks leaf positions (see TreeImpl); the result sets judge point
-// indices (exclusion window, ties → smaller index). Only candidates closer
-// than the bound reach addPoint, so the extra lookup is rare.
-template <class Result>
-class Remapped {
- public:
-  using DistanceType = double;
-  Remapped(Result* result, const size_t* point_of) : result_(result), point_of_(point_of) {}
-  bool addPoint(double dist2, size_t position) {
-    return result_->addPoint(dist2, point_of_[position]);
-  }
-  double worstDist() const { return result_->worstDist(); }
-  bool full() const { return result_->full(); }
-
- private:
-  Result* result_;
-  const size_t* point_of_;
-};
-
 }  // namespace
 
 struct NeighbourIndex::Impl {
@@ -195,33 +171,17 @@ namespace {
 
 template <int kDim>
 struct TreeImpl final : NeighbourIndex::Impl {
-  RowsAdaptor<kDim> adaptor;
+  EmbeddingAdaptor adaptor;
   Tree<kDim> tree;
-  std::vector<double> leaf_rows;   // row p = the point at leaf position p
-  std::vector<size_t> point_of;    // leaf position → point index
   TreeImpl(const Embedding& e, size_t count)
-      : adaptor{e.coords.data(), e.dim, count},
+      : adaptor{&e, count},
         tree(static_cast<int>(e.dim), adaptor,
-             nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize)) {
-    // The built tree's leaves are ranges of vAcc. Copy the rows into that
-    // order and make vAcc the identity: the nodes, their split values and
-    // every distance are unchanged (same coordinates, same arithmetic),
-    // only where a leaf's points are read from.
-    point_of = tree.vAcc;
-    leaf_rows.resize(count * e.dim);
-    for (size_t p = 0; p < count; ++p) {
-      std::memcpy(leaf_rows.data() + p * e.dim, e.point(point_of[p]), e.dim * sizeof(double));
-      tree.vAcc[p] = p;
-    }
-    adaptor.rows = leaf_rows.data();
-  }
+             nanoflann::KDTreeSingleIndexAdaptorParams(kLeafSize)) {}
   void Search(ExcludingNearest* result, const double* query) const override {
-    Remapped<ExcludingNearest> remapped(result, point_of.data());
-    tree.findNeighbors(remapped, query, nanoflann::SearchParams());
+    tree.findNeighbors(*result, query, nanoflann::SearchParams());
   }
   void Search(TwoNearest* result, const double* query) const override {
-    Remapped<TwoNearest> remapped(result, point_of.data());
-    tree.findNeighbors(remapped, query, nanoflann::SearchParams());
+    tree.findNeighbors(*result, query, nanoflann::SearchParams());
   }
 };
 
