@@ -248,7 +248,7 @@ bool IsTibiaSession(const fs::path& dir) {
 
 std::string Summary(const nlohmann::json& result) {
   std::ostringstream os;
-  os << "| terrain | setting | K_d [N·m/deg] | K | B_d [N·m·s/deg] | cost J (fresh seeds) |\n"
+  os << "| terrain | setting | K_d [N·m/deg] | K | B_d [N·m·s/deg] | cost J |\n"
      << "|---|---|---|---|---|---|\n";
   char buf[256];
   for (const auto& run : result.at("runs")) {
@@ -274,7 +274,9 @@ std::string Summary(const nlohmann::json& result) {
     }
   }
   os << "\nJ is the stability cost relative to TC (tuning/stability_cost.h); lower is more "
-        "stable.\n";
+        "stable. Simulated source: every row re-measured on seeds the tuning never used. "
+        "Logged source: the tuned row is the surrogate's prediction, TC and AC rows are the "
+        "logged trials.\n";
   return os.str();
 }
 

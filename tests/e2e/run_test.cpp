@@ -48,7 +48,7 @@ Result RunAnkletune(const std::string& args) {
 
 std::string Job(int generation) {
   std::ostringstream os;
-  os << "[generate]\nsource = \"synthetic\"\nseed = 3\nstrides = 200\nterrains_kn_per_m = [63.0]\n"
+  os << "[generate]\nsource = \"simulated\"\nseed = 3\nstrides = 200\nterrains_kn_per_m = [63.0]\n"
         "k_d_nm_per_deg = [10.0, 20.0]\n\n"
         "[fit_lut]\nsweeps = [\"" << ANKLETUNE_SOURCE_DIR << "/datasets/example/calibration_sweep.csv\"]\n\n"
         "[analyze]\n\n[compare]\nalpha = 0.05\n\n"
@@ -166,7 +166,7 @@ TEST_F(RunJobTest, FailedStageStopsTheJobAndKeepsWhatCompleted) {
   datasets::WriteFileAtomic(bad, "this,is,not\na,sweep,file\n");
   const fs::path job = work_ / "job.toml";
   datasets::WriteFileAtomic(job,
-                            "[generate]\nsource = \"synthetic\"\nstrides = 20\nterrains_kn_per_m = [25.0]\n"
+                            "[generate]\nsource = \"simulated\"\nstrides = 20\nterrains_kn_per_m = [25.0]\n"
                             "k_d_nm_per_deg = [15.0]\n[fit_lut]\nsweeps = [\"bad_sweep.csv\"]\n");
   const fs::path out = work_ / "out";
   const Result r = RunAnkletune("run '" + job.string() + "' --out '" + out.string() + "'");
