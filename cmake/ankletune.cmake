@@ -42,11 +42,14 @@ function(ankletune_add_library)
   target_link_libraries(ankletune_${A_NAME} PUBLIC ${A_DEPS} PRIVATE ${A_PRIVATE_DEPS})
 endfunction()
 
-# ankletune_add_test(NAME <name> SOURCES ... [LIBS ...] [LABELS ...])
+# ankletune_add_test(NAME <name> SOURCES ... [LIBS ...] [LABELS ...] [TIMEOUT s])
 # One GoogleTest binary; each TEST is registered with ctest. Tests see
 # ANKLETUNE_SOURCE_DIR and ANKLETUNE_REALDATA_DIR as string macros.
 function(ankletune_add_test)
-  cmake_parse_arguments(A "" "NAME" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(A "" "NAME;TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(NOT A_TIMEOUT)
+    set(A_TIMEOUT 600)
+  endif()
   add_executable(${A_NAME} ${A_SOURCES})
   ankletune_target_defaults(${A_NAME})
   target_link_libraries(${A_NAME} PRIVATE ${A_LIBS} GTest::gtest GTest::gtest_main)
@@ -56,7 +59,7 @@ function(ankletune_add_test)
     ANKLETUNE_BINARY_DIR="${CMAKE_BINARY_DIR}")
   gtest_discover_tests(${A_NAME} DISCOVERY_MODE PRE_TEST
     WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
-    PROPERTIES LABELS "${A_LABELS}" TIMEOUT 600)
+    PROPERTIES LABELS "${A_LABELS}" TIMEOUT ${A_TIMEOUT})
 endfunction()
 
 # ankletune_add_bench(NAME <name> SOURCES ... [LIBS ...])
