@@ -42,6 +42,8 @@ std::string SummaryJson(const sim::SimulationSummary& s, const std::string& conf
      << "  \"mean_stride_time_s\": " << s.mean_stride_time_s << ",\n"
      << "  \"peak_deflection_left_mm\": " << s.peak_deflection_left_m * 1e3 << ",\n"
      << "  \"peak_deflection_right_mm\": " << s.peak_deflection_right_m * 1e3 << ",\n"
+     << "  \"max_deflection_left_mm\": " << s.max_deflection_left_m * 1e3 << ",\n"
+     << "  \"max_deflection_right_mm\": " << s.max_deflection_right_m * 1e3 << ",\n"
      << "  \"peak_motor_power_w\": " << s.peak_motor_power_w << ",\n"
      << "  \"device_faults\": " << s.device_faults << "\n}\n";
   return os.str();
@@ -78,11 +80,14 @@ void Setup(CLI::App& root) {
     datasets::WriteSession(args->out, result.session);
     datasets::WriteFileAtomic(args->out + ".summary.json",
                               SummaryJson(s, args->config, config_text));
+    // Per-stride peak (mean over strides of each stride's deepest sink) and
+    // the one-sample maximum, left / right belt (sim/README.md).
     std::printf("%s: %d strides, %.1f s, speed %.3f m/s, stride %.3f s, belt deflection "
-                "%.1f / %.1f mm, peak motor power %.0f W\n",
+                "%.1f / %.1f mm per stride (max %.1f / %.1f mm), peak motor power %.0f W\n",
                 args->out.c_str(), s.strides, s.duration_s, s.mean_speed_m_per_s,
                 s.mean_stride_time_s, s.peak_deflection_left_m * 1e3,
-                s.peak_deflection_right_m * 1e3, s.peak_motor_power_w);
+                s.peak_deflection_right_m * 1e3, s.max_deflection_left_m * 1e3,
+                s.max_deflection_right_m * 1e3, s.peak_motor_power_w);
     if (s.fell) {
       std::printf("fell at %.2f s: %s\n", s.fall_time_s, s.fall_reason.c_str());
       ExitCode() = 2;
