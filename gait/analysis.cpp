@@ -210,23 +210,6 @@ json Pair(const std::array<double, 2>& v_m) {
   return json::array({Num(datasets::units::MToMm(v_m[0])), Num(datasets::units::MToMm(v_m[1]))});
 }
 
-// mm values with mean ± SD (null for none), as stability.cpp writes them.
-json MmValues(const std::vector<double>& values_m) {
-  std::vector<double> mm;
-  for (double v : values_m) mm.push_back(datasets::units::MToMm(v));
-  json out;
-  if (mm.empty()) {
-    out["mean"] = nullptr;
-    out["sd"] = nullptr;
-  } else {
-    const MeanSd m = ComputeMeanSd(mm, "margin of stability");
-    out["mean"] = m.mean;
-    out["sd"] = m.sd;
-  }
-  out["values"] = mm;
-  return out;
-}
-
 // Per side: how much of the foot's stance the CoP covers, and a sentence
 // when margins are missing for some contacts (the Moore right belt: the
 // recording's right CoP is not under the right foot, the import dropped it).
@@ -336,7 +319,7 @@ void AppendShortTrialStability(const SessionAnalysis& a, const Steps& st,
         sg.push_back(m.ml_signed_m);
         sign = m.lateral_sign;
       }
-      json j{{"ml_mm", MmValues(ml)}, {"ap_mm", MmValues(ap)}, {"ml_signed_mm", MmValues(sg)},
+      json j{{"ml_mm", MarginValuesJson(ml)}, {"ap_mm", MarginValuesJson(ap)}, {"ml_signed_mm", MarginValuesJson(sg)},
              {"n_cycles", ml.size()}, {"skipped", skipped}, {"lateral_sign", sign}};
       if (!side_notes[side].empty()) j["note"] = side_notes[side];
       mos[SideName(side)] = j;

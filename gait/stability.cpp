@@ -124,7 +124,9 @@ json DivergenceJson(const DivergenceSummary& d) {
           {"long_fit", FitJson(d.long_fit)}};
 }
 
-json ValuesJson(const std::vector<double>& values_m) {
+}  // namespace
+
+json MarginValuesJson(const std::vector<double>& values_m) {
   json out;
   std::vector<double> mm;
   for (double v : values_m) mm.push_back(datasets::units::MToMm(v));
@@ -140,7 +142,6 @@ json ValuesJson(const std::vector<double>& values_m) {
   return out;
 }
 
-}  // namespace
 
 StabilityResult ComputeStability(const SessionAnalysis& analysis, const StabilityOptions& options) {
   std::string error;
@@ -179,9 +180,9 @@ json StabilityJson(const StabilityResult& r, const StabilityOptions& options) {
     for (int side = 0; side < 2; ++side) {
       const SideMargins& m = *r.mos[static_cast<size_t>(side)];
       json s;
-      s["ml_mm"] = ValuesJson(m.ml_m);
-      s["ap_mm"] = ValuesJson(m.ap_m);
-      s["ml_signed_mm"] = ValuesJson(m.ml_signed_m);
+      s["ml_mm"] = MarginValuesJson(m.ml_m);
+      s["ap_mm"] = MarginValuesJson(m.ap_m);
+      s["ml_signed_mm"] = MarginValuesJson(m.ml_signed_m);
       s["n_cycles"] = m.ml_m.size();
       s["skipped"] = m.skipped;
       s["lateral_sign"] = m.lateral_sign;

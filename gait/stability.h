@@ -72,6 +72,10 @@ StabilityResult ComputeStability(const SessionAnalysis& analysis,
 // {"com": …, "mos": …, "lyapunov": …} as documented above.
 nlohmann::json StabilityJson(const StabilityResult& result, const StabilityOptions& options = {});
 
+// Margins in metres as analysis.json writes them: {mean, sd, values} in mm
+// (mean and sd null when there are none).
+nlohmann::json MarginValuesJson(const std::vector<double>& values_m);
+
 // ComputeStability + StabilityJson merged into an analysis.json object.
 void AppendStability(const SessionAnalysis& analysis, nlohmann::json* analysis_json,
                      const StabilityOptions& options = {});
