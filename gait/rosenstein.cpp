@@ -80,6 +80,16 @@ void AddLogs(const double* v, size_t n, double* sum) {
   for (size_t i = 0; i < n; ++i) sum[i] += LnPositiveNormal(v[i]);
 }
 
+ANKLETUNE_VECTOR_CLONES
+void AddRow(const double* v, size_t n, double* sum) {
+  for (size_t i = 0; i < n; ++i) sum[i] += v[i];
+}
+
+ANKLETUNE_VECTOR_CLONES
+void LogsInPlace(double* v, size_t n) {
+  for (size_t i = 0; i < n; ++i) v[i] = LnPositiveNormal(v[i]);
+}
+
 // sq[t] = (xj[t] − xk[t])², t < len.
 ANKLETUNE_VECTOR_CLONES
 void SquaredDifferences(const double* xj, const double* xk, size_t len, double* sq) {
@@ -161,6 +171,26 @@ class LogSum {
     if (++pending_ == kBlock) Flush();
   }
 
+  // Adds the pairs (j_q, j_q + δ), q = 0 … count − 1, j_0 < j_1 < … all
+  // within `cover` − n + 1 of j_0. Their squared distance at offset i is
+  // D(j_q − j_0 + i), D(a) = ‖s(j_0 + a) − s(j_0 + δ + a)‖²: one row of
+  // `cover` logarithms serves all of them, instead of one row of n per pair
+  // (a series' pairs share few distinct δ, about a stride apart, so the
+  // rows of one δ overlap heavily).
+  void AddShifted(const size_t* j, size_t count, size_t k0, size_t cover) {
+    run_sq_.resize(cover + (dim_ - 1) * delay_);
+    run_.resize(cover);
+    SquaredDifferences(z_.data() + j[0], z_.data() + k0, run_sq_.size(), run_sq_.data());
+    if (PairRow(run_sq_.data(), cover, dim_, delay_, nullptr, run_.data()) != 0) {
+      // A zero or subnormal distance somewhere: pair by pair (rare).
+      for (size_t q = 0; q < count; ++q) Add(j[q], k0 + (j[q] - j[0]));
+      return;
+    }
+    LogsInPlace(run_.data(), cover);
+    for (size_t q = 0; q < count; ++q) AddRow(run_.data() + (j[q] - j[0]), n_, sum_.data());
+    full_ += static_cast<double>(count);
+  }
+
   void Flush() {
     if (pending_ == 0) return;
     if (CountOutOfRange(product_.data(), n_) == 0.0) {
@@ -195,7 +225,7 @@ class LogSum {
  private:
   const std::vector<double>& z_;
   size_t n_, dim_, delay_;
-  std::vector<double> sum_, partial_, product_, next_, sq_;
+  std::vector<double> sum_, partial_, product_, next_, sq_, run_sq_, run_;
   std::array<std::array<size_t, 2>, kBlock> pairs_{};
   size_t pending_ = 0;
   double full_ = 0.0;
@@ -212,6 +242,11 @@ void CheckSeries(const double* x, size_t n) {
   }
   if (!(hi > lo)) throw InputError("divergence: the series is constant");
 }
+
+// A shared row of logarithms (LogSum::AddShifted) costs about this many
+// times a pair's row through the block products, per sample: used where
+// the pairs' rows overlap more than that.
+constexpr size_t kSharedRowCost = 3;
 
 struct Sizes {
   size_t d, tau, m_track, exclusion, span, n_ref;
@@ -259,12 +294,38 @@ DivergenceCurve CurveFromNeighbours(const double* x, size_t n, const Sizes& s,
   DivergenceCurve out;
   out.samples_per_stride = samples_per_stride;
   out.n_reference_points = s.n_ref;
+  // The pairs grouped by δ = k − j (then by j); within a group, stretches
+  // whose rows overlap enough share one row (LogSum::AddShifted), the rest
+  // go pair by pair.
+  std::vector<std::pair<long, size_t>> by_shift;
+  by_shift.reserve(s.n_ref);
   for (size_t j = 0; j < s.n_ref; ++j) {
-    if (k[j] == kNoNeighbour) continue;
-    ++out.n_pairs;
-    // ‖s(j+i) − s(k+i)‖² = Σ_m (x(j+i+mτ) − x(k+i+mτ))²: one pass of squared
-    // scalar differences, then one pass of d shifted sums.
-    log_sum.Add(j, k[j]);
+    if (k[j] != kNoNeighbour) by_shift.emplace_back(static_cast<long>(k[j]) - static_cast<long>(j), j);
+  }
+  std::sort(by_shift.begin(), by_shift.end());
+  out.n_pairs = by_shift.size();
+  const size_t n_offsets = s.m_track + 1;
+  std::vector<size_t> js;
+  for (size_t g = 0; g < by_shift.size();) {
+    // One stretch: same δ, each j within one row of the previous.
+    const long shift = by_shift[g].first;
+    js.assign(1, by_shift[g].second);
+    size_t h = g + 1;
+    while (h < by_shift.size() && by_shift[h].first == shift &&
+           by_shift[h].second - js.back() < n_offsets) {
+      js.push_back(by_shift[h].second);
+      ++h;
+    }
+    const size_t cover = js.back() - js.front() + n_offsets;
+    const size_t k0 = static_cast<size_t>(static_cast<long>(js.front()) + shift);
+    if (cover * kSharedRowCost < js.size() * n_offsets) {
+      log_sum.AddShifted(js.data(), js.size(), k0, cover);
+    } else {
+      // ‖s(j+i) − s(k+i)‖² = Σ_m (x(j+i+mτ) − x(k+i+mτ))²: one pass of
+      // squared scalar differences, then one pass of d shifted sums.
+      for (const size_t j : js) log_sum.Add(j, k0 + (j - js.front()));
+    }
+    g = h;
   }
   if (out.n_pairs == 0) throw InputError("divergence: no neighbour pair with distance > 0");
   out.mean_log_distance.resize(s.m_track + 1);
