@@ -271,6 +271,11 @@ Sizes CheckInput(const double* x, size_t n, const DivergenceOptions& o) {
                      " samples and excluding ±" + std::to_string(s.exclusion) +
                      " need at least " + std::to_string(needed));
   }
+  // The pair grouping packs indices into 32 bits (CurveFromNeighbours).
+  if (n >= (size_t{1} << 31)) {
+    throw InputError("divergence: series of " + std::to_string(n) +
+                     " samples; at most 2147483647 are supported");
+  }
   s.n_ref = n - s.span - s.m_track;
   return s;
 }
@@ -297,27 +302,29 @@ DivergenceCurve CurveFromNeighbours(const double* x, size_t n, const Sizes& s,
   // The pairs grouped by δ = k − j (then by j); within a group, stretches
   // whose rows overlap enough share one row (LogSum::AddShifted), the rest
   // go pair by pair.
-  std::vector<std::pair<long, size_t>> by_shift;
+  // Key (δ + n_ref) · 2³² + j: one integer sort (n < 2³¹ is checked).
+  std::vector<uint64_t> by_shift;
   by_shift.reserve(s.n_ref);
   for (size_t j = 0; j < s.n_ref; ++j) {
-    if (k[j] != kNoNeighbour) by_shift.emplace_back(static_cast<long>(k[j]) - static_cast<long>(j), j);
+    if (k[j] != kNoNeighbour) by_shift.push_back(((k[j] + s.n_ref - j) << 32) | j);
   }
   std::sort(by_shift.begin(), by_shift.end());
   out.n_pairs = by_shift.size();
   const size_t n_offsets = s.m_track + 1;
+  constexpr uint64_t kLow = 0xFFFFFFFFull;
   std::vector<size_t> js;
   for (size_t g = 0; g < by_shift.size();) {
     // One stretch: same δ, each j within one row of the previous.
-    const long shift = by_shift[g].first;
-    js.assign(1, by_shift[g].second);
+    const uint64_t shift = by_shift[g] >> 32;
+    js.assign(1, by_shift[g] & kLow);
     size_t h = g + 1;
-    while (h < by_shift.size() && by_shift[h].first == shift &&
-           by_shift[h].second - js.back() < n_offsets) {
-      js.push_back(by_shift[h].second);
+    while (h < by_shift.size() && (by_shift[h] >> 32) == shift &&
+           (by_shift[h] & kLow) - js.back() < n_offsets) {
+      js.push_back(by_shift[h] & kLow);
       ++h;
     }
     const size_t cover = js.back() - js.front() + n_offsets;
-    const size_t k0 = static_cast<size_t>(static_cast<long>(js.front()) + shift);
+    const size_t k0 = js.front() + shift - s.n_ref;
     if (cover * kSharedRowCost < js.size() * n_offsets) {
       log_sum.AddShifted(js.data(), js.size(), k0, cover);
     } else {
