@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,72 @@ TEST(Rosenstein, CurveMatchesBruteForce) {
   ASSERT_EQ(c.mean_log_distance.size(), ref.size());
   for (size_t i = 0; i < ref.size(); ++i) {
     EXPECT_NEAR(c.mean_log_distance[i], ref[i], kCurveTolerance) << "i = " << i;
+  }
+}
+
+// A noisy cycle that turns exactly periodic half-way: neighbour pairs one
+// or more periods apart reach distance exactly 0 once both ends are in the
+// periodic half, so the shared rows of one shift k − j meet zeros and fall
+// back to pair-by-pair sums, which count a pair only where its distance is
+// > 0. Reference: the direct definition with the same rule.
+TEST(Rosenstein, PairsReachingZeroDistanceMatchBruteForce) {
+  constexpr size_t kPeriod = 50, kNoisy = 600, kTotal = 1200;
+  constexpr size_t kDim = 3, kTau = 5, kTracked = 100, kExclusion = 60;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  std::vector<double> x(kTotal);
+  for (size_t t = 0; t < kTotal; ++t) {
+    const double phase = 2.0 * M_PI * static_cast<double>(t % kPeriod) / kPeriod;
+    x[t] = std::sin(phase) + 0.3 * std::sin(2.0 * phase) + (t < kNoisy ? noise(rng) : 0.0);
+  }
+  DivergenceOptions o;
+  o.dim = kDim;
+  o.delay = kTau;
+  o.samples_per_stride = kPeriod;
+  o.tracked_strides = static_cast<double>(kTracked) / kPeriod;
+  o.exclusion_samples = kExclusion;
+  const DivergenceCurve c = RosensteinDivergence(x, o);
+
+  const size_t n_ref = kTotal - (kDim - 1) * kTau - kTracked;
+  auto dist = [&](size_t a, size_t b) {
+    double s = 0.0;
+    for (size_t k = 0; k < kDim; ++k) s += (x[a + k * kTau] - x[b + k * kTau]) * (x[a + k * kTau] - x[b + k * kTau]);
+    return std::sqrt(s);
+  };
+  std::vector<double> sum(kTracked + 1, 0.0), count(kTracked + 1, 0.0);
+  size_t pairs = 0, zero_terms = 0;
+  for (size_t j = 0; j < n_ref; ++j) {
+    size_t best = n_ref;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < n_ref; ++k) {
+      if ((k > j ? k - j : j - k) <= kExclusion) continue;
+      const double dd = dist(j, k);
+      if (dd < best_d) {
+        best_d = dd;
+        best = k;
+      }
+    }
+    if (!(best_d > 0.0)) continue;
+    ++pairs;
+    for (size_t i = 0; i <= kTracked; ++i) {
+      const double dd = dist(j + i, best + i);
+      if (dd > 0.0) {
+        sum[i] += std::log(dd);
+        count[i] += 1.0;
+      } else {
+        ++zero_terms;
+      }
+    }
+  }
+  ASSERT_GT(zero_terms, 0u) << "the series should produce zero distances";
+  EXPECT_EQ(c.n_pairs, pairs);
+  ASSERT_EQ(c.mean_log_distance.size(), kTracked + 1);
+  for (size_t i = 0; i <= kTracked; ++i) {
+    if (count[i] == 0.0) {
+      EXPECT_EQ(c.mean_log_distance[i], -std::numeric_limits<double>::infinity()) << "i = " << i;
+    } else {
+      EXPECT_NEAR(c.mean_log_distance[i], sum[i] / count[i], kCurveTolerance) << "i = " << i;
+    }
   }
 }
 
