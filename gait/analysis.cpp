@@ -406,6 +406,20 @@ json ControlledDorsiflexionJson(const PreprocessedSession& pre,
   return j;
 }
 
+// One method-against-reference row of events.agreement.
+json AgreementJson(const EventAgreement& r, const std::string& other) {
+  return {{"reference", ToString(r.a)},
+          {"other", other},
+          {"side", r.side},
+          {"kind", r.kind},
+          {"n_reference", r.n_a},
+          {"n_other", r.n_b},
+          {"matched", r.matched},
+          {"median_abs_diff_ms", 1e3 * r.median_abs_diff_s},
+          {"max_abs_diff_ms", 1e3 * r.max_abs_diff_s},
+          {"mean_diff_ms", 1e3 * r.mean_diff_s}};
+}
+
 }  // namespace
 
 bool AnalysisOptions::IsValid(std::string* error) const {
@@ -551,16 +565,7 @@ json AnalyzeSession(const datasets::Session& session, const AnalysisOptions& opt
         continue;
       }
       for (const EventAgreement& r : CompareEvents(a.method, a.events, other, ev)) {
-        agreement.push_back({{"reference", ToString(r.a)},
-                             {"other", ToString(r.b)},
-                             {"side", r.side},
-                             {"kind", r.kind},
-                             {"n_reference", r.n_a},
-                             {"n_other", r.n_b},
-                             {"matched", r.matched},
-                             {"median_abs_diff_ms", 1e3 * r.median_abs_diff_s},
-                             {"max_abs_diff_ms", 1e3 * r.max_abs_diff_s},
-                             {"mean_diff_ms", 1e3 * r.mean_diff_s}});
+        agreement.push_back(AgreementJson(r, ToString(r.b)));
       }
     }
     // Events recorded with the session (events.csv: C3D imports,
@@ -568,16 +573,7 @@ json AnalyzeSession(const datasets::Session& session, const AnalysisOptions& opt
     if (!session.recorded_events.empty()) {
       const GaitEvents recorded = FromRecorded(session.recorded_events);
       for (const EventAgreement& r : CompareEvents(a.method, a.events, a.method, recorded)) {
-        agreement.push_back({{"reference", ToString(r.a)},
-                             {"other", "recorded"},
-                             {"side", r.side},
-                             {"kind", r.kind},
-                             {"n_reference", r.n_a},
-                             {"n_other", r.n_b},
-                             {"matched", r.matched},
-                             {"median_abs_diff_ms", 1e3 * r.median_abs_diff_s},
-                             {"max_abs_diff_ms", 1e3 * r.max_abs_diff_s},
-                             {"mean_diff_ms", 1e3 * r.mean_diff_s}});
+        agreement.push_back(AgreementJson(r, "recorded"));
       }
     }
     if (options.events && *options.events == EventMethod::kProsthesisLog) {
