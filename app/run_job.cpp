@@ -23,6 +23,7 @@
 #include "datasets/input_error.h"
 #include "datasets/session_io.h"
 #include "datasets/units.h"
+#include "sim/simulation_config.h"
 
 extern char** environ;
 
@@ -325,6 +326,8 @@ std::vector<StageOutcome> RunJob(const RunJobOptions& options) {
         throw InputError(Where(job, "generate.sim_config") + ": " + p.string() + " does not exist");
       }
       g.sim_config = fs::absolute(p).lexically_normal();
+      // A bad base config is refused now, before any stage runs.
+      if (g.source == "simulated") sim::LoadSimulationConfig(g.sim_config);
     }
     g.jobs = static_cast<int>(Value<int64_t>(*gen, "jobs", job, "generate", g.jobs));
     if (g.jobs < 1 || g.jobs > 64) {

@@ -198,4 +198,15 @@ TEST_F(RunJobTest, UnknownGenerateSourceIsAnErrorBeforeAnythingRuns) {
   EXPECT_FALSE(fs::exists(work_ / "out" / "generate"));
 }
 
+TEST_F(RunJobTest, BadBaseSimulationConfigIsAnErrorBeforeAnythingRuns) {
+  datasets::WriteFileAtomic(work_ / "base.toml", "[trial]\nstride = 3\n");
+  const fs::path job = work_ / "job.toml";
+  datasets::WriteFileAtomic(job, "[generate]\nsim_config = \"base.toml\"\nstrides = 20\n");
+  const Result r = RunAnkletune("run '" + job.string() + "' --out '" + (work_ / "out").string() + "'");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_TRUE(Has(r.output, "trial.stride")) << r.output;
+  EXPECT_FALSE(Has(r.output, "generate: running")) << r.output;
+  EXPECT_FALSE(fs::exists(work_ / "out" / "generate"));
+}
+
 }  // namespace
