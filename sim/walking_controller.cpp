@@ -16,12 +16,18 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kStrikeForceN = 40.0;
 constexpr double kMinSwingFraction = 0.7;  // of the planned swing time
 constexpr double kMaxSwingFraction = 2.0;
-constexpr double kMinStepWidthM = 0.10;
+constexpr double kMinStepWidthM = 0.06;
 constexpr double kSpeedFilterS = 0.7;  // about half a stride
 constexpr double kMaxStepWidthM = 0.40;
 constexpr double kLandingPhase = 0.9;    // of the planned swing: foot at the belt
 constexpr double kDescentMPerS = 0.15;   // then sinks at this speed until the strike
 constexpr double kMaxDescentM = 0.03;
+// Double support ends when the leading foot carries this share of the
+// weight (and the planned time has passed), or at kMaxDoubleSupportFactor
+// times the planned time: lifting the trailing foot before the weight has
+// moved dropped the body onto the leading leg at once.
+constexpr double kLeadingLoadShare = 0.7;
+constexpr double kMaxDoubleSupportFactor = 2.0;
 
 // Joint PD gains (N·m/rad, N·m·s/rad).
 constexpr double kTorsoKp = 900.0, kTorsoKd = 90.0;
@@ -36,7 +42,12 @@ constexpr double kTrailKneeRad = 0.35;
 // Biological ankle (right): stance quasi-stiffness ≈ 6 N·m/deg.
 constexpr double kBioAnkleK = 340.0, kBioAnkleB = 6.0;
 constexpr double kBioNeutralRad = 0.03;
-constexpr double kBioPushOffRad = -0.15;
+// Push-off comes from the stance spring about the neutral angle. An extra
+// plantarflexion shift over double support (-0.15 rad) vaulted the body off
+// the leading prosthetic heel before it had taken the weight (the heel
+// bounced in every stride, then the body dropped onto it at 1.5-2 body
+// weights and the belt sank 1.35-1.6 W/k).
+constexpr double kBioPushOffRad = 0.0;
 constexpr double kSwingAnkleKp = 40.0, kSwingAnkleKd = 1.5;
 constexpr double kSwingFootPitchRad = 0.12;
 
@@ -185,7 +196,12 @@ void WalkingController::Step(const mjModel* m, mjData* d, const FootLoad feet[2]
   const double t = d->time;
   const int sw = 1 - stance_;
   if (phase_ == Phase::kDoubleSupport) {
-    if (t - phase_start_s_ >= opt_.double_support_s) StartSwing(d);
+    const double ds_s = t - phase_start_s_;
+    const double total_n = feet[stance_].force_n + feet[sw].force_n;
+    const bool weight_moved = total_n > 50.0 && feet[stance_].force_n >= kLeadingLoadShare * total_n;
+    if ((ds_s >= opt_.double_support_s && weight_moved) ||
+        ds_s >= kMaxDoubleSupportFactor * opt_.double_support_s)
+      StartSwing(d);
   } else {
     const double phi = (t - phase_start_s_) / noisy_swing_s_;
     // A scuff early in swing or behind the stance foot is not a strike.

@@ -2,8 +2,9 @@
 // (Yin, Loken & van de Panne, "SIMBICON: Simple Biped Locomotion Control",
 // SIGGRAPH 2007) in 3-D, with foot placement from the centre of mass.
 //
-// Each step is a double-support phase (the trailing foot pushes off) and a
-// swing phase that ends at the swing foot's strike. Laws, per control tick:
+// Each step is a double-support phase (the trailing foot pushes off; it ends
+// once the leading foot carries 70 % of the weight) and a swing phase that
+// ends at the swing foot's strike. Laws, per control tick:
 // - Trunk: the pelvis/trunk orientation is held in the world frame by the
 //   stance hip, tau_stance = -tau_torso - tau_swing (SIMBICON eq. 2), with
 //   tau_torso = Kp (theta_d - theta) - Kd omega about pitch and roll
@@ -39,9 +40,9 @@ struct WalkingOptions {
   double speed_m_per_s = 0.65;
   double swing_time_s = 0.48;
   double double_support_s = 0.16;
-  double step_half_width_m = 0.08;     // w0
+  double step_half_width_m = 0.045;    // w0 (steps about 0.15 m wide)
   double placement_speed_gain_s = 0.4;   // c_v
-  double lateral_velocity_gain_s = 0.3; // c_vx
+  double lateral_velocity_gain_s = 0.2; // c_vx
   double lateral_position_gain = 0.1;    // c_px
   double speed_integral_gain = 0.08;     // d0_y change per (m/s error · step)
   double clearance_m = 0.09;   // lowest foot point above the belt at mid-swing

@@ -148,12 +148,13 @@ double QuasiStiffnessAt60PercentStance(const datasets::Session& s) {
 
 // The issue's acceptance matrix: TC and AC (K_d = 10, 15, 20 N·m/deg) on
 // rigid, 63 and 25 kN/m belts, 5 seeds of 200 strides each, one ctest per
-// terrain x controller (5 trials, about 15-25 s of CPU each) so ctest -j
-// spreads them. Disabled (DISABLED_IssueMatrix): it does not pass yet (see
-// sim/README.md, "Known limits": the prosthetic belt's deflection 1.35-1.6
-// W/k, AC15 on 63 kN/m 17 % above K_d); run it with
-// --gtest_also_run_disabled_tests. SimulateRobustness below holds what
-// already passes.
+// terrain x controller (5 trials, about 30-50 s of CPU each) so ctest -j
+// spreads them. The AC at K_d = 20 walks, keeps the speed and the belts sink
+// W/k within 30 %, but renders 15 N·m/deg over 50-70 % of stance (the motor
+// at its 250 W cap; sim/README.md, "Known limits"), so its three cells are a
+// disabled instantiation (DISABLED_IssueMatrixAc20, run with
+// --gtest_also_run_disabled_tests); SimulateRobustness below holds K_d = 20
+// to the rest.
 struct AcceptanceCase {
   const char* name;
   double k_n_per_m;   // +inf = rigid
@@ -227,8 +228,12 @@ TEST_P(SimulateAcceptance, TwoHundredStridesOnEveryTerrainAndController) {
 }
 
 constexpr double kRigid = std::numeric_limits<double>::infinity();
+std::string CaseName(const ::testing::TestParamInfo<AcceptanceCase>& param_info) {
+  return param_info.param.name;
+}
+
 INSTANTIATE_TEST_SUITE_P(
-    DISABLED_IssueMatrix, SimulateAcceptance,
+    IssueMatrix, SimulateAcceptance,
     ::testing::Values(AcceptanceCase{"TC_rigid", kRigid, 0.0},
                       AcceptanceCase{"TC_63", 63000.0, 0.0},
                       AcceptanceCase{"TC_25", 25000.0, 0.0},
@@ -237,13 +242,15 @@ INSTANTIATE_TEST_SUITE_P(
                       AcceptanceCase{"AC10_25", 25000.0, 10.0},
                       AcceptanceCase{"AC15_rigid", kRigid, 15.0},
                       AcceptanceCase{"AC15_63", 63000.0, 15.0},
-                      AcceptanceCase{"AC15_25", 25000.0, 15.0},
-                      AcceptanceCase{"AC20_rigid", kRigid, 20.0},
+                      AcceptanceCase{"AC15_25", 25000.0, 15.0}),
+    CaseName);
+
+INSTANTIATE_TEST_SUITE_P(
+    DISABLED_IssueMatrixAc20, SimulateAcceptance,
+    ::testing::Values(AcceptanceCase{"AC20_rigid", kRigid, 20.0},
                       AcceptanceCase{"AC20_63", 63000.0, 20.0},
                       AcceptanceCase{"AC20_25", 25000.0, 20.0}),
-    [](const ::testing::TestParamInfo<AcceptanceCase>& param_info) {
-      return std::string(param_info.param.name);
-    });
+    CaseName);
 
 // What the walker already does on every terrain with every controller
 // (seeds 1 and 2, about 8 s of CPU per case): 200 strides without a fall at
