@@ -6,7 +6,12 @@
 // plus the overhead, which BENCHMARKS.md works out from these figures.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <filesystem>
+#include <limits>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "tuning/sim_rollout.h"
 #include "tuning/synthetic_cost.h"
@@ -54,6 +59,50 @@ void BM_SimulatedRollout(benchmark::State& state) {
   state.counters["fell"] = fell;
 }
 BENCHMARK(BM_SimulatedRollout)->Arg(60)->Arg(200)->Iterations(1)->Unit(benchmark::kSecond);
+
+// The paper-scale job, run whole: 1 subject, the two compliant terrains
+// (63 and 25 kN/m), three variables (K_d, K, B_d), simulated gait of 200
+// strides, 30 evaluations x 2 seeds per terrain, the tuned set and the TC
+// and AC10/15/20 re-measured on 3 fresh seeds, on two threads (the machine's
+// two cores). Counters: rollouts run, and per terrain the tuned cost against
+// the best of the four references (below 0: the tuned set is better).
+void BM_PaperScaleJob(benchmark::State& state) {
+  const std::string text =
+      "source = \"simulated\"\nevaluations = 30\nseeds_per_evaluation = 2\nfresh_seeds = 3\n"
+      "terrains = [\"63\", \"25\"]\nwall_time_s = 1200\n"
+      "[simulation]\nstrides = 200\n"
+      "[variables.K_d_nm_per_deg]\nlower = 5\nupper = 25\nstart = 15\n"
+      "[variables.K]\nlower = 0.2\nupper = 0.8\nstart = 0.45\n"
+      "[variables.B_d_nms_per_deg]\nlower = 0\nupper = 0.1\nstart = 0\n";
+  const TuneJob job = ParseTuneJob(text, "paper_scale.toml");
+  const std::filesystem::path out =
+      std::filesystem::temp_directory_path() / "ankletune_paper_scale_bench";
+  nlohmann::json result;
+  for (auto _ : state) {
+    std::filesystem::remove_all(out);
+    TuneRunOptions opt;
+    opt.out_dir = out;
+    opt.threads = 2;
+    opt.rollout = MakeSimulatedRollout(job);
+    result = RunTuneJob(job, opt);
+  }
+  size_t rollouts = 0;
+  for (const auto& run : result["runs"]) {
+    const std::string terrain = run["terrains"][0].get<std::string>();
+    double best_reference = std::numeric_limits<double>::infinity();
+    for (const char* name : {"tc", "ac10", "ac15", "ac20"})
+      best_reference = std::min(best_reference, run["cost"][name].get<double>());
+    state.counters["tuned_minus_best_ref_" + terrain] =
+        run["cost"]["tuned"].get<double>() - best_reference;
+    state.counters["evaluations_" + terrain] = run["evaluations"].get<double>();
+    state.counters["K_d_" + terrain] = run["optimum"]["K_d_nm_per_deg"].get<double>();
+  }
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(out))
+    rollouts += entry.is_regular_file() && entry.path().extension() == ".json";
+  state.counters["checkpoint_files"] = static_cast<double>(rollouts);
+  std::filesystem::remove_all(out);
+}
+BENCHMARK(BM_PaperScaleJob)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
 
 }  // namespace
 
