@@ -142,6 +142,9 @@ SmoothNlpResult SolveSubProblem(const SubProblem& sp,
   return MinimizeSmooth(f, g, lo, hi, start);
 }
 
+// Unit-box distance below which two parameter vectors are the same setting.
+constexpr double kSamePointTolerance = 1e-9;
+
 double InfNorm(const Vec& a, const Vec& b) {
   double d = 0.0;
   for (size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(a[i] - b[i]));
@@ -301,13 +304,33 @@ TrustRegionResult MinimizeNoisyCost(const ParameterSpace& space, const CostFunct
     const Vec candidate = nlp.u;
     const double step = InfNorm(candidate, center);
 
-    batch.push_back(candidate);
+    // With common random numbers a point already evaluated would return the
+    // very same cost: asking for it again spends budget on no information
+    // (a search resting at its centre re-asked it every iteration). Such
+    // points are skipped; the geometry points around the candidate, or one
+    // point drawn in the trust box, are asked instead.
+    auto evaluated = [&](const Vec& u) {
+      for (const auto& e : result.evaluations) {
+        if (InfNorm(space.ToUnit(e.x), u) < kSamePointTolerance) return true;
+      }
+      for (const Vec& q : batch) {
+        if (InfNorm(q, u) < kSamePointTolerance) return true;
+      }
+      return false;
+    };
+    if (!evaluated(candidate)) batch.push_back(candidate);
     std::bernoulli_distribution coin(0.5);
     for (int k = 0; k < options.extra_points_per_iteration; ++k) {
       Vec p = candidate;
       for (size_t i = 0; i < p.size(); ++i) {
         p[i] = std::clamp(p[i] + (coin(rng) ? 0.5 : -0.5) * radius, 0.0, 1.0);
       }
+      if (!evaluated(p)) batch.push_back(p);
+    }
+    if (batch.empty()) {
+      std::uniform_real_distribution<double> uni(0.0, 1.0);
+      Vec p(center.size());
+      for (size_t i = 0; i < p.size(); ++i) p[i] = lo[i] + uni(rng) * (hi[i] - lo[i]);
       batch.push_back(p);
     }
     evaluate(batch);
