@@ -60,6 +60,21 @@ TEST(TuneJobTest, ParsesAFullJob) {
   EXPECT_EQ(job.terrains, std::vector<std::string>{"63"});
 }
 
+// The shipped example of a simulated paper-scale job reads as documented.
+TEST(TuneJobTest, SimulatedExampleJobReads) {
+  const TuneJob job = ReadTuneJob(std::filesystem::path(ANKLETUNE_SOURCE_DIR) /
+                                  "examples/tune_simulated.toml");
+  EXPECT_EQ(job.source, GaitSourceKind::kSimulated);
+  EXPECT_EQ(job.terrains, (std::vector<std::string>{"63", "25"}));
+  ASSERT_EQ(job.variables.size(), 3u);
+  EXPECT_EQ(job.evaluations, 30);
+  EXPECT_EQ(job.strides, 200);
+  for (int d = 0; d < 3; ++d) {
+    EXPECT_EQ(job.weights.lambda_l[d], 0.0);
+    EXPECT_EQ(job.weights.lambda_s[d], 1.0);
+  }
+}
+
 TEST(TuneJobTest, BadJobsAreRefusedNamingTheKey) {
   EXPECT_NE(ErrorOf(std::string(kSyntheticJob) + "\nbogus = 1\n").find("bogus: unknown key"),
             std::string::npos);
