@@ -45,6 +45,29 @@ constexpr double kNoiseSd = 0.002;          // cost units; the bowl rises ~0.1 o
 constexpr double kRangeTolerance = 0.01;    // 1 % of each variable's range
 constexpr int kEvaluationBudget = 40;
 
+// With common random numbers a point asked twice returns the same cost, so
+// the search must never ask one twice. The optimum here lies beyond the
+// upper corner of the box: every sub-problem's minimiser is that corner, the
+// search rests there, and it must still spend its budget on new points.
+TEST(TrustRegionTest, NeverAsksAPointTwice) {
+  const ParameterSpace space = AdmittanceSpace();
+  SyntheticCostOptions bowl = NoisyBowl(space, kNoiseSd);
+  bowl.optimum = {30.0, 1.4, 0.08};
+  TrustRegionOptions options;
+  options.max_evaluations = kEvaluationBudget;
+  EvaluationStore store;
+  const TrustRegionResult r =
+      MinimizeNoisyCost(space, MakeSyntheticCost(bowl), {11}, {}, options, &store);
+  ASSERT_EQ(static_cast<int>(r.evaluations.size()), kEvaluationBudget);
+  for (size_t i = 0; i < r.evaluations.size(); ++i) {
+    for (size_t j = i + 1; j < r.evaluations.size(); ++j) {
+      EXPECT_GT(RangeError(space, r.evaluations[i].x, r.evaluations[j].x), 1e-9)
+          << "evaluations " << i << " and " << j << " ask the same point";
+    }
+  }
+  EXPECT_LE(RangeError(space, r.x, space.upper), kRangeTolerance);
+}
+
 TEST(TrustRegionTest, FindsKnownOptimumOfNoisyCostWithin40Evaluations) {
   const ParameterSpace space = AdmittanceSpace();
   const SyntheticCostOptions bowl = NoisyBowl(space, kNoiseSd);
