@@ -189,29 +189,40 @@ void ExpectTibiaControllerStiffness(double qs_nm_per_rad) {
   EXPECT_LE(qs_nm_per_rad, (1.0 + kEstimateTolerance) * TibiaControllerStiffestNmPerRad());
 }
 
-TEST_P(SimulateAcceptance, TwoHundredStridesOnEveryTerrainAndController) {
+// One trial of a case: its terrain on both belts, its controller, the seed.
+SimulationConfig CaseConfig(const AcceptanceCase& p, std::uint64_t seed) {
+  SimulationConfig c;
+  c.seed = seed;
+  c.k_left_n_per_m = c.k_right_n_per_m = p.k_n_per_m;
+  if (p.k_d_deg > 0.0) {
+    c.controller = datasets::ControllerKind::kAdmittance;
+    c.k_d_nm_per_rad = p.k_d_deg / kRadPerDeg;
+  }
+  return c;
+}
+
+// The gait: 200 strides at the belt speed (± 5 %), stride 1.2-1.7 s.
+void ExpectTwoHundredStridesAtTheBeltSpeed(const SimulationSummary& s) {
   constexpr double kSpeedTolerance = 0.05;
+  EXPECT_EQ(s.strides, 200);
+  EXPECT_NEAR(s.mean_speed_m_per_s, 0.65, kSpeedTolerance * 0.65);
+  EXPECT_GE(s.mean_stride_time_s, 1.2);
+  EXPECT_LE(s.mean_stride_time_s, 1.7);
+}
+
+TEST_P(SimulateAcceptance, TwoHundredStridesOnEveryTerrainAndController) {
   constexpr double kDeflectionTolerance = 0.30;
   constexpr double kQuasiStiffnessTolerance = 0.15;
   constexpr int kSeeds = 5;
   const AcceptanceCase& p = GetParam();
   for (int seed = 1; seed <= kSeeds; ++seed) {
-    SimulationConfig c;
-    c.seed = static_cast<std::uint64_t>(seed);
-    c.k_left_n_per_m = c.k_right_n_per_m = p.k_n_per_m;
-    if (p.k_d_deg > 0.0) {
-      c.controller = datasets::ControllerKind::kAdmittance;
-      c.k_d_nm_per_rad = p.k_d_deg / kRadPerDeg;
-    }
+    const SimulationConfig c = CaseConfig(p, static_cast<std::uint64_t>(seed));
     const SimulationResult r = Simulate(c);
     const SimulationSummary& s = r.summary;
     SCOPED_TRACE(std::string(p.name) + ", seed " + std::to_string(seed));
     ASSERT_FALSE(s.fell) << s.fall_reason << " at " << s.fall_time_s << " s after "
                          << s.strides << " strides";
-    EXPECT_EQ(s.strides, 200);
-    EXPECT_NEAR(s.mean_speed_m_per_s, 0.65, kSpeedTolerance * 0.65);
-    EXPECT_GE(s.mean_stride_time_s, 1.2);
-    EXPECT_LE(s.mean_stride_time_s, 1.7);
+    ExpectTwoHundredStridesAtTheBeltSpeed(s);
     if (std::isfinite(p.k_n_per_m)) {
       const double expected_m = c.subject.mass_kg * 9.81 / p.k_n_per_m;
       EXPECT_NEAR(s.peak_deflection_left_m, expected_m, kDeflectionTolerance * expected_m);
@@ -259,26 +270,16 @@ INSTANTIATE_TEST_SUITE_P(
 class SimulateRobustness : public ::testing::TestWithParam<AcceptanceCase> {};
 
 TEST_P(SimulateRobustness, TwoHundredStridesWithoutAFall) {
-  constexpr double kSpeedTolerance = 0.05;
   constexpr double kQuasiStiffnessTolerance = 0.15;
   const AcceptanceCase& p = GetParam();
   for (std::uint64_t seed : {1u, 2u}) {
-    SimulationConfig c;
-    c.seed = seed;
-    c.k_left_n_per_m = c.k_right_n_per_m = p.k_n_per_m;
-    if (p.k_d_deg > 0.0) {
-      c.controller = datasets::ControllerKind::kAdmittance;
-      c.k_d_nm_per_rad = p.k_d_deg / kRadPerDeg;
-    }
+    const SimulationConfig c = CaseConfig(p, seed);
     const SimulationResult r = Simulate(c);
     const SimulationSummary& s = r.summary;
     SCOPED_TRACE(std::string(p.name) + ", seed " + std::to_string(seed));
     ASSERT_FALSE(s.fell) << s.fall_reason << " at " << s.fall_time_s << " s after "
                          << s.strides << " strides";
-    EXPECT_EQ(s.strides, 200);
-    EXPECT_NEAR(s.mean_speed_m_per_s, 0.65, kSpeedTolerance * 0.65);
-    EXPECT_GE(s.mean_stride_time_s, 1.2);
-    EXPECT_LE(s.mean_stride_time_s, 1.7);
+    ExpectTwoHundredStridesAtTheBeltSpeed(s);
     const double qs = QuasiStiffnessAt60PercentStance(r.session);
     if (p.k_d_deg == 0.0) {
       ExpectTibiaControllerStiffness(qs);
