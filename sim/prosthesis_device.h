@@ -29,7 +29,12 @@ namespace ankletune::sim {
 
 struct DeviceOptions {
   double controller_rate_hz = 1000.0;   // the device's control loop (>= 500 Hz)
-  double motor_bandwidth_hz = 30.0;     // low-level position loop
+  // Low-level position loop. The AC's angle error closes through it with
+  // time constant ≈ K_d / (k r^2 (1 + K/r) w), K in m/rad, w = pi f_bw:
+  // 21 ms at K_d = 20 N·m/deg and 30 Hz, which left a ±0.45 deg loop between
+  // the rising and falling stance branches and read 26-29 N·m/deg at 60 %
+  // stance on rigid ground; at 80 Hz (8 ms) it reads 21.7-22.2 (seeds 1-3).
+  double motor_bandwidth_hz = 80.0;
   double motor_damping_ratio = 1.0;
   double motor_speed_max_m_per_s = 0.25;
   double motor_power_max_w = 250.0;

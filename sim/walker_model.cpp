@@ -22,7 +22,7 @@ std::mutex& CompileMutex() {
 // The prosthesis' ankle: bearing and ball-screw drive friction reflected to
 // the joint. Without it the unloaded foot (about 0.03 kg m^2 with the
 // rotor's reflected inertia) rings at 15-30 Hz on the series spring under
-// the AC's 30 Hz motor loop and slaps the belt at the next strike.
+// the AC's motor loop (at 30 Hz) and slaps the belt at the next strike.
 constexpr double kProsthesisAnkleDampingNmsPerRad = 3.0;
 
 std::string Num(double v) {
@@ -116,9 +116,11 @@ WalkerGeometry MakeWalkerGeometry(double mass_kg, double leg_length_m) {
 std::string BuildWalkerMjcf(const WalkerGeometry& g, const TerrainSpec& t) {
   std::ostringstream os;
   const double leg_m = g.thigh_length_m + g.shank_length_m + g.ankle_height_m;
+  // Solver tolerance 1e-6 instead of MuJoCo's 1e-8: 14 % less CPU, and the
+  // acceptance matrix passes with either (sim/README.md, "Contacts").
   os << "<mujoco model='ankletune_walker'>\n"
      << "<compiler angle='radian' inertiafromgeom='true'/>\n"
-     << "<option timestep='0.001' integrator='Euler' gravity='0 0 -9.81' noslip_iterations='3'/>\n"
+     << "<option timestep='0.001' integrator='Euler' gravity='0 0 -9.81' noslip_iterations='3' tolerance='1e-6'/>\n"
      << "<size nconmax='64' njmax='256'/>\n"
      << "<default>\n"
      << " <joint limited='true' armature='0.02' damping='1'/>\n"

@@ -149,12 +149,7 @@ double QuasiStiffnessAt60PercentStance(const datasets::Session& s) {
 // The issue's acceptance matrix: TC and AC (K_d = 10, 15, 20 N·m/deg) on
 // rigid, 63 and 25 kN/m belts, 5 seeds of 200 strides each, one ctest per
 // terrain x controller (5 trials, about 30-50 s of CPU each) so ctest -j
-// spreads them. The AC at K_d = 20 walks, keeps the speed and the belts sink
-// W/k within 30 %, but renders 15 N·m/deg over 50-70 % of stance (the motor
-// at its 250 W cap; sim/README.md, "Known limits"), so its three cells are a
-// disabled instantiation (DISABLED_IssueMatrixAc20, run with
-// --gtest_also_run_disabled_tests); SimulateRobustness below holds K_d = 20
-// to the rest.
+// spreads them.
 struct AcceptanceCase {
   const char* name;
   double k_n_per_m;   // +inf = rigid
@@ -253,59 +248,31 @@ INSTANTIATE_TEST_SUITE_P(
                       AcceptanceCase{"AC10_25", 25000.0, 10.0},
                       AcceptanceCase{"AC15_rigid", kRigid, 15.0},
                       AcceptanceCase{"AC15_63", 63000.0, 15.0},
-                      AcceptanceCase{"AC15_25", 25000.0, 15.0}),
-    CaseName);
-
-INSTANTIATE_TEST_SUITE_P(
-    DISABLED_IssueMatrixAc20, SimulateAcceptance,
-    ::testing::Values(AcceptanceCase{"AC20_rigid", kRigid, 20.0},
-                      AcceptanceCase{"AC20_63", 63000.0, 20.0},
-                      AcceptanceCase{"AC20_25", 25000.0, 20.0}),
-    CaseName);
-
-// What the walker already does on every terrain with every controller
-// (seeds 1 and 2, about 8 s of CPU per case): 200 strides without a fall at
-// the belt speed with a human stride time, the TC rendering its series
-// spring's stiffness and the AC a stiffer ankle.
-class SimulateRobustness : public ::testing::TestWithParam<AcceptanceCase> {};
-
-TEST_P(SimulateRobustness, TwoHundredStridesWithoutAFall) {
-  constexpr double kQuasiStiffnessTolerance = 0.15;
-  const AcceptanceCase& p = GetParam();
-  for (std::uint64_t seed : {1u, 2u}) {
-    const SimulationConfig c = CaseConfig(p, seed);
-    const SimulationResult r = Simulate(c);
-    const SimulationSummary& s = r.summary;
-    SCOPED_TRACE(std::string(p.name) + ", seed " + std::to_string(seed));
-    ASSERT_FALSE(s.fell) << s.fall_reason << " at " << s.fall_time_s << " s after "
-                         << s.strides << " strides";
-    ExpectTwoHundredStridesAtTheBeltSpeed(s);
-    const double qs = QuasiStiffnessAt60PercentStance(r.session);
-    if (p.k_d_deg == 0.0) {
-      ExpectTibiaControllerStiffness(qs);
-    } else {
-      EXPECT_GT(qs, (1.0 + kQuasiStiffnessTolerance) * TibiaControllerStiffestNmPerRad());
-    }
-  }
-}
-
-INSTANTIATE_TEST_SUITE_P(
-    EveryTerrain, SimulateRobustness,
-    ::testing::Values(AcceptanceCase{"TC_rigid", kRigid, 0.0},
-                      AcceptanceCase{"TC_63", 63000.0, 0.0},
-                      AcceptanceCase{"TC_25", 25000.0, 0.0},
-                      AcceptanceCase{"AC10_rigid", kRigid, 10.0},
-                      AcceptanceCase{"AC10_63", 63000.0, 10.0},
-                      AcceptanceCase{"AC10_25", 25000.0, 10.0},
-                      AcceptanceCase{"AC15_rigid", kRigid, 15.0},
-                      AcceptanceCase{"AC15_63", 63000.0, 15.0},
                       AcceptanceCase{"AC15_25", 25000.0, 15.0},
                       AcceptanceCase{"AC20_rigid", kRigid, 20.0},
                       AcceptanceCase{"AC20_63", 63000.0, 20.0},
                       AcceptanceCase{"AC20_25", 25000.0, 20.0}),
-    [](const ::testing::TestParamInfo<AcceptanceCase>& param_info) {
-      return std::string(param_info.param.name);
-    });
+    CaseName);
+
+// The simulation examples a user runs first (examples/sim_*.toml): every one
+// walks its whole trial at the belt speed.
+TEST(SimulateExamples, EveryExampleWalksItsWholeTrial) {
+  const std::filesystem::path dir = std::filesystem::path(ANKLETUNE_SOURCE_DIR) / "examples";
+  int examples = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("sim_", 0) != 0 || entry.path().extension() != ".toml") continue;
+    ++examples;
+    SCOPED_TRACE(name);
+    const SimulationConfig c = LoadSimulationConfig(entry.path());
+    const SimulationSummary s = Simulate(c).summary;
+    ASSERT_FALSE(s.fell) << s.fall_reason << " at " << s.fall_time_s << " s after " << s.strides
+                         << " strides";
+    EXPECT_EQ(s.strides, c.strides);
+    EXPECT_NEAR(s.mean_speed_m_per_s, c.speed_m_per_s, 0.05 * c.speed_m_per_s);
+  }
+  EXPECT_GE(examples, 2);
+}
 
 }  // namespace
 }  // namespace ankletune::sim
