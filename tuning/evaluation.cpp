@@ -27,6 +27,7 @@ json ToJson(const Evaluation& e) {
   j["cost"] = e.ok ? json(e.cost) : json(nullptr);
   j["metrics"] = e.metrics;
   j["ok"] = e.ok;
+  j["infeasible"] = e.infeasible;
   j["error"] = e.error;
   j["index"] = e.index;
   return j;
@@ -39,6 +40,7 @@ Evaluation FromJson(const json& j) {
   e.ok = j.at("ok").get<bool>();
   e.cost = e.ok ? j.at("cost").get<double>() : 0.0;
   e.metrics = j.at("metrics").get<std::map<std::string, double>>();
+  e.infeasible = j.value("infeasible", false);  // absent in records of earlier versions
   e.error = j.at("error").get<std::string>();
   e.index = j.at("index").get<int>();
   return e;

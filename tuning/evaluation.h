@@ -28,6 +28,9 @@ struct Evaluation {
   double cost = 0.0;
   std::map<std::string, double> metrics;  // e.g. "lambda_s_ml", "mos_ml_left_mm"
   bool ok = true;                         // false: failed, excluded from models
+  // Outside the admissible set (the walker fell on a seed): the cost holds
+  // the penalty for the record, but no model is fitted through the cliff.
+  bool infeasible = false;
   std::string error;                      // why it failed
   int index = -1;                         // order in which the optimiser asked
 };

@@ -73,7 +73,9 @@ std::vector<Vec> UnitPoints(const ParameterSpace& space, const std::vector<Evalu
   std::vector<Vec> pts;
   values->clear();
   for (const auto& e : evals) {
-    if (!e.ok) continue;
+    // A failed evaluation has no value; an infeasible one (a fall) has a
+    // penalty, a cliff no quadratic should be bent through.
+    if (!e.ok || e.infeasible) continue;
     double v = e.cost;
     if (!metric.empty()) {
       const auto it = e.metrics.find(metric);
@@ -228,7 +230,7 @@ TrustRegionResult MinimizeNoisyCost(const ParameterSpace& space, const CostFunct
   auto best_cost = [&] {
     double b = std::numeric_limits<double>::infinity();
     for (const auto& e : result.evaluations) {
-      if (e.ok) b = std::min(b, e.cost);
+      if (e.ok && !e.infeasible) b = std::min(b, e.cost);
     }
     return b;
   };
@@ -337,7 +339,15 @@ TrustRegionResult MinimizeNoisyCost(const ParameterSpace& space, const CostFunct
 
     const SubProblem refit = FitModels(space, result.evaluations, constraints, candidate, radius);
     const bool better = refit.ok && refit.objective.Value(candidate) < refit.objective.Value(center);
-    it.accepted = better && step > 1e-9;
+    // The models never see an infeasible point, so they would accept a step
+    // onto one: the evaluation itself refuses it, and the radius shrinks.
+    bool candidate_infeasible = false;
+    for (const auto& e : result.evaluations) {
+      if (e.infeasible && InfNorm(space.ToUnit(e.x), candidate) < kSamePointTolerance) {
+        candidate_infeasible = true;
+      }
+    }
+    it.accepted = better && step > 1e-9 && !candidate_infeasible;
     if (it.accepted) {
       center = candidate;
       // A step to the trust boundary suggests the optimum lies further out.
@@ -367,7 +377,7 @@ TrustRegionResult MinimizeNoisyCost(const ParameterSpace& space, const CostFunct
     double b = std::numeric_limits<double>::infinity();
     result.x = space.FromUnit(center);
     for (const auto& e : result.evaluations) {
-      if (e.ok && e.cost < b) {
+      if (e.ok && !e.infeasible && e.cost < b) {
         b = e.cost;
         result.x = e.x;
       }

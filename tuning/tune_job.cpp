@@ -476,6 +476,10 @@ json RunRolloutJob(const TuneJob& job, const TuneRunOptions& opt) {
       for (size_t ti = 0; ti < group.size(); ++ti) {
         std::vector<GaitMetrics> per_seed;
         for (uint64_t seed : s) per_seed.push_back(opt.rollout(setting, group[ti], seed));
+        for (const GaitMetrics& one : per_seed) {
+          const auto fell = one.find("fell");
+          if (fell != one.end() && fell->second > 0.0) e.infeasible = true;
+        }
         const GaitMetrics m = AverageMetrics(per_seed);
         total += StabilityCost(m, tc.at(group[ti]), job.weights, setting.k_d_nm_per_deg,
                                space.ToUnit(x), u_start);

@@ -68,6 +68,41 @@ TEST(TrustRegionTest, NeverAsksAPointTwice) {
   EXPECT_LE(RangeError(space, r.x, space.upper), kRangeTolerance);
 }
 
+// A walker that falls returns the fall penalty, a cliff rather than a high
+// point of a smooth cost. Here every K_d above 19.5 N·m/deg (1.2 above the
+// optimum) "falls": cost 100 and marked infeasible. Fitted through, the
+// cliff bends the local quadratic and the search ends far from the optimum;
+// kept out of the models (and a step onto it refused), it does not.
+TEST(TrustRegionTest, InfeasiblePointsDoNotBendTheModel) {
+  const ParameterSpace space = AdmittanceSpace();
+  const SyntheticCostOptions bowl = NoisyBowl(space, kNoiseSd);
+  const CostFunction smooth = MakeSyntheticCost(bowl);
+  constexpr double kCliffKd = 19.5, kFallCost = 100.0;
+  const CostFunction cost = [&](const std::vector<double>& x, const std::vector<uint64_t>& s) {
+    Evaluation e = smooth(x, s);
+    if (x[0] > kCliffKd) {
+      e.cost = kFallCost;
+      e.infeasible = true;
+    }
+    return e;
+  };
+  // Evaluations on the cliff inform no model, so the same budget buys fewer
+  // model points: 2 % of the range (without the fix: 32 %).
+  constexpr double kCliffRangeTolerance = 0.02;
+  TrustRegionOptions options;
+  options.max_evaluations = kEvaluationBudget;
+  int cliff_points = 0;
+  for (uint64_t seed : {11u, 21u, 31u, 41u}) {
+    EvaluationStore store;
+    const TrustRegionResult r = MinimizeNoisyCost(space, cost, {seed}, {}, options, &store);
+    for (const Evaluation& e : r.evaluations) cliff_points += e.infeasible ? 1 : 0;
+    EXPECT_LE(RangeError(space, r.x, bowl.optimum), kCliffRangeTolerance)
+        << "seed " << seed << ": K_d " << r.x[0] << " K " << r.x[1] << " B_d " << r.x[2];
+    EXPECT_LE(r.x[0], kCliffKd);
+  }
+  EXPECT_GT(cliff_points, 0) << "the search never met the cliff: the test tests nothing";
+}
+
 TEST(TrustRegionTest, FindsKnownOptimumOfNoisyCostWithin40Evaluations) {
   const ParameterSpace space = AdmittanceSpace();
   const SyntheticCostOptions bowl = NoisyBowl(space, kNoiseSd);
