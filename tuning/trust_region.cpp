@@ -362,12 +362,18 @@ TrustRegionResult MinimizeNoisyCost(const ParameterSpace& space, const CostFunct
     result.iterations.push_back(it);
   }
 
-  // The answer is the final model's minimiser, not the luckiest noisy sample.
+  // The answer is the final model's minimiser, not the luckiest noisy sample,
+  // searched no farther than halfway from the (feasible) centre to the
+  // nearest infeasible evaluation: the models know nothing of the cliff, and
+  // a minimiser extrapolated past the last feasible point would step off it.
+  double final_radius = std::max(radius, options.min_radius);
+  for (const auto& e : result.evaluations) {
+    if (e.infeasible) final_radius = std::min(final_radius, 0.5 * InfNorm(space.ToUnit(e.x), center));
+  }
   const SubProblem final_sp = FitModels(space, result.evaluations, constraints, center,
                                         std::max(radius, options.min_radius));
   if (final_sp.ok) {
-    const SmoothNlpResult nlp =
-        SolveSubProblem(final_sp, constraints, center, std::max(radius, options.min_radius));
+    const SmoothNlpResult nlp = SolveSubProblem(final_sp, constraints, center, final_radius);
     result.x = space.FromUnit(nlp.u);
     result.predicted_cost = nlp.objective;
     result.model_noise = final_sp.objective.residual_rms();

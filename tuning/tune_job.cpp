@@ -428,6 +428,7 @@ json HistoryJson(const TrustRegionResult& r, const ParameterSpace& space) {
     for (size_t i = 0; i < space.names.size(); ++i) j[space.names[i]] = e.x[i];
     j["cost"] = e.ok ? json(e.cost) : json(nullptr);
     j["ok"] = e.ok;
+    if (e.infeasible) j["infeasible"] = true;
     if (!e.ok) j["error"] = e.error;
     j["metrics"] = MetricsJson(e.metrics);
     h.push_back(j);
@@ -524,11 +525,16 @@ json RunRolloutJob(const TuneJob& job, const TuneRunOptions& opt) {
     }
     std::map<std::string, GaitMetrics> tc_fresh;
     for (const auto& t : group) tc_fresh[t] = Measure(opt, tcs, t, fresh);
+    int tuned_falls = 0;
     for (const auto& [name, setting] : settings) {
       double total = 0.0;
       json per_terrain;
       for (const auto& t : group) {
         const GaitMetrics m = (name == "tc") ? tc_fresh[t] : Measure(opt, setting, t, fresh);
+        const auto fell = m.find("fell");
+        if (name == "tuned" && fell != m.end()) {
+          tuned_falls += static_cast<int>(std::lround(fell->second * static_cast<double>(fresh.size())));
+        }
         const std::vector<double> xs = setting.admittance ? VectorOf(job, setting) : space.start;
         total += StabilityCost(m, tc_fresh[t], job.weights, setting.k_d_nm_per_deg,
                                space.ToUnit(xs), u_start);
@@ -546,6 +552,9 @@ json RunRolloutJob(const TuneJob& job, const TuneRunOptions& opt) {
     run["cost"] = costs;
     run["metrics"] = metrics;
     run["fresh_seeds"] = fresh;
+    // Falls of the tuned set on the fresh seeds (summed over the group's
+    // terrains): a set that makes the walker fall is not exported.
+    run["tuned_falls_on_fresh_seeds"] = tuned_falls;
     run["tuning_seeds"] = seeds;
     run["ipopt_status"] = r.ipopt_status;
     run["ipopt_converged"] = r.ipopt_converged;
@@ -608,6 +617,23 @@ json RunSyntheticJob(const TuneJob& job, const TuneRunOptions& opt) {
 }
 
 }  // namespace
+
+void ThrowIfTunedSetFell(const json& result) {
+  std::string refused;
+  for (const auto& run : result.at("runs")) {
+    const int falls = run.value("tuned_falls_on_fresh_seeds", 0);
+    if (falls > 0) {
+      refused += (refused.empty() ? "" : "; ") + std::string("terrain ") +
+                 run.at("terrains").dump() + ": the tuned set fell in " + std::to_string(falls) +
+                 " of its fresh-seed trials";
+    }
+  }
+  if (!refused.empty()) {
+    throw std::runtime_error("no parameter file written (" + refused +
+                             "; result.json has the history): narrow the bounds or raise "
+                             "seeds_per_evaluation");
+  }
+}
 
 json RunTuneJob(const TuneJob& job, const TuneRunOptions& opt) {
   if (opt.out_dir.empty()) throw InputError("tune: --out directory is required");

@@ -107,6 +107,13 @@ struct TuneRunOptions {
 // Returns result.json's content. Throws InputError for bad inputs.
 nlohmann::json RunTuneJob(const TuneJob& job, const TuneRunOptions& options);
 
+// Throws std::runtime_error naming the terrains whose tuned set made the
+// walker fall on a fresh seed (run.tuned_falls_on_fresh_seeds > 0): such a
+// set is not exported. During the search a fall marks the evaluation
+// infeasible (trust_region.h); fresh seeds can still find one the tuning
+// seeds missed.
+void ThrowIfTunedSetFell(const nlohmann::json& result);
+
 // Maps a parameter vector (job.variables order) to a controller setting.
 ControllerSetting SettingFromVector(const TuneJob& job, const std::vector<double>& x);
 

@@ -78,33 +78,29 @@ TEST_P(SimulatedTuning, TunedBeatsTcAndThePapersAcOnFreshSeeds) {
     const GaitMetrics m = FromJson(metrics[name][terrain]);
     return StabilityCost(m, tc, w, kd, {}, {});
   };
-  // On this walker the cost falls with K_d up to about 20 N·m/deg, where the
-  // motor reaches its 250 W cap, and is flat beyond: the optimum is the
-  // paper's AC20 itself, and tuned and AC20 are one gait within the scatter
-  // of a 3-seed measurement (measured over six jobs near K_d = 20: tuned
-  // minus AC20 from -0.05 to +0.07). Against AC20 the test asks for no
-  // worse than that tie; against the others, strictly lower.
-  constexpr double kAc20Tie = 0.1;
+  // On this walker the cost keeps falling with K_d past the paper's 20
+  // N·m/deg (the AC renders it with the 80 Hz motor loop, sim/README.md), so
+  // the tuned set must beat every reference, AC20 included.
   const double tuned = cost_of("tuned", k_d);
   EXPECT_LT(tuned, cost_of("tc", 15.0)) << "K_d " << k_d;
   EXPECT_LT(tuned, cost_of("ac10", 10.0)) << "K_d " << k_d;
   EXPECT_LT(tuned, cost_of("ac15", 15.0)) << "K_d " << k_d;
-  EXPECT_LT(tuned, cost_of("ac20", 20.0) + kAc20Tie) << "K_d " << k_d;
+  EXPECT_LT(tuned, cost_of("ac20", 20.0)) << "K_d " << k_d;
   std::printf("%s kN/m: tuned K_d %.2f K %.3f B_d %.4f cost %.3f; TC %.3f AC10 %.3f AC15 %.3f AC20 %.3f\n",
               terrain.c_str(), k_d, run["optimum"]["K"].get<double>(),
               run["optimum"]["B_d_nms_per_deg"].get<double>(), tuned, cost_of("tc", 15.0),
               cost_of("ac10", 10.0), cost_of("ac15", 15.0), cost_of("ac20", 20.0));
   // The job's own column says the same.
-  for (const char* other : {"tc", "ac10", "ac15"}) {
+  for (const char* other : {"tc", "ac10", "ac15", "ac20"}) {
     EXPECT_LT(run["cost"]["tuned"].get<double>(), run["cost"][other].get<double>()) << other;
   }
-  EXPECT_LT(run["cost"]["tuned"].get<double>(), run["cost"]["ac20"].get<double>() + kAc20Tie);
+  EXPECT_EQ(run["tuned_falls_on_fresh_seeds"].get<int>(), 0);
   fs::remove_all(out);
 }
 
-// Both compliant terrains of the paper (measured: 63 kN/m tuned K_d 19.8,
-// cost 2.87 against TC 3.00, AC10 3.30, AC15 3.09, AC20 2.84; 25 kN/m tuned
-// K_d 19.7, 2.54 against 3.00, 2.84, 2.77, 2.55; ≈ 6 min per terrain).
+// Both compliant terrains of the paper (measured: 63 kN/m tuned K_d 25.0,
+// cost 2.83 against TC 3.00, AC10 3.22, AC15 3.05, AC20 2.89; 25 kN/m tuned
+// K_d 25.0, 2.38 against 3.00, 2.89, 2.86, 2.60; ≈ 6 min per terrain).
 INSTANTIATE_TEST_SUITE_P(CompliantTerrains, SimulatedTuning, ::testing::Values("63", "25"),
                          [](const ::testing::TestParamInfo<const char*>& p) {
                            return std::string("k") + p.param + "kN";

@@ -176,6 +176,76 @@ regularisation = 0
   }
 }
 
+// The walker falls with any K_d above 21 N·m/deg although the cost keeps
+// falling to K_d = 24; with `fall_on_fresh`, every admittance setting also
+// falls on the fresh seeds.
+GaitMetrics FallingRollout(const ControllerSetting& s, const std::string& terrain, uint64_t seed,
+                           bool fall_on_fresh) {
+  GaitMetrics m;
+  const double z = s.admittance ? (s.k_d_nm_per_deg - 24.0) / 20.0 : 0.6;
+  for (const char* d : {"ml", "ap", "vt"}) {
+    m[std::string("lambda_s_") + d] = 7.0 * (1.0 + z * z);
+    m[std::string("lambda_l_") + d] = 0.3;
+  }
+  m["mos_ml_left_mm"] = m["mos_ml_right_mm"] = 20.0;
+  const bool fresh = seed >= 900000;  // tune_job.cpp's fresh seeds
+  m["fell"] = s.admittance && (s.k_d_nm_per_deg > 21.0 || (fall_on_fresh && fresh)) ? 1.0 : 0.0;
+  (void)terrain;
+  return m;
+}
+
+constexpr const char* kFallingJob = R"(
+source = "simulated"
+evaluations = 24
+seeds_per_evaluation = 2
+fresh_seeds = 2
+terrains = ["63"]
+[variables.K_d_nm_per_deg]
+lower = 5
+upper = 30
+start = 15
+)";
+
+// The falling job run to its end in a fresh directory.
+nlohmann::json RunFallingJob(const char* dir_name, bool fall_on_fresh) {
+  const TuneJob job = ParseTuneJob(kFallingJob, "falling.toml");
+  const fs::path out = fs::temp_directory_path() / dir_name;
+  fs::remove_all(out);
+  TuneRunOptions opt;
+  opt.out_dir = out;
+  opt.rollout = [fall_on_fresh](const ControllerSetting& s, const std::string& t, uint64_t seed) {
+    return FallingRollout(s, t, seed, fall_on_fresh);
+  };
+  const nlohmann::json r = RunTuneJob(job, opt);
+  fs::remove_all(out);
+  return r;
+}
+
+TEST(TuneJobTest, SearchStaysOffTheSettingsThatFall) {
+  const nlohmann::json r = RunFallingJob("ankletune_tune_falling", false);
+  const auto& run = r["runs"][0];
+  const double k_d = run["optimum"]["K_d_nm_per_deg"].get<double>();
+  EXPECT_LE(k_d, 21.0);
+  EXPECT_GT(k_d, 19.0);  // the cost falls all the way to the cliff
+  EXPECT_EQ(run["tuned_falls_on_fresh_seeds"].get<int>(), 0);
+  EXPECT_NO_THROW(ThrowIfTunedSetFell(r));
+  int falls_met = 0;
+  for (const auto& e : run["history"]) falls_met += e.value("infeasible", false) ? 1 : 0;
+  EXPECT_GT(falls_met, 0) << "the search never met the cliff: the test tests nothing";
+}
+
+TEST(TuneJobTest, TunedSetThatFallsOnFreshSeedsIsNotExported) {
+  const nlohmann::json r = RunFallingJob("ankletune_tune_falling_fresh", true);
+  EXPECT_EQ(r["runs"][0]["tuned_falls_on_fresh_seeds"].get<int>(), 2);
+  try {
+    ThrowIfTunedSetFell(r);
+    ADD_FAILURE() << "a tuned set that fell was accepted for export";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("fell in 2 of its fresh-seed trials"), std::string::npos)
+        << e.what();
+  }
+}
+
 // kill -9 in the middle of a job, then --resume: same result as a job that
 // ran through, and the finished evaluations are not repeated.
 TEST(TuneJobTest, KilledJobResumesToTheSameResult) {
