@@ -32,6 +32,10 @@ void WriteTunedParameters(const tuning::TuneJob& job, const nlohmann::json& resu
     set.block.admittance.k_d_nm_per_rad = static_cast<float>(NmPerDegToNmPerRad(s.k_d_nm_per_deg));
     set.block.admittance.feedback_gain_k = static_cast<float>(s.feedback_gain_k);
     set.block.admittance.b_d_nms_per_rad = static_cast<float>(NmsPerDegToNmsPerRad(s.b_d_nms_per_deg));
+    if (s.equilibrium_offset_deg != 0.0) {
+      controllers::ShiftGaitReference(
+          &set.block, static_cast<float>(datasets::units::DegToRad(s.equilibrium_offset_deg)));
+    }
     controllers::SealParameterBlock(&set.block);
     std::string terrain;
     for (const auto& t : run.at("terrains")) terrain += (terrain.empty() ? "" : "+") + t.get<std::string>();

@@ -125,6 +125,13 @@ ParameterBlock MakeParameterBlockFromGeometry(const SeaGeometry& geometry) {
   return b;
 }
 
+void ShiftGaitReference(ParameterBlock* block, float offset_rad) {
+  Lut2d& g = block->gait_lut;
+  for (int ix = 0; ix < g.x.count; ++ix) {
+    for (int iy = 0; iy < g.y.count; ++iy) At(g, ix, iy) += offset_rad;
+  }
+}
+
 ParameterBlock MakeDefaultParameterBlock() { return MakeParameterBlockFromGeometry(SeaGeometry{}); }
 
 }  // namespace ankletune::controllers

@@ -120,6 +120,13 @@ void SealParameterBlock(ParameterBlock* block);
 // the first failure.
 ParameterFault ValidateParameterBlock(const ParameterBlock& block);
 
+// Adds offset_rad to the gait LUT's reference angle at every node. The TC
+// follows q_g + offset; the AC's equilibrium q_e = LUT2(x_d^tc) is the
+// unloaded angle of that reference, q_g + offset wherever the stride-length
+// blend (eq. (3)) is off. A tuned equilibrium offset travels in the table, so
+// the block's layout is unchanged. Host side; reseal the block after.
+void ShiftGaitReference(ParameterBlock* block, float offset_rad);
+
 // The ROA defaults: tables from SeaGeometry{}, TibiaConfig{}, SafetyLimits{},
 // AC K_d = 15 N m/deg, K = 0.45, B_d = I_d = 0; parameter_set_id 0,
 // generation 0; sealed.

@@ -10,6 +10,7 @@
 #include <cstdlib>
 
 #include "ankletune_version.h"
+#include "datasets/units.h"
 #include "sim/prosthesis_device.h"
 #include "sim/walker_model.h"
 #include "sim/walking_controller.h"
@@ -143,6 +144,8 @@ SimulationResult Simulate(const SimulationConfig& config, const ProgressCallback
           << " Hz, controller rate " << config.device.controller_rate_hz << " Hz";
     if (!config.parameter_image_path.empty())
       notes << ", parameter image " << config.parameter_image_path;
+    if (config.equilibrium_offset_rad != 0.0)
+      notes << ", equilibrium offset " << datasets::units::RadToDeg(config.equilibrium_offset_rad) << " deg";
     meta.notes = notes.str();
     for (const char* role : datasets::kMarkerRoles) {
       datasets::MarkerTrajectory traj;

@@ -75,6 +75,9 @@ bool SimulationConfig::Validate(std::string* error) const {
     return fail("controller.b_d_nms_per_deg = " + Str(u::NmsPerRadToNmsPerDeg(b_d_nms_per_rad)) +
                 ": outside the device range 0 to " +
                 Str(u::NmsPerRadToNmsPerDeg(bd_max)) + " N·m·s/deg");
+  if (!(std::abs(equilibrium_offset_rad) <= u::DegToRad(10.0)))
+    return fail("controller.equilibrium_offset_deg = " + Str(u::RadToDeg(equilibrium_offset_rad)) +
+                ": expected -10 to 10 deg");
   if (strides < 1 || strides > 2000)
     return fail("trial.strides = " + std::to_string(strides) + ": expected 1 to 2000");
   if (warmup_strides < 0 || warmup_strides > 50)
@@ -96,6 +99,8 @@ controllers::ParameterBlock SimulationConfig::MakeParameterBlock() const {
   block.admittance.k_d_nm_per_rad = static_cast<float>(k_d_nm_per_rad);
   block.admittance.feedback_gain_k = static_cast<float>(feedback_gain_k);
   block.admittance.b_d_nms_per_rad = static_cast<float>(b_d_nms_per_rad);
+  if (equilibrium_offset_rad != 0.0)
+    controllers::ShiftGaitReference(&block, static_cast<float>(equilibrium_offset_rad));
   block.tibia.leg_length_m = static_cast<float>(subject.leg_length_m);
   controllers::SealParameterBlock(&block);
   return block;

@@ -11,6 +11,7 @@
 //   [walking]    speed_m_per_s = 0.65
 //   [controller] kind = "tibia" | "admittance", k_d_nm_per_deg = 15.0,
 //                feedback_gain_k = 0.45, b_d_nms_per_deg = 0.0,
+//                equilibrium_offset_deg = 0.0,
 //                parameter_image = "fitted.bin"  (a sealed parameter block,
 //                                                 e.g. from deploy/, for LUTs)
 //   [trial]      strides = 200, seed = 1, warmup_strides = 5
@@ -57,6 +58,9 @@ struct SimulationConfig {
   double k_d_nm_per_rad = 15.0 * 57.29577951308232;   // AC K_d
   double feedback_gain_k = 0.45;                      // AC K (mm/deg)
   double b_d_nms_per_rad = 0.0;                       // AC B_d
+  // Added to the gait LUT's reference, hence to the AC's equilibrium q_e
+  // (controllers::ShiftGaitReference); |offset| <= 10 deg.
+  double equilibrium_offset_rad = 0.0;
   // LUTs and the rest of the block; the AC fields above override it.
   std::optional<controllers::ParameterBlock> parameter_image;
   std::string parameter_image_path;  // for the session notes

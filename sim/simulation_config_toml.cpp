@@ -161,6 +161,8 @@ SimulationConfig LoadSimulationConfig(const std::filesystem::path& path) {
   c.feedback_gain_k = controller.Number("feedback_gain_k", c.feedback_gain_k);
   c.b_d_nms_per_rad = u::NmsPerDegToNmsPerRad(
       controller.Number("b_d_nms_per_deg", u::NmsPerRadToNmsPerDeg(c.b_d_nms_per_rad)));
+  c.equilibrium_offset_rad = u::DegToRad(
+      controller.Number("equilibrium_offset_deg", u::RadToDeg(c.equilibrium_offset_rad)));
   const std::string image = controller.String("parameter_image", "");
   controller.RejectUnknown();
   if (!image.empty()) {

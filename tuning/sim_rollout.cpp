@@ -38,6 +38,7 @@ RolloutFunction MakeSimulatedRollout(const TuneJob& job) {
     config.k_d_nm_per_rad = NmPerDegToNmPerRad(s.k_d_nm_per_deg);
     config.feedback_gain_k = s.feedback_gain_k;
     config.b_d_nms_per_rad = NmsPerDegToNmsPerRad(s.b_d_nms_per_deg);
+    config.equilibrium_offset_rad = datasets::units::DegToRad(s.equilibrium_offset_deg);
     const sim::SimulationResult r = sim::Simulate(config);
 
     GaitMetrics m;

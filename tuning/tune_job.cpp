@@ -25,7 +25,8 @@ using nlohmann::json;
 
 namespace {
 
-const std::set<std::string> kVariableNames = {"K_d_nm_per_deg", "K", "B_d_nms_per_deg"};
+const std::set<std::string> kVariableNames = {"K_d_nm_per_deg", "K", "B_d_nms_per_deg",
+                                              "equilibrium_offset_deg"};
 
 // Device ranges (controllers/ safety limits speak N·m/rad; these are the
 // same limits in the file units).
@@ -33,7 +34,8 @@ struct Range {
   double lower, upper;
 };
 const std::map<std::string, Range> kDeviceRange = {
-    {"K_d_nm_per_deg", {2.0, 40.0}}, {"K", {0.0, 2.0}}, {"B_d_nms_per_deg", {0.0, 1.0}}};
+    {"K_d_nm_per_deg", {2.0, 40.0}}, {"K", {0.0, 2.0}}, {"B_d_nms_per_deg", {0.0, 1.0}},
+    {"equilibrium_offset_deg", {-10.0, 10.0}}};
 
 std::string Where(const fs::path& origin, const std::string& key) {
   return origin.string() + ": " + key;
@@ -109,6 +111,7 @@ json SettingJson(const ControllerSetting& s) {
     j["K_d_nm_per_deg"] = s.k_d_nm_per_deg;
     j["K"] = s.feedback_gain_k;
     j["B_d_nms_per_deg"] = s.b_d_nms_per_deg;
+    if (s.equilibrium_offset_deg != 0.0) j["equilibrium_offset_deg"] = s.equilibrium_offset_deg;
   }
   return j;
 }
@@ -201,7 +204,7 @@ TuneJob ParseTuneJob(const std::string& text, const fs::path& origin) {
     throw InputError(Where(origin, "variables") +
                      ": at least one of K_d_nm_per_deg, K, B_d_nms_per_deg is required");
   }
-  for (const std::string name : {"K_d_nm_per_deg", "K", "B_d_nms_per_deg"}) {
+  for (const std::string name : {"K_d_nm_per_deg", "K", "B_d_nms_per_deg", "equilibrium_offset_deg"}) {
     const toml::table* v = Table(*vars, name, origin);
     if (v == nullptr) continue;
     const std::string prefix = "variables." + name + ".";
@@ -233,7 +236,8 @@ TuneJob ParseTuneJob(const std::string& text, const fs::path& origin) {
   for (const auto& [k, v] : *vars) {
     if (!kVariableNames.count(std::string(k.str()))) {
       throw InputError(Where(origin, "variables." + std::string(k.str())) +
-                       ": unknown variable (allowed: K_d_nm_per_deg, K, B_d_nms_per_deg)");
+                       ": unknown variable (allowed: K_d_nm_per_deg, K, B_d_nms_per_deg, "
+                       "equilibrium_offset_deg)");
     }
   }
   if (const toml::table* w = Table(root, "weights", origin)) {
@@ -292,6 +296,13 @@ TuneJob ParseTuneJob(const std::string& text, const fs::path& origin) {
     }
   }
   if (job.source == GaitSourceKind::kLogged) {
+    for (const auto& v : job.variables) {
+      if (v.name == "equilibrium_offset_deg") {
+        throw InputError(Where(origin, "variables.equilibrium_offset_deg") +
+                         ": source = logged cannot tune it (the logged trials record K_d, K "
+                         "and B_d only); use source = simulated");
+      }
+    }
     if (job.logged_sessions.empty()) {
       throw InputError(Where(origin, "logged.sessions") + ": source = logged needs sessions");
     }
@@ -334,6 +345,7 @@ ControllerSetting SettingFromVector(const TuneJob& job, const std::vector<double
     if (n == "K_d_nm_per_deg") s.k_d_nm_per_deg = x[i];
     if (n == "K") s.feedback_gain_k = x[i];
     if (n == "B_d_nms_per_deg") s.b_d_nms_per_deg = x[i];
+    if (n == "equilibrium_offset_deg") s.equilibrium_offset_deg = x[i];
   }
   return s;
 }
@@ -357,6 +369,7 @@ std::vector<double> VectorOf(const TuneJob& job, const ControllerSetting& s) {
     if (v.name == "K_d_nm_per_deg") x.push_back(s.k_d_nm_per_deg);
     if (v.name == "K") x.push_back(s.feedback_gain_k);
     if (v.name == "B_d_nms_per_deg") x.push_back(s.b_d_nms_per_deg);
+    if (v.name == "equilibrium_offset_deg") x.push_back(s.equilibrium_offset_deg);
   }
   return x;
 }
@@ -521,6 +534,7 @@ json RunRolloutJob(const TuneJob& job, const TuneRunOptions& opt) {
       ac.k_d_nm_per_deg = kd;
       ac.feedback_gain_k = 0.45;
       ac.b_d_nms_per_deg = 0.0;
+      ac.equilibrium_offset_deg = 0.0;
       settings.push_back({"ac" + std::to_string(static_cast<int>(kd)), ac});
     }
     std::map<std::string, GaitMetrics> tc_fresh;

@@ -10,7 +10,8 @@
 //   share_across_terrains = false # one parameter set for all terrains
 //   terrains = ["63", "25"]       # kN/m, or "rigid"
 //   [subject]   id, mass_kg, leg_length_m
-//   [variables.K_d_nm_per_deg]  lower, upper, start   (also K, B_d_nms_per_deg)
+//   [variables.K_d_nm_per_deg]  lower, upper, start   (also K, B_d_nms_per_deg,
+//               equilibrium_offset_deg: switchable, simulated source only)
 //   [weights]   lambda_s_ml … lambda_l_vt, mos_ml_deficit, mos_ap_deficit,
 //               quasi_stiffness_tracking, regularisation, fall_penalty
 //   [constraints] mos_ml_at_least_tc (bool), peak_motor_power_w_max,
@@ -81,6 +82,9 @@ struct ControllerSetting {
   double k_d_nm_per_deg = 15.0;
   double feedback_gain_k = 0.45;
   double b_d_nms_per_deg = 0.0;
+  // Added to the AC's equilibrium q_e (carried by the gait LUT,
+  // controllers::ShiftGaitReference).
+  double equilibrium_offset_deg = 0.0;
 };
 
 // One gait rollout (a simulation, or an analysis of a logged trial) reduced

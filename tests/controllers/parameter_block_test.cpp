@@ -131,5 +131,25 @@ TEST(ParameterBlock, FaultNumbersAreStable) {
   EXPECT_EQ(static_cast<int>(ParameterFault::kNotSafeInstant), 9);
 }
 
+// The tuned equilibrium offset travels in the gait LUT: every reference the
+// TC reads, between nodes too and with either interpolation, moves by it.
+TEST(ParameterBlock, ShiftGaitReferenceMovesEveryReferenceByTheOffset) {
+  constexpr float kOffsetRad = 0.0436f;  // 2.5 deg
+  const ParameterBlock before = MakeDefaultParameterBlock();
+  ParameterBlock after = before;
+  ShiftGaitReference(&after, kOffsetRad);
+  SealParameterBlock(&after);
+  EXPECT_EQ(ValidateParameterBlock(after), ParameterFault::kNone);
+  for (Interpolation mode : {Interpolation::kLinear, Interpolation::kCubic}) {
+    for (float percent = 0.0f; percent <= 100.0f; percent += 3.7f) {
+      for (float ln = 0.0f; ln <= 1.5f; ln += 0.13f) {
+        const float a = Evaluate(before.gait_lut, percent, ln, mode).value;
+        const float b = Evaluate(after.gait_lut, percent, ln, mode).value;
+        EXPECT_NEAR(b - a, kOffsetRad, 1e-6f) << percent << " % , L_n " << ln;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace ankletune::controllers

@@ -254,6 +254,50 @@ INSTANTIATE_TEST_SUITE_P(
                       AcceptanceCase{"AC20_25", 25000.0, 20.0}),
     CaseName);
 
+// Mean prosthetic ankle angle over the middle 60 % of each swing (left toe-off
+// to the next strike): the AC's equilibrium, since the unloaded foot carries
+// no moment there.
+double MeanSwingAngleRad(const datasets::Session& s) {
+  std::vector<double> offs, strikes;
+  for (const datasets::GaitEvent& e : s.recorded_events) {
+    if (e.side != datasets::Side::kLeft) continue;
+    (e.kind == datasets::EventKind::kFootStrike ? strikes : offs).push_back(e.time_s);
+  }
+  double sum = 0.0;
+  int n = 0;
+  for (double to : offs) {
+    const auto fs = std::upper_bound(strikes.begin(), strikes.end(), to);
+    if (fs == strikes.end()) break;
+    const double a = to + 0.2 * (*fs - to), b = to + 0.8 * (*fs - to);
+    for (size_t i = 0; i < s.prosthesis.size(); ++i) {
+      const double t = s.prosthesis.time_s[i];
+      if (t >= a && t <= b) {
+        sum += s.prosthesis.ankle_angle_rad[i];
+        ++n;
+      }
+    }
+  }
+  return n > 0 ? sum / n : std::nan("");
+}
+
+// The equilibrium offset (a tuning variable) moves the AC's equilibrium: the
+// swinging foot, which carries no moment, sits that much more dorsiflexed.
+TEST(Simulate, EquilibriumOffsetMovesTheSwingAngleByItself) {
+  constexpr double kOffsetRad = 3.0 * kRadPerDeg;
+  constexpr double kToleranceRad = 0.5 * kRadPerDeg;
+  SimulationConfig c = CaseConfig(AcceptanceCase{"AC15_rigid", std::numeric_limits<double>::infinity(), 15.0}, 1);
+  c.strides = 20;
+  const double base = MeanSwingAngleRad(Simulate(c).session);
+  c.equilibrium_offset_rad = kOffsetRad;
+  const SimulationResult shifted = Simulate(c);
+  ASSERT_FALSE(shifted.summary.fell) << shifted.summary.fall_reason;
+  EXPECT_NEAR(MeanSwingAngleRad(shifted.session) - base, kOffsetRad, kToleranceRad);
+  c.equilibrium_offset_rad = 11.0 * kRadPerDeg;
+  std::string error;
+  EXPECT_FALSE(c.Validate(&error));
+  EXPECT_NE(error.find("equilibrium_offset_deg"), std::string::npos) << error;
+}
+
 // The simulation examples a user runs first (examples/sim_*.toml): every one
 // walks its whole trial at the belt speed.
 TEST(SimulateExamples, EveryExampleWalksItsWholeTrial) {

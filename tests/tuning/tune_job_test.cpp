@@ -96,6 +96,14 @@ TEST(TuneJobTest, BadJobsAreRefusedNamingTheKey) {
   EXPECT_NE(ErrorOf("source = \"simulated\"\n[variables.K_d_nm_per_deg]\nlower = 1\nupper = 90\n")
                 .find("device range"),
             std::string::npos);
+  EXPECT_NE(ErrorOf("source = \"logged\"\n[logged]\nsessions = [\"/no/such/session\"]\n"
+                    "[variables.equilibrium_offset_deg]\nlower = -2\nupper = 2\n")
+                .find("variables.equilibrium_offset_deg: source = logged cannot tune it"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("source = \"simulated\"\n[variables.equilibrium_offset_deg]\nlower = -12\n"
+                    "upper = 2\n")
+                .find("device range"),
+            std::string::npos);
   EXPECT_NE(ErrorOf("source = \"simulated\"\n").find("variables"), std::string::npos);
   EXPECT_NE(ErrorOf("source = \"magic\"\n").find("not one of"), std::string::npos);
   EXPECT_NE(ErrorOf("terrains = [\"soft\"]\n").find("'soft'"), std::string::npos);
@@ -244,6 +252,44 @@ TEST(TuneJobTest, TunedSetThatFallsOnFreshSeedsIsNotExported) {
     EXPECT_NE(std::string(e.what()).find("fell in 2 of its fresh-seed trials"), std::string::npos)
         << e.what();
   }
+}
+
+// The equilibrium offset is a variable like the others: a rollout whose
+// gait is best 2 deg above the calibrated equilibrium (and at K_d 17) is
+// tuned there, and the reference AC settings are measured without it.
+TEST(TuneJobTest, EquilibriumOffsetIsTunedWhenSwitchedOn) {
+  const TuneJob job = ParseTuneJob(R"(
+source = "simulated"
+evaluations = 30
+seeds_per_evaluation = 2
+fresh_seeds = 2
+terrains = ["63"]
+[variables.K_d_nm_per_deg]
+lower = 5
+upper = 25
+start = 15
+[variables.equilibrium_offset_deg]
+lower = -4
+upper = 4
+start = 0
+)", "offset.toml");
+  const fs::path out = fs::temp_directory_path() / "ankletune_tune_offset";
+  fs::remove_all(out);
+  TuneRunOptions opt;
+  opt.out_dir = out;
+  opt.rollout = [](const ControllerSetting& s, const std::string& terrain, uint64_t seed) {
+    GaitMetrics m = FakeRollout(s, terrain, seed);
+    const double o = s.admittance ? (s.equilibrium_offset_deg - 2.0) / 8.0 : 0.5;
+    for (const char* d : {"ml", "ap", "vt"}) m[std::string("lambda_s_") + d] += 7.0 * o * o;
+    return m;
+  };
+  const nlohmann::json r = RunTuneJob(job, opt);
+  fs::remove_all(out);
+  const auto& run = r["runs"][0];
+  EXPECT_NEAR(run["optimum"]["equilibrium_offset_deg"].get<double>(), 2.0, 0.15);
+  EXPECT_NEAR(run["optimum"]["K_d_nm_per_deg"].get<double>(), 17.0, 0.4);
+  EXPECT_FALSE(run["metrics"]["ac20"]["setting"].contains("equilibrium_offset_deg"));
+  EXPECT_NEAR(run["metrics"]["tuned"]["setting"]["equilibrium_offset_deg"].get<double>(), 2.0, 0.15);
 }
 
 // kill -9 in the middle of a job, then --resume: same result as a job that
