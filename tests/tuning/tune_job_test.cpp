@@ -76,38 +76,37 @@ TEST(TuneJobTest, SimulatedExampleJobReads) {
 }
 
 TEST(TuneJobTest, BadJobsAreRefusedNamingTheKey) {
-  EXPECT_NE(ErrorOf(std::string(kSyntheticJob) + "\nbogus = 1\n").find("bogus: unknown key"),
-            std::string::npos);
   std::string empty_bounds = kSyntheticJob;
   empty_bounds.replace(empty_bounds.find("upper = 25"), 10, "upper = 5");
-  EXPECT_NE(ErrorOf(empty_bounds).find("variables.K_d_nm_per_deg.lower/upper: empty bounds"),
-            std::string::npos)
-      << ErrorOf(empty_bounds);
-  EXPECT_NE(ErrorOf("source = \"simulated\"\n[weights]\nlambda_s_ml = 0\nlambda_s_ap = 0\n"
-                    "lambda_s_vt = 0\nlambda_l_ml = 0\nlambda_l_ap = 0\nlambda_l_vt = 0\n"
-                    "mos_ml_deficit = 0\nmos_ap_deficit = 0\n"
-                    "[variables.K]\nlower = 0.1\nupper = 0.9\n")
-                .find("all stability weights are zero"),
-            std::string::npos);
-  EXPECT_NE(ErrorOf("source = \"logged\"\n[logged]\nsessions = [\"/no/such/session\"]\n"
-                    "[variables.K]\nlower = 0.1\nupper = 0.9\n")
-                .find("is not a session directory"),
-            std::string::npos);
-  EXPECT_NE(ErrorOf("source = \"simulated\"\n[variables.K_d_nm_per_deg]\nlower = 1\nupper = 90\n")
-                .find("device range"),
-            std::string::npos);
-  EXPECT_NE(ErrorOf("source = \"logged\"\n[logged]\nsessions = [\"/no/such/session\"]\n"
-                    "[variables.equilibrium_offset_deg]\nlower = -2\nupper = 2\n")
-                .find("variables.equilibrium_offset_deg: source = logged cannot tune it"),
-            std::string::npos);
-  EXPECT_NE(ErrorOf("source = \"simulated\"\n[variables.equilibrium_offset_deg]\nlower = -12\n"
-                    "upper = 2\n")
-                .find("device range"),
-            std::string::npos);
-  EXPECT_NE(ErrorOf("source = \"simulated\"\n").find("variables"), std::string::npos);
-  EXPECT_NE(ErrorOf("source = \"magic\"\n").find("not one of"), std::string::npos);
-  EXPECT_NE(ErrorOf("terrains = [\"soft\"]\n").find("'soft'"), std::string::npos);
-  EXPECT_NE(ErrorOf("evaluations = [\n").find("job.toml:"), std::string::npos);
+  struct Case {
+    std::string job;
+    const char* message;  // a fragment of the expected error
+  };
+  const std::vector<Case> cases = {
+      {std::string(kSyntheticJob) + "\nbogus = 1\n", "bogus: unknown key"},
+      {empty_bounds, "variables.K_d_nm_per_deg.lower/upper: empty bounds"},
+      {"source = \"simulated\"\n[weights]\nlambda_s_ml = 0\nlambda_s_ap = 0\n"
+       "lambda_s_vt = 0\nlambda_l_ml = 0\nlambda_l_ap = 0\nlambda_l_vt = 0\n"
+       "mos_ml_deficit = 0\nmos_ap_deficit = 0\n[variables.K]\nlower = 0.1\nupper = 0.9\n",
+       "all stability weights are zero"},
+      {"source = \"logged\"\n[logged]\nsessions = [\"/no/such/session\"]\n"
+       "[variables.K]\nlower = 0.1\nupper = 0.9\n",
+       "is not a session directory"},
+      {"source = \"simulated\"\n[variables.K_d_nm_per_deg]\nlower = 1\nupper = 90\n", "device range"},
+      {"source = \"logged\"\n[logged]\nsessions = [\"/no/such/session\"]\n"
+       "[variables.equilibrium_offset_deg]\nlower = -2\nupper = 2\n",
+       "variables.equilibrium_offset_deg: source = logged cannot tune it"},
+      {"source = \"simulated\"\n[variables.equilibrium_offset_deg]\nlower = -12\nupper = 2\n",
+       "device range"},
+      {"source = \"simulated\"\n", "variables"},
+      {"source = \"magic\"\n", "not one of"},
+      {"terrains = [\"soft\"]\n", "'soft'"},
+      {"evaluations = [\n", "job.toml:"},
+  };
+  for (const Case& c : cases) {
+    const std::string error = ErrorOf(c.job);
+    EXPECT_NE(error.find(c.message), std::string::npos) << "expected '" << c.message << "' in: " << error;
+  }
 }
 
 TEST(TuneJobTest, SyntheticJobFindsTheKnownOptimum) {
