@@ -10,7 +10,10 @@
 // (plus `extra_points_per_iteration` geometry points around it, evaluated in
 // parallel), and moves the centre only if the refitted model agrees that the
 // candidate is better. The model averages noise that raw finite differences
-// would amplify, so Ipopt never sees a noisy gradient.
+// would amplify, so Ipopt never sees a noisy gradient. An evaluation marked
+// infeasible (a fall) enters no model, a step onto one is refused, and the
+// final minimiser is sought no farther than halfway from the centre to the
+// nearest one.
 //
 // All proposals are a deterministic function of the evaluations, so a job
 // resumed from its EvaluationStore asks for the same points and ends at the
