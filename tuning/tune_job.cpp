@@ -25,8 +25,15 @@ using nlohmann::json;
 
 namespace {
 
-const std::set<std::string> kVariableNames = {"K_d_nm_per_deg", "K", "B_d_nms_per_deg",
-                                              "equilibrium_offset_deg"};
+// The tuning variables, in the order a job's vector holds them.
+const std::vector<std::string> kVariableNames = {"K_d_nm_per_deg", "K", "B_d_nms_per_deg",
+                                                 "equilibrium_offset_deg"};
+
+std::string VariableList() {
+  std::string list;
+  for (const auto& n : kVariableNames) list += (list.empty() ? "" : ", ") + n;
+  return list;
+}
 
 // Device ranges (controllers/ safety limits speak N·m/rad; these are the
 // same limits in the file units).
@@ -202,9 +209,9 @@ TuneJob ParseTuneJob(const std::string& text, const fs::path& origin) {
   const toml::table* vars = Table(root, "variables", origin);
   if (vars == nullptr || vars->empty()) {
     throw InputError(Where(origin, "variables") +
-                     ": at least one of K_d_nm_per_deg, K, B_d_nms_per_deg is required");
+                     ": at least one of " + VariableList() + " is required");
   }
-  for (const std::string name : {"K_d_nm_per_deg", "K", "B_d_nms_per_deg", "equilibrium_offset_deg"}) {
+  for (const std::string& name : kVariableNames) {
     const toml::table* v = Table(*vars, name, origin);
     if (v == nullptr) continue;
     const std::string prefix = "variables." + name + ".";
@@ -234,10 +241,10 @@ TuneJob ParseTuneJob(const std::string& text, const fs::path& origin) {
     job.variables.push_back(tv);
   }
   for (const auto& [k, v] : *vars) {
-    if (!kVariableNames.count(std::string(k.str()))) {
+    if (std::find(kVariableNames.begin(), kVariableNames.end(), std::string(k.str())) ==
+        kVariableNames.end()) {
       throw InputError(Where(origin, "variables." + std::string(k.str())) +
-                       ": unknown variable (allowed: K_d_nm_per_deg, K, B_d_nms_per_deg, "
-                       "equilibrium_offset_deg)");
+                       ": unknown variable (allowed: " + VariableList() + ")");
     }
   }
   if (const toml::table* w = Table(root, "weights", origin)) {
