@@ -226,6 +226,12 @@ class Runner {
     }
   }
 
+  // Appends `text` to DIR/log.txt: the stages that run in-process (generate,
+  // summary) say there what they did, as the others log their command.
+  void Log(const fs::path& dir, const std::string& text) {
+    std::ofstream(dir / kLogFile, std::ios::app) << text;
+  }
+
   std::vector<StageOutcome>& outcomes() { return outcomes_; }
 
  private:
@@ -384,7 +390,15 @@ std::vector<StageOutcome> RunJob(const RunJobOptions& options) {
     const std::string h = datasets::Fnv1a64Hex(
         version + "generate\n" + TableText(gen) +
         (g.sim_config.empty() ? std::string() : "sim_config=" + HashPath(g.sim_config)));
-    r.Stage("generate", h, [&](const fs::path& dir) { GenerateSessions(g, dir); });
+    r.Stage("generate", h, [&](const fs::path& dir) {
+      GenerateSessions(g, dir);
+      std::string text = "generated in-process (source " + g.source + ", seed " +
+                         std::to_string(g.seed) + ", " + std::to_string(g.strides) +
+                         " strides" + (g.sim_config.empty() ? "" : ", base " + g.sim_config.string()) +
+                         "):\n";
+      for (const auto& s : ListSessions(dir)) text += "  " + s.filename().string() + "\n";
+      r.Log(dir, text);
+    });
     if (listed_sessions.empty()) sessions = ListSessions(o.out_dir / "generate");
     sessions_hash = h;
   }
@@ -563,6 +577,7 @@ std::vector<StageOutcome> RunJob(const RunJobOptions& options) {
     r.Stage("summary", h, [&](const fs::path& dir) {
       const nlohmann::json result = nlohmann::json::parse(datasets::ReadFile(tune_out / "result.json"));
       datasets::WriteFileAtomic(dir / "summary.md", Summary(result));
+      r.Log(dir, "summary.md written in-process from " + (tune_out / "result.json").string() + "\n");
     });
   }
   return r.outcomes();

@@ -14,6 +14,7 @@
 
 #include "controllers/parameter_block.h"
 #include "controllers/tibia_controller.h"
+#include "tests/realdata.h"
 
 namespace ankletune::controllers {
 namespace {
@@ -42,10 +43,11 @@ int Column(const std::vector<std::string>& header, const std::string& name) {
 }
 
 TEST(TibiaRealData, HeelStrikeFallsOnARepeatableGaitPercent) {
-  const std::string dir = ANKLETUNE_REALDATA_DIR;
-  std::ifstream data(dir + "/moore2013_UnpertPre_data.csv");
-  std::ifstream events(dir + "/moore2013_UnpertPre_event.csv");
-  if (!data || !events) GTEST_SKIP() << "real data not found in " << dir;
+  ANKLETUNE_REQUIRE_REALDATA(test::RealDataFile("moore2013_UnpertPre_data.csv"));
+  ANKLETUNE_REQUIRE_REALDATA(test::RealDataFile("moore2013_UnpertPre_event.csv"));
+  std::ifstream data(test::RealDataFile("moore2013_UnpertPre_data.csv"));
+  std::ifstream events(test::RealDataFile("moore2013_UnpertPre_event.csv"));
+  ASSERT_TRUE(data && events);
 
   std::string line;
   std::getline(data, line);

@@ -14,6 +14,7 @@
 
 #include "datasets/input_error.h"
 #include "tests/datasets/c3d_test_writer.h"
+#include "tests/realdata.h"
 
 namespace ankletune::datasets::c3d {
 namespace {
@@ -300,7 +301,7 @@ std::filesystem::path RealFile(const char* name) {
 
 TEST(C3dRealData, PlugInGaitOverground) {
   const auto path = RealFile("PiG_Motion3_FF.c3d");
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "real recording absent: " << path;
+  ANKLETUNE_REQUIRE_REALDATA(path);
   const File f = ReadC3d(path);
   EXPECT_EQ(f.processor, Processor::kIntel);
   EXPECT_TRUE(f.float_storage);
@@ -332,7 +333,7 @@ TEST(C3dRealData, PlugInGaitOverground) {
 
 TEST(C3dRealData, TreadmillWithEvents) {
   const auto path = RealFile("gaitalytics_treadmill_events.c3d");
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "real recording absent: " << path;
+  ANKLETUNE_REQUIRE_REALDATA(path);
   const File f = ReadC3d(path);
   EXPECT_EQ(f.events.size(), 43u);
   EXPECT_GE(f.PointIndex("LASIS"), 0);

@@ -12,6 +12,7 @@
 
 #include "datasets/input_error.h"
 #include "tests/datasets/c3d_test_writer.h"
+#include "tests/realdata.h"
 
 namespace ankletune::datasets {
 namespace {
@@ -239,7 +240,7 @@ TEST(ForcePlate, BadGeometryNamesTheParameter) {
 // Real recordings: the CoP of every loaded frame lies on the plate.
 void ExpectCopOnPlates(const char* name, double min_loaded_fraction) {
   const auto path = std::filesystem::path(ANKLETUNE_REALDATA_DIR) / name;
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "real recording absent: " << path;
+  ANKLETUNE_REQUIRE_REALDATA(path);
   const auto file = c3d::ReadC3d(path);
   ForcePlateOptions options;
   options.min_vertical_force_n = 50.0;

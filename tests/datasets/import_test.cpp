@@ -17,6 +17,7 @@
 #include "datasets/session_io.h"
 #include "datasets/units.h"
 #include "tests/datasets/c3d_test_writer.h"
+#include "tests/realdata.h"
 
 namespace ankletune::datasets {
 namespace {
@@ -314,7 +315,7 @@ std::filesystem::path Map(const char* name) {
 
 TEST(ImportRealData, PlugInGaitOvergroundRoundTrip) {
   const auto path = Real("PiG_Motion3_FF.c3d");
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "real recording absent: " << path;
+  ANKLETUNE_REQUIRE_REALDATA(path);
   ImportReport report;
   const Session s = ImportRecording(path, ReadImportMap(Map("pig_overground.toml")), &report);
   EXPECT_EQ(report.axes, "ml=+x ap=+y vt=+z");
@@ -339,7 +340,7 @@ TEST(ImportRealData, PlugInGaitOvergroundRoundTrip) {
 
 TEST(ImportRealData, TreadmillBothFeetContactsLeftOut) {
   const auto path = Real("gaitalytics_treadmill_events.c3d");
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "real recording absent: " << path;
+  ANKLETUNE_REQUIRE_REALDATA(path);
   ImportReport report;
   const Session s = ImportRecording(path, ReadImportMap(Map("gaitalytics_treadmill.toml")), &report);
   // The subject walks towards lab -y on the belts.
@@ -360,7 +361,7 @@ TEST(ImportRealData, TreadmillBothFeetContactsLeftOut) {
 
 TEST(ImportRealData, MooreTreadmillCsv) {
   const auto path = Real("moore2013_UnpertPre_data.csv");
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << "real recording absent: " << path;
+  ANKLETUNE_REQUIRE_REALDATA(path);
   ImportReport report;
   const Session s = ImportRecording(path, ReadImportMap(Map("moore2013_treadmill.toml")), &report);
   EXPECT_EQ(s.markers.size(), 6001u);

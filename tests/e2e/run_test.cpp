@@ -99,7 +99,11 @@ TEST_F(RunJobTest, ChainsCachesAndRerunsOnlyDownstreamStages) {
   for (const auto& s : kStages) {
     EXPECT_TRUE(Has(first.output, s + ": ran")) << s << "\n" << first.output;
     EXPECT_TRUE(fs::exists(out / s / "stamp.txt")) << s;
+    // README: every stage directory says what it ran, in-process stages too.
+    ASSERT_TRUE(fs::exists(out / s / "log.txt")) << s;
+    EXPECT_FALSE(datasets::ReadFile(out / s / "log.txt").empty()) << s;
   }
+  EXPECT_TRUE(Has(datasets::ReadFile(out / "generate" / "log.txt"), "tc_"));
 
   // The report opens with the job's title and embeds its figures.
   const std::string html = datasets::ReadFile(out / "report" / "out" / "report.html");

@@ -18,6 +18,7 @@
 #include "gait/lyapunov.h"
 #include "gait/signal.h"
 #include "gait/stride_normalise.h"
+#include "tests/realdata.h"
 
 namespace ankletune::gait {
 namespace {
@@ -26,9 +27,8 @@ TEST(LyapunovRealData, Moore2013ComDelayAndDimension) {
   const std::filesystem::path dir = ANKLETUNE_REALDATA_DIR;
   const auto data = dir / "moore2013_UnpertPre_data.csv";
   const auto events = dir / "moore2013_UnpertPre_event.csv";
-  if (!std::filesystem::exists(data) || !std::filesystem::exists(events)) {
-    GTEST_SKIP() << "real walking data not found in " << dir;
-  }
+  ANKLETUNE_REQUIRE_REALDATA(data);
+  ANKLETUNE_REQUIRE_REALDATA(events);
   const datasets::CsvTable t = datasets::ReadCsv(data);
   const datasets::CsvTable e = datasets::ReadCsv(events);
   const std::vector<double>& time = t.Column("time");

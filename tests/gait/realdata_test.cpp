@@ -40,6 +40,7 @@
 #include "gait/lyapunov.h"
 #include "gait/stability.h"
 #include "gait/stride_normalise.h"
+#include "tests/realdata.h"
 
 namespace ankletune {
 namespace {
@@ -87,10 +88,7 @@ Imported Import(const char* file, const char* map, datasets::ImportOptions optio
   return out;
 }
 
-#define SKIP_IF_ABSENT(file)                                                     \
-  if (!std::filesystem::exists(Real(file))) {                                     \
-    GTEST_SKIP() << "real recording absent: " << Real(file);                      \
-  }
+#define SKIP_IF_ABSENT(file) ANKLETUNE_REQUIRE_REALDATA(Real(file))
 
 std::vector<double> Recorded(const Session& s, Side side, EventKind kind) {
   std::vector<double> t;

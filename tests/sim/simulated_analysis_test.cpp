@@ -20,6 +20,7 @@
 #include "gait/analysis.h"
 #include "ident/quasi_stiffness.h"
 #include "sim/simulate.h"
+#include "tests/realdata.h"
 
 namespace ankletune::sim {
 namespace {
@@ -252,6 +253,7 @@ TEST(SimulatedAnalysis, AdmittanceQuasiStiffnessTracksKd) {
 }
 
 TEST(SimulatedAnalysis, LyapunovExponentsAreThoseOfARealWalker) {
+  ANKLETUNE_REQUIRE_REALDATA(test::RealDataFile("moore2013_UnpertPre_data.csv"));
   CheckLyapunovExponentsAreThoseOfARealWalker();
 }
 
