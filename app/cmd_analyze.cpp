@@ -23,6 +23,7 @@
 #include "datasets/atomic_file.h"
 #include "datasets/content_hash.h"
 #include "datasets/input_error.h"
+#include "datasets/output_guard.h"
 #include "datasets/session_io.h"
 #include "gait/analysis.h"
 #include "ident/quasi_stiffness.h"
@@ -38,6 +39,7 @@ struct AnalyzeArgs {
   size_t keep = 175;
   size_t bootstrap = 200;
   bool no_stability = false;
+  bool force = false;
   std::string lyapunov_normalisation = "run";
 };
 
@@ -46,6 +48,7 @@ void Run(const AnalyzeArgs& a) {
   if (!std::filesystem::is_directory(dir)) {
     throw datasets::InputError(a.session + ": not a session directory");
   }
+  datasets::OutputGuard(a.force).Input(dir, "session").OutputDirectory("--out", a.out).Check();
   const datasets::Session session = datasets::ReadSession(dir);
 
   gait::AnalysisOptions options;
@@ -188,6 +191,7 @@ void Setup(CLI::App& root) {
                   "(the strides' whole span resampled uniformly, the paper's) or stride (every "
                   "stride to the same number of samples)")
       ->capture_default_str();
+  cmd->add_flag("--force", args->force, "replace an existing output directory even if it holds files no ankletune command wrote");
   cmd->callback([args] { Run(*args); });
 }
 

@@ -18,6 +18,7 @@
 #include "datasets/atomic_file.h"
 #include "datasets/content_hash.h"
 #include "datasets/input_error.h"
+#include "datasets/output_guard.h"
 #include "datasets/session_io.h"
 #include "gait/analysis.h"
 #include "gait/compare.h"
@@ -34,6 +35,7 @@ struct CompareArgs {
   double alpha = 0.01;
   std::string lyapunov_normalisation = "run";
   bool quiet = false;
+  bool force = false;
 };
 
 gait::Trial Load(const std::string& path, const CompareArgs& a,
@@ -65,6 +67,10 @@ gait::Trial Load(const std::string& path, const CompareArgs& a,
 }
 
 void Run(const CompareArgs& a) {
+  datasets::OutputGuard guard(a.force);
+  for (const auto& s : a.sessions) guard.Input(s, "session");
+  for (const auto& b : a.baselines) guard.Input(b, "--baseline");
+  guard.OutputDirectory("--out", a.out).Check();
   const gait::TimeNormalisation normalisation =
       gait::ParseTimeNormalisation(a.lyapunov_normalisation, "--lyapunov-normalisation");
   std::vector<gait::Trial> baselines, trials;
@@ -100,6 +106,7 @@ void Setup(CLI::App& root) {
                   "time normalisation before the Lyapunov exponents: run (the paper's) or stride")
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", args->quiet, "print nothing on success");
+  cmd->add_flag("--force", args->force, "replace an existing output directory even if it holds files no ankletune command wrote");
   cmd->callback([args] { Run(*args); });
 }
 

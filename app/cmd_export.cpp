@@ -11,6 +11,7 @@
 #include "ankletune_version.h"
 #include "app/command.h"
 #include "datasets/atomic_file.h"
+#include "datasets/output_guard.h"
 #include "deploy/export_options.h"
 #include "deploy/parameter_set.h"
 #include "ident/lut_io.h"
@@ -34,6 +35,12 @@ void AddOptional(CLI::App* cmd, const std::string& name, std::optional<T>* targe
 }
 
 void Run(const ExportArgs& a) {
+  datasets::OutputGuard()
+      .Input(a.source, "source")
+      .Input(a.params, "--params")
+      .Input(a.tuning, "--tuning")
+      .OutputFile("--out", a.out)
+      .Check();
   const std::string text = datasets::ReadFile(a.source);
   deploy::ParameterSet set;
   if (text.find("\"ankletune-lut\"") != std::string::npos) {

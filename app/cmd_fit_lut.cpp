@@ -10,6 +10,7 @@
 
 #include "app/command.h"
 #include "datasets/input_error.h"
+#include "datasets/output_guard.h"
 #include "datasets/sweep_io.h"
 #include "ident/lut_fit.h"
 #include "ident/lut_io.h"
@@ -24,6 +25,7 @@ struct FitLutArgs {
   std::string robust = "huber";
   std::string branch = "mean";
   bool verbose = false;
+  bool force = false;
 };
 
 void ParseGrid(const std::string& text, ident::LutFitOptions* o) {
@@ -38,6 +40,9 @@ void ParseGrid(const std::string& text, ident::LutFitOptions* o) {
 }
 
 void Run(const FitLutArgs& a) {
+  datasets::OutputGuard guard(a.force);
+  for (const auto& s : a.sweeps) guard.Input(s, "sweep");
+  guard.OutputDirectory("--out", a.out).Check();
   ident::LutFitOptions options;
   ParseGrid(a.grid, &options);
   if (a.robust == "huber") {
@@ -96,6 +101,7 @@ void Setup(CLI::App& root) {
   cmd->add_option("--branch", args->branch, "exported branch: mean, loading or unloading")
       ->capture_default_str();
   cmd->add_flag("-v,--verbose", args->verbose, "print Ceres' iteration summaries");
+  cmd->add_flag("--force", args->force, "replace an existing output directory even if it holds files no ankletune command wrote");
   cmd->callback([args] { Run(*args); });
 }
 

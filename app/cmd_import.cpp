@@ -15,6 +15,7 @@
 #include "datasets/content_hash.h"
 #include "datasets/import.h"
 #include "datasets/input_error.h"
+#include "datasets/output_guard.h"
 #include "datasets/session_io.h"
 
 namespace ankletune::app {
@@ -27,6 +28,7 @@ struct ImportArgs {
   std::string ankle_side;
   std::string report;
   bool quiet = false;
+  bool force = false;
 };
 
 nlohmann::json ReportJson(const datasets::ImportReport& r, const ImportArgs& a) {
@@ -71,7 +73,14 @@ void Setup(CLI::App& root) {
       ->check(CLI::IsMember({"left", "right"}));
   cmd->add_option("--report", args->report, "also write the import report as JSON here");
   cmd->add_flag("-q,--quiet", args->quiet, "print nothing on success");
+  cmd->add_flag("--force", args->force, "replace an existing output directory even if it holds files no ankletune command wrote");
   cmd->callback([args] {
+    datasets::OutputGuard(args->force)
+        .Input(args->input, "recording")
+        .Input(args->map, "--map")
+        .OutputDirectory("--out", args->out)
+        .OutputFile("--report", args->report)
+        .Check();
     const datasets::ImportMap map = datasets::ReadImportMap(args->map);
     datasets::ImportOptions options;
     if (args->ankle_side == "left") options.ankle_side = datasets::Side::kLeft;

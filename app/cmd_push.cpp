@@ -9,6 +9,7 @@
 #include <string>
 
 #include "app/command.h"
+#include "datasets/output_guard.h"
 #include "deploy/push_file.h"
 #include "deploy/push_progress.h"
 #include "deploy/transport_session.h"
@@ -30,6 +31,11 @@ void Run(const PushArgs& a) {
   if (a.bus.iface.empty() && a.bus.replay_path.empty()) {
     throw std::invalid_argument("--iface (e.g. can0, vcan0 or sim) or --replay is required");
   }
+  datasets::OutputGuard()
+      .Input(a.file, "parameter file")
+      .Input(a.bus.replay_path, "--replay")
+      .OutputFile("--log", a.bus.log_path)
+      .Check();
   // Parse and validate first: a bad file never reaches the bus.
   const deploy::ParameterSet set = deploy::ReadParameterSet(a.file);
   deploy::TransportRequest request = a.bus;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "app/command.h"
+#include "datasets/output_guard.h"
 #include "reports/report.h"
 #include "reports/result_set.h"
 
@@ -18,9 +19,13 @@ struct ReportArgs {
   std::vector<std::string> dirs;
   std::string out;
   reports::ReportOptions options;
+  bool force = false;
 };
 
 void Run(const ReportArgs& a) {
+  datasets::OutputGuard guard(a.force);
+  for (const auto& d : a.dirs) guard.Input(d, "result directory");
+  guard.OutputDirectory("--out", a.out).Check();
   std::vector<reports::ResultDir> results;
   for (const auto& d : a.dirs) results.push_back(reports::DetectResults(d));
   const reports::ReportContent c = reports::WriteReport(results, a.out, a.options);
@@ -37,6 +42,7 @@ void Setup(CLI::App& root) {
   cmd->add_option("--out", args->out, "output directory (replaced atomically)")->required();
   cmd->add_option("--alpha", args->options.alpha, "significance level for the asterisk (default 0.01)");
   cmd->add_option("--title", args->options.title, "report title");
+  cmd->add_flag("--force", args->force, "replace an existing output directory even if it holds files no ankletune command wrote");
   cmd->callback([args] { Run(*args); });
 }
 

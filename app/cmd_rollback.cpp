@@ -7,6 +7,7 @@
 #include <string>
 
 #include "app/command.h"
+#include "datasets/output_guard.h"
 #include "deploy/can_host.h"
 #include "deploy/transport_session.h"
 
@@ -37,6 +38,10 @@ void Setup(CLI::App& root) {
     if (args->bus.iface.empty() && args->bus.replay_path.empty()) {
       throw std::invalid_argument("--iface (e.g. can0, vcan0 or sim) or --replay is required");
     }
+    datasets::OutputGuard()
+        .Input(args->bus.replay_path, "--replay")
+        .OutputFile("--log", args->bus.log_path)
+        .Check();
     deploy::TransportRequest request = args->bus;
     request.node = static_cast<uint8_t>(args->node);
     deploy::TransportSession session(request);

@@ -13,6 +13,7 @@
 #include "app/command.h"
 #include "datasets/atomic_file.h"
 #include "datasets/content_hash.h"
+#include "datasets/output_guard.h"
 #include "datasets/session_io.h"
 #include "sim/simulate.h"
 
@@ -23,6 +24,7 @@ struct SimulateArgs {
   std::string config;
   std::string out;
   bool quiet = false;
+  bool force = false;
 };
 
 std::string SummaryJson(const sim::SimulationSummary& s, const std::string& config_path,
@@ -57,8 +59,14 @@ void Setup(CLI::App& root) {
   cmd->add_option("config", args->config, "simulation config (.toml)")->required();
   cmd->add_option("--out", args->out, "session directory to write")->required();
   cmd->add_flag("--quiet", args->quiet, "no progress line");
+  cmd->add_flag("--force", args->force, "replace an existing output directory even if it holds files no ankletune command wrote");
   cmd->callback([args] {
     // Everything is validated here, before the simulation starts.
+    datasets::OutputGuard(args->force)
+        .Input(args->config, "config")
+        .OutputDirectory("--out", args->out)
+        .OutputFile("summary", args->out + ".summary.json")
+        .Check();
     const sim::SimulationConfig config = sim::LoadSimulationConfig(args->config);
     const std::string config_text = datasets::ReadFile(args->config);
     sim::ProgressCallback progress;

@@ -11,6 +11,7 @@
 #include "app/command.h"
 #include "app/tune_params.h"
 #include "datasets/input_error.h"
+#include "datasets/output_guard.h"
 #include "tuning/sim_rollout.h"
 #include "tuning/tune_job.h"
 
@@ -48,6 +49,10 @@ void Setup(CLI::App& root) {
   cmd->add_flag("-q,--quiet", args->quiet, "no progress line");
   cmd->callback([args] {
     const tuning::TuneJob job = tuning::ReadTuneJob(args->job);
+    datasets::OutputGuard guard;
+    guard.Input(args->job, "job");
+    for (const auto& s : job.logged_sessions) guard.Input(s, "session");
+    guard.OutputDirectoryKeepingFiles("--out", args->out).Check();
     tuning::TuneRunOptions options;
     options.out_dir = args->out;
     options.threads = args->threads;

@@ -21,6 +21,7 @@
 #include "datasets/atomic_file.h"
 #include "datasets/content_hash.h"
 #include "datasets/input_error.h"
+#include "datasets/output_guard.h"
 #include "datasets/session_io.h"
 #include "datasets/units.h"
 #include "sim/simulation_config.h"
@@ -170,12 +171,26 @@ class Runner {
     if (!o_.force && old == hash + "\n") {
       s.cached = true;
     } else {
+      // A stage directory is this command's own; anything else there is the
+      // user's and is not deleted.
+      const std::vector<std::string> foreign = datasets::ForeignFiles(dir);
+      if (!foreign.empty()) {
+        throw InputError(dir.string() + " holds " + std::to_string(foreign.size()) +
+                         " file(s) no ankletune run wrote there (" + foreign.front() +
+                         (foreign.size() > 1 ? ", ..." : "") +
+                         "): refusing to replace it; move them or choose another --out");
+      }
       fs::remove_all(dir);
       fs::create_directories(dir);
+      // Claims the whole stage tree until it is done, so a killed stage is
+      // still recognised as ours next time.
+      datasets::WriteFileAtomic(dir / datasets::kManifestName,
+                                "ankletune run stage " + name + " (being written)\n*\n");
       if (o_.print) o_.print(name + ": running");
       current_ = name;
       body(dir);
       datasets::WriteFileAtomic(stamp, hash + "\n");
+      datasets::WriteFileAtomic(dir / datasets::kManifestName, datasets::ManifestFor(dir));
     }
     s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (o_.print) {
@@ -379,6 +394,14 @@ std::vector<StageOutcome> RunJob(const RunJobOptions& options) {
     throw InputError(job.string() + ": [export] needs [tune] and [push] needs [export]");
   }
 
+  {
+    datasets::OutputGuard guard;
+    guard.Input(o.job_file, "job");
+    for (const auto& s : sweeps) guard.Input(s, "fit_lut.sweeps");
+    for (const auto& s : listed_sessions) guard.Input(s, "analyze.sessions");
+    if (!g.sim_config.empty()) guard.Input(g.sim_config, "generate.sim_config");
+    guard.OutputDirectoryKeepingFiles("--out", o.out_dir).Check();
+  }
   Runner r(o);
   fs::create_directories(o.out_dir);
   const std::string version = "ankletune run 1\n";

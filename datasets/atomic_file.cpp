@@ -10,6 +10,7 @@
 #include <system_error>
 
 #include "datasets/input_error.h"
+#include "datasets/output_guard.h"
 
 namespace ankletune::datasets {
 namespace fs = std::filesystem;
@@ -88,6 +89,9 @@ AtomicDirectory::~AtomicDirectory() {
 }
 
 void AtomicDirectory::Commit() {
+  // The manifest lets the next run (datasets/output_guard.h) tell this
+  // directory from one holding the user's own files.
+  WriteFileAtomic(staging_ / kManifestName, ManifestFor(staging_));
   std::error_code ec;
   const fs::path old = target_.string() + ".old." + std::to_string(::getpid());
   const bool had_target = fs::exists(target_);

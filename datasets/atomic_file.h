@@ -21,7 +21,10 @@ std::string ReadFile(const std::filesystem::path& path);
 
 // A directory built under a temporary name and renamed into place by
 // Commit(). If destroyed without Commit(), the temporary tree is removed.
-// An existing target directory is replaced only at Commit().
+// An existing target directory is replaced only at Commit(), which also
+// writes the manifest (kManifestName) listing every file of the tree;
+// whether the target may be replaced at all is OutputGuard's decision,
+// taken before the command runs (datasets/output_guard.h).
 class AtomicDirectory {
  public:
   explicit AtomicDirectory(std::filesystem::path target);
