@@ -87,14 +87,24 @@ void Setup(CLI::App& root) {
     if (args->ankle_side == "right") options.ankle_side = datasets::Side::kRight;
     datasets::ImportReport report;
     const datasets::Session session = datasets::ImportRecording(args->input, map, &report, options);
-    datasets::WriteSession(args->out, session);
-    // The written session must read back as it will be read for analysis;
-    // say so plainly when the reader refuses part of it.
-    std::string read_back_error;
-    try {
-      datasets::ReadSession(args->out);
-    } catch (const datasets::InputError& e) {
-      read_back_error = e.what();
+    // The session must read back as it will be read for analysis (the same
+    // finite, plausible numbers): it is checked in the staging tree and only
+    // then put in place, so a refused import leaves --out as it was.
+    {
+      datasets::AtomicDirectory out(args->out);
+      datasets::WriteSession(out.staging(), session);
+      try {
+        datasets::ReadSession(out.staging());
+      } catch (const datasets::InputError& e) {
+        std::string why = e.what();
+        const std::string staging = out.staging().string();
+        for (size_t at = why.find(staging); at != std::string::npos; at = why.find(staging)) {
+          why.replace(at, staging.size(), args->out);
+        }
+        throw datasets::InputError(args->input + ": the imported session would not read back, "
+                                   "nothing written: " + why);
+      }
+      out.Commit();
     }
     if (!args->report.empty()) {
       datasets::WriteFileAtomic(args->report, ReportJson(report, *args).dump(2) + "\n");
@@ -104,10 +114,6 @@ void Setup(CLI::App& root) {
                   args->input.c_str(), args->out.c_str(), session.markers.size(),
                   session.meta.marker_rate_hz, session.recorded_events.size());
       std::fputs(report.Summary().c_str(), stdout);
-    }
-    if (!read_back_error.empty()) {
-      std::fprintf(stderr, "ankletune import: warning: %s does not read back: %s\n",
-                   args->out.c_str(), read_back_error.c_str());
     }
   });
 }

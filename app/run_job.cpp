@@ -21,6 +21,7 @@
 #include "datasets/atomic_file.h"
 #include "datasets/content_hash.h"
 #include "datasets/input_error.h"
+#include "datasets/number_rule.h"
 #include "datasets/output_guard.h"
 #include "datasets/session_io.h"
 #include "datasets/units.h"
@@ -112,6 +113,10 @@ T Value(const toml::table& t, const std::string& key, const fs::path& job, const
   if (n == nullptr) return fallback;
   const auto v = n->value<T>();
   if (!v) throw InputError(Where(job, table + "." + key) + ": wrong type");
+  if constexpr (std::is_floating_point_v<T>) {
+    datasets::RequireNumber(*v, {}, Where(job, table + "." + key), "value",
+                            datasets::PlausibleRangeOf(key));
+  }
   return *v;
 }
 

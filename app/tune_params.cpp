@@ -22,6 +22,7 @@ void WriteTunedParameters(const tuning::TuneJob& job, const nlohmann::json& resu
   char stamp[32];
   std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
 
+  tuning::ThrowIfEveryEvaluationFailed(result);  // the "optimum" is the start point
   tuning::ThrowIfTunedSetFell(result);  // such a set goes to no device
   for (size_t i = 0; i < runs.size(); ++i) {
     const auto& run = runs[i];

@@ -61,6 +61,12 @@ void WriteFileAtomic(const fs::path& path, std::string_view content) {
 }
 
 std::string ReadFile(const fs::path& path) {
+  std::error_code ec;
+  // An ifstream opens a directory and reads it as empty: the reader after it
+  // would then blame the content ("missing table [subject]").
+  if (fs::is_directory(path, ec)) {
+    throw InputError(path.string() + ": is a directory, expected a file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw InputError(path.string() + ": cannot open file (" +

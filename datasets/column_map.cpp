@@ -8,6 +8,7 @@
 
 #include "datasets/atomic_file.h"
 #include "datasets/input_error.h"
+#include "datasets/number_rule.h"
 #include "datasets/units.h"
 
 namespace ankletune::datasets {
@@ -44,7 +45,12 @@ class MapParser {
     Fail(&n, key, "expected a string");
   }
   double Number(const toml::node& n, const std::string& key) const {
-    if (n.is_integer() || n.is_floating_point()) return *n.value<double>();
+    if (n.is_integer() || n.is_floating_point()) {
+      const double v = *n.value<double>();
+      const std::string problem = NumberProblem(v, PlausibleRangeOf(key));
+      if (!problem.empty()) Fail(&n, key, CompactNumber(v) + " " + problem);
+      return v;
+    }
     Fail(&n, key, "expected a number");
   }
   const toml::table& Table(const toml::node& n, const std::string& key) const {
@@ -184,7 +190,7 @@ ImportMap ParseImportMap(const std::string& toml_text, const std::string& name) 
   if (const toml::node* n = root.get("notes")) m.notes = p.String(*n, "notes");
   if (const toml::node* n = root.get("speed_m_per_s")) {
     const double v = p.Number(*n, "speed_m_per_s");
-    if (!(v > 0.0 && v < 5.0)) p.Fail(n, "speed_m_per_s", std::to_string(v) + ", expected in (0, 5) m/s");
+    if (!(v > 0.0 && v < 5.0)) p.Fail(n, "speed_m_per_s", CompactNumber(v) + ", expected in (0, 5) m/s");
     m.speed_m_per_s = v;
   }
 
@@ -198,14 +204,14 @@ ImportMap ParseImportMap(const std::string& toml_text, const std::string& name) 
     if (const toml::node* v = t.get("mass_kg")) {
       m.subject.mass_kg = p.Number(*v, "subject.mass_kg");
       if (!(m.subject.mass_kg > 10.0 && m.subject.mass_kg < 300.0)) {
-        p.Fail(v, "subject.mass_kg", std::to_string(m.subject.mass_kg) + ", expected 10..300 kg");
+        p.Fail(v, "subject.mass_kg", CompactNumber(m.subject.mass_kg) + ", expected 10..300 kg");
       }
       m.mass_given = true;
     }
     if (const toml::node* v = t.get("leg_length_m")) {
       m.subject.leg_length_m = p.Number(*v, "subject.leg_length_m");
       if (!(m.subject.leg_length_m > 0.3 && m.subject.leg_length_m < 1.5)) {
-        p.Fail(v, "subject.leg_length_m", std::to_string(m.subject.leg_length_m) + ", expected 0.3..1.5 m");
+        p.Fail(v, "subject.leg_length_m", CompactNumber(m.subject.leg_length_m) + ", expected 0.3..1.5 m");
       }
       m.leg_length_given = true;
     }
@@ -266,7 +272,7 @@ ImportMap ParseImportMap(const std::string& toml_text, const std::string& name) 
     if (const toml::node* v = t.get("min_vertical_force_n")) {
       m.min_vertical_force_n = p.Number(*v, "plates.min_vertical_force_n");
       if (!(m.min_vertical_force_n >= 1.0 && m.min_vertical_force_n <= 200.0)) {
-        p.Fail(v, "plates.min_vertical_force_n", std::to_string(m.min_vertical_force_n) + ", expected 1..200 N");
+        p.Fail(v, "plates.min_vertical_force_n", CompactNumber(m.min_vertical_force_n) + ", expected 1..200 N");
       }
     }
     if (const toml::node* v = t.get("feet")) {
@@ -289,7 +295,7 @@ ImportMap ParseImportMap(const std::string& toml_text, const std::string& name) 
     if (const toml::node* v = t.get("max_distance_to_foot_m")) {
       const double d = p.Number(*v, "cop.max_distance_to_foot_m");
       if (!(d > 0.0 && d <= 1.0)) {
-        p.Fail(v, "cop.max_distance_to_foot_m", std::to_string(d) + ", expected in (0, 1] m");
+        p.Fail(v, "cop.max_distance_to_foot_m", CompactNumber(d) + ", expected in (0, 1] m");
       }
       m.max_cop_to_foot_m = d;
     }

@@ -4,11 +4,14 @@
 #include <charconv>
 #include <cstdio>
 #include <cmath>
+#include <cstdlib>
+#include <optional>
 #include <stdexcept>
 #include <system_error>
 
 #include "datasets/atomic_file.h"
 #include "datasets/input_error.h"
+#include "datasets/number_rule.h"
 #include "datasets/session.h"
 
 namespace ankletune::datasets {
@@ -75,6 +78,8 @@ class LineCursor {
 // One read() into a buffer of the file's size: several times faster than
 // streaming through an ifstream for the multi-megabyte marker files.
 std::string ReadWholeFile(const std::filesystem::path& path) {
+  std::error_code dir_ec;
+  if (std::filesystem::is_directory(path, dir_ec)) return ReadFile(path);  // throws, naming it
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) return ReadFile(path);  // throws with the reason
   std::string content;
@@ -141,6 +146,10 @@ void SplitCsvLine(std::string_view line, char delimiter,
 }
 
 int CsvTable::ColumnIndex(const std::string& name) const {
+  if (!index.empty()) {
+    const auto it = index.find(name);
+    return it == index.end() ? -1 : static_cast<int>(it->second);
+  }
   for (size_t i = 0; i < header.size(); ++i) {
     if (header[i] == name) return static_cast<int>(i);
   }
@@ -192,8 +201,21 @@ CsvTable ParseCsv(std::string_view content, const std::string& name,
   if (!have_header) throw InputError(name + ": empty file (expected a header row)");
   table.header_line = cursor.line();
 
+  const auto check_length = [&](std::string_view l, size_t line_no) {
+    if (l.size() > options.max_line_bytes) {
+      throw InputError(name + ":" + std::to_string(line_no) + ": line of " +
+                       std::to_string(l.size()) + " bytes, at most " +
+                       std::to_string(options.max_line_bytes) + " allowed");
+    }
+  };
+  check_length(line, table.header_line);
   std::vector<std::string_view> cells;
   SplitCsvLine(line, options.delimiter, &cells);
+  if (cells.size() > options.max_columns) {
+    throw InputError(name + ":" + std::to_string(table.header_line) + ": header of " +
+                     std::to_string(cells.size()) + " columns, at most " +
+                     std::to_string(options.max_columns) + " allowed");
+  }
   for (const auto cell : cells) table.header.push_back(Unquote(cell));
   // A trailing delimiter (some exports) gives empty names at the end: drop
   // them, and require the matching data cells to be empty.
@@ -206,18 +228,19 @@ CsvTable ParseCsv(std::string_view content, const std::string& name,
       throw InputError(name + ":" + std::to_string(table.header_line) + ": column " +
                        std::to_string(i + 1) + " has an empty name");
     }
-    for (size_t j = 0; j < i; ++j) {
-      if (table.header[j] == table.header[i]) {
-        throw InputError(name + ":" + std::to_string(table.header_line) +
-                         ": duplicated column '" + table.header[i] + "' (columns " +
-                         std::to_string(j + 1) + " and " + std::to_string(i + 1) + ")");
-      }
+    const auto [it, fresh] = table.index.emplace(table.header[i], i);
+    if (!fresh) {
+      throw InputError(name + ":" + std::to_string(table.header_line) +
+                       ": duplicated column '" + table.header[i] + "' (columns " +
+                       std::to_string(it->second + 1) + " and " + std::to_string(i + 1) + ")");
     }
   }
 
   std::vector<char> is_text(width, 0), requires_value(width, options.allow_empty_cells ? 0 : 1);
+  std::vector<std::optional<PlausibleRange>> range(width);
   for (size_t i = 0; i < width; ++i) {
     const std::string& h = table.header[i];
+    range[i] = PlausibleRangeOf(h);
     if (std::find(options.text_columns.begin(), options.text_columns.end(), h) !=
         options.text_columns.end()) {
       is_text[i] = 1;
@@ -240,6 +263,7 @@ CsvTable ParseCsv(std::string_view content, const std::string& name,
     // In a one-column file an empty line is an empty cell, not a blank line.
     if ((width > 1 && IsBlank(line)) || is_comment(line)) continue;
     const size_t line_no = cursor.line();
+    check_length(line, line_no);
     cells.clear();
     SplitCsvLine(line, options.delimiter, &cells);
     while (cells.size() > width && Trim(cells.back()).empty()) cells.pop_back();
@@ -255,7 +279,17 @@ CsvTable ParseCsv(std::string_view content, const std::string& name,
         continue;
       }
       double v = 0.0;
+      const auto where = [&] {
+        return name + ":" + std::to_string(line_no) + ":" + std::to_string(c + 1);
+      };
       if (!ParseCsvNumber(cells[c], &v)) {
+        const std::string text(Trim(cells[c]));
+        // A number too large for a double: the finite-number rule's words.
+        char* end = nullptr;
+        const double big = std::strtod(text.c_str(), &end);
+        if (!text.empty() && end == text.c_str() + text.size()) {
+          RequireNumber(big, text, where(), "column '" + table.header[c] + "'", range[c]);
+        }
         throw InputError(name + ":" + std::to_string(line_no) + ": column '" +
                          table.header[c] + "': '" + std::string(Trim(cells[c])) +
                          "' is not a number");
@@ -263,6 +297,11 @@ CsvTable ParseCsv(std::string_view content, const std::string& name,
       if (requires_value[c] && std::isnan(v)) {
         throw InputError(name + ":" + std::to_string(line_no) + ": column '" +
                          table.header[c] + "': empty cell, expected a number");
+      }
+      if (!std::isnan(v)) {
+        if (!std::isfinite(v) || (range[c] && (v < range[c]->min || v > range[c]->max))) {
+          RequireNumber(v, Trim(cells[c]), where(), "column '" + table.header[c] + "'", range[c]);
+        }
       }
       table.columns[c].push_back(v);
     }

@@ -24,6 +24,7 @@
 #include <map>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 namespace ankletune::datasets {
@@ -43,6 +44,10 @@ struct CsvReadOptions {
   // Columns kept as text (e.g. events.csv "side"); their numeric column is
   // all NaN and their cells are in CsvTable::text.
   std::vector<std::string> text_columns;
+  // Pathological shapes are refused before any cell is parsed: more header
+  // columns than this, or a line longer than max_line_bytes.
+  size_t max_columns = 65536;
+  size_t max_line_bytes = size_t{16} << 20;
 };
 
 struct CsvTable {
@@ -52,6 +57,7 @@ struct CsvTable {
   std::vector<std::vector<double>> columns;  // columns[c][row]; NaN for empty
   std::vector<size_t> line_of_row;           // 1-based file line of each row
   std::map<std::string, std::vector<std::string>> text;  // text_columns only
+  std::unordered_map<std::string, size_t> index;  // header name -> column; ParseCsv fills it
 
   // -1 if absent.
   int ColumnIndex(const std::string& name) const;
@@ -63,9 +69,12 @@ struct CsvTable {
   std::string Where(size_t row) const;
 };
 
-// Reads a whole CSV file. Throws InputError for an unreadable file, an empty
-// or duplicated header name, a row with a different number of cells than the
-// header, a non-numeric cell, or an empty cell where not allowed.
+// Reads a whole CSV file, in time linear in its size. Throws InputError for
+// an unreadable file, an empty or duplicated header name, too many columns or
+// too long a line, a row with a different number of cells than the header, a
+// non-numeric cell, an empty cell where not allowed, or a number that breaks
+// datasets/number_rule.h (infinite; outside the plausible range of the unit
+// its column name ends in) — each naming file:line:column.
 CsvTable ReadCsv(const std::filesystem::path& path, const CsvReadOptions& options = {});
 // The same on text already in memory; `name` is used in messages.
 CsvTable ParseCsv(std::string_view content, const std::string& name,

@@ -507,7 +507,15 @@ PushResult CanHost::Rollback() {
     result.verdict = PushVerdict::kNotApplied;
     result.refused = true;
     result.after = result.before;
-    result.message = "device has no previous set to restore (a push began since the last commit)";
+    // Only a push that began (staged or receiving) overwrites the previous
+    // slot; otherwise the device never had a set committed before this one.
+    const bool push_began =
+        (result.before.flags & (c::kCanReadFlagStaged | c::kCanReadFlagReceiving)) != 0;
+    result.message = push_began
+        ? "device has no previous set to restore (a push began since the last commit and "
+          "its staged set took the previous one's place)"
+        : "device has no previous set to restore: no set was committed before the active one "
+          "(a fresh device, or its only push so far)";
     return result;
   }
   const uint32_t crc = result.before.previous_crc32;

@@ -12,6 +12,7 @@
 
 #include "datasets/atomic_file.h"
 #include "datasets/input_error.h"
+#include "datasets/json_text.h"
 #include "datasets/units.h"
 #include "deploy/parameter_fields.h"
 
@@ -348,12 +349,7 @@ std::string FormatParameterJson(const ParameterSet& set) {
 }
 
 ParameterSet ParseParameterJson(const std::string& text, const std::string& where) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InputError(where + ":" + Where(text, e.byte) + ": not valid JSON (" + e.what() + ")");
-  }
+  const json j = datasets::ParseJsonText(text, where);
   Reader rd(where);
   if (!j.is_object()) rd.Fail("", "expected a JSON object");
   std::set<std::string> allowed = {"format",        "format_version", "schema_version",
@@ -400,6 +396,12 @@ ParameterSet ParseParameterJson(const std::string& text, const std::string& wher
   for (const ScalarField& f : ScalarFields()) {
     const std::string path = std::string(f.group) + ".";
     const double v = rd.Number(rd.Get(j, f.group, ""), f.key, path, f.unit);
+    // Judged in the key's own unit: the N·m/rad a N·m/deg key becomes is not what the user wrote.
+    const double si_max = static_cast<double>(std::numeric_limits<float>::max());
+    if (!(std::fabs(f.from_file(v)) <= si_max)) {
+      rd.Fail(path + f.key, FormatNumber(v) + " " + f.unit + " is outside the float range (±" +
+                                FormatNumber(std::fabs(f.to_file(si_max))) + " " + f.unit + ")");
+    }
     SetScalar(&b, f, rd.Float(f.from_file(v), path + f.key));
   }
   for (const TableSpec& spec : TableSpecs()) {

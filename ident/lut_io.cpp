@@ -9,6 +9,7 @@
 #include "ankletune_version.h"
 #include "datasets/atomic_file.h"
 #include "datasets/input_error.h"
+#include "datasets/json_text.h"
 #include "datasets/units.h"
 #include "ident/fit_report_inversion.h"
 
@@ -314,12 +315,7 @@ struct Reader {
 LutTables LoadLutJson(const std::filesystem::path& path) {
   const std::string text = datasets::ReadFile(path);
   Reader rd{path.string()};
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw InputError(path.string() + ": not valid JSON: " + e.what());
-  }
+  const json j = datasets::ParseJsonText(text, path.string());
   const json& format = rd.Get(j, "format", "");
   if (!format.is_string() || format.get<std::string>() != kFormat)
     rd.Fail("format", std::string("expected '") + kFormat + "', got " + format.dump());

@@ -10,6 +10,7 @@
 #include <toml++/toml.h>
 
 #include "datasets/atomic_file.h"
+#include "datasets/number_rule.h"
 #include "datasets/input_error.h"
 #include "datasets/units.h"
 #include "sim/simulation_config.h"
@@ -34,7 +35,11 @@ class Section {
   double Number(const std::string& key, double fallback) {
     const toml::node* node = Take(key);
     if (!node) return fallback;
-    if (auto v = node->value<double>()) return *v;
+    if (auto v = node->value<double>()) {
+      datasets::RequireNumber(*v, {}, At(file_, *node), name_ + "." + key,
+                              datasets::PlausibleRangeOf(key));
+      return *v;
+    }
     throw InputError(At(file_, *node) + ": " + name_ + "." + key + ": expected a number");
   }
   // A stiffness in kN/m or the string "rigid"; returns N/m (+inf if rigid).

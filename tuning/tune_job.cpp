@@ -14,6 +14,7 @@
 
 #include "ankletune_version.h"
 #include "datasets/atomic_file.h"
+#include "datasets/number_rule.h"
 #include "datasets/input_error.h"
 #include "tuning/logged_surrogate.h"
 #include "tuning/synthetic_cost.h"
@@ -62,7 +63,13 @@ void CheckKeys(const toml::table& t, const std::set<std::string>& allowed, const
 }
 
 double Number(const toml::node& n, const fs::path& origin, const std::string& key) {
-  if (auto v = n.value<double>()) return *v;
+  if (auto v = n.value<double>()) {
+    datasets::RequireNumber(*v, {},
+                            origin.string() + ":" + std::to_string(n.source().begin.line) + ":" +
+                                std::to_string(n.source().begin.column),
+                            key, datasets::PlausibleRangeOf(key));
+    return *v;
+  }
   throw InputError(Where(origin, key) + ": expected a number");
 }
 
@@ -177,6 +184,8 @@ TuneJob ParseTuneJob(const std::string& text, const fs::path& origin) {
       if (auto s = e.value<std::string>()) {
         job.terrains.push_back(*s);
       } else if (auto d = e.value<double>()) {
+        datasets::RequireNumber(*d, {}, Where(origin, "terrains"), "terrain stiffness (kN/m)",
+                                datasets::PlausibleRange{0.0, 1e6, "kN/m"});
         std::ostringstream os;
         os << *d;
         job.terrains.push_back(os.str());
@@ -674,6 +683,24 @@ void ThrowIfTunedSetFell(const json& result) {
     throw std::runtime_error("no parameter file written (" + refused +
                              "; result.json has the history): narrow the bounds or raise "
                              "seeds_per_evaluation");
+  }
+}
+
+void ThrowIfEveryEvaluationFailed(const json& result) {
+  for (const auto& run : result.at("runs")) {
+    if (!run.contains("history") || run["history"].empty()) continue;
+    std::string first_error;
+    bool any_ok = false;
+    for (const auto& e : run["history"]) {
+      any_ok = any_ok || e.value("ok", false);
+      if (first_error.empty()) first_error = e.value("error", std::string());
+    }
+    if (!any_ok) {
+      throw std::runtime_error("no parameter file written: terrain " + run.at("terrains").dump() +
+                               ": all " + std::to_string(run["history"].size()) +
+                               " evaluations failed (first: " + first_error +
+                               "; result.json has the history)");
+    }
   }
 }
 

@@ -130,6 +130,10 @@ nlohmann::json RunTuneJob(const TuneJob& job, const TuneRunOptions& options);
 // seeds missed.
 void ThrowIfTunedSetFell(const nlohmann::json& result);
 
+// Throws std::runtime_error when a run's history holds evaluations and none
+// succeeded (every cost failed): its "optimum" is only the start point.
+void ThrowIfEveryEvaluationFailed(const nlohmann::json& result);
+
 // Maps a parameter vector (job.variables order) to a controller setting.
 ControllerSetting SettingFromVector(const TuneJob& job, const std::vector<double>& x);
 
