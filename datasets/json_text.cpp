@@ -61,9 +61,10 @@ Json ParseJsonText(const std::string& text, const std::string& name) {
   PlaceTrackingParser sax(root);
   Json::sax_parse(text, &sax);
   if (!sax.failed) return root;
-  // The position is just past the offending token.
-  const size_t start =
-      sax.error_position >= sax.error_token.size() ? sax.error_position - sax.error_token.size() : 0;
+  // The position is just past the offending character; an overflowing
+  // number is named from its first digit.
+  const size_t back = sax.error_id == 406 ? sax.error_token.size() : 1;
+  const size_t start = sax.error_position >= back ? sax.error_position - back : 0;
   const std::string where = name + ":" + LineColumn(text, start);
   if (sax.error_id == 406) {
     const double v = std::strtod(sax.error_token.c_str(), nullptr);
