@@ -1,5 +1,6 @@
 // Reading a 10-minute session: markers at 100 Hz x 30 channels (10 markers),
-// prosthesis at 100 Hz, CoP at 65 Hz, events (issue 2: must take < 0.2 s).
+// prosthesis at 100 Hz, CoP at 65 Hz, events (issue 2: must take < 0.2 s);
+// and a CSV header of up to 65536 columns (issue 20: linear).
 //
 //   build/bench/datasets_read_bench --benchmark_min_time=2
 #include <benchmark/benchmark.h>
@@ -58,6 +59,26 @@ void BM_ReadSession(benchmark::State& state) {
   state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * bytes));
   state.counters["marker_frames"] = kDuration_s * 100.0 + 1.0;
 }
+// A header of N columns, then every column looked up by name (as the
+// session readers do): linear in N since the header is indexed (issue 20;
+// 40 000 columns took 2 s before, quadratic). The reader refuses more than
+// CsvReadOptions::max_columns = 65536.
+void BM_ParseWideHeader(benchmark::State& state) {
+  const size_t n = static_cast<size_t>(state.range(0));
+  std::string text;
+  for (size_t i = 0; i < n; ++i) text += (i ? ",c" : "c") + std::to_string(i);
+  text += "\n";
+  for (auto _ : state) {
+    const CsvTable t = ParseCsv(text, "wide.csv");
+    int sum = 0;
+    for (const auto& h : t.header) sum += t.ColumnIndex(h);
+    benchmark::DoNotOptimize(sum);
+  }
+  state.SetComplexityN(static_cast<int64_t>(n));
+}
+BENCHMARK(BM_ParseWideHeader)->RangeMultiplier(4)->Range(1024, 65536)->Complexity(benchmark::oN)
+    ->Unit(benchmark::kMillisecond);
+
 BENCHMARK(BM_ReadSession)->Unit(benchmark::kMillisecond);
 
 void BM_ReadMarkersCsvTable(benchmark::State& state) {

@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -198,6 +199,19 @@ class BadInput : public ::testing::Test {
     EXPECT_EQ(r.exit_code, 1) << r.output;
     EXPECT_NE(r.output.find(": error: "), std::string::npos) << r.output;
     EXPECT_NE(r.output.find(message), std::string::npos) << "expected: " << message << "\n" << r.output;
+    // ANKLETUNE_BAD_INPUT_TABLE=FILE appends the row docs/bad-input.md shows.
+    if (const char* table = std::getenv("ANKLETUNE_BAD_INPUT_TABLE")) {
+      std::string line = r.output.substr(0, r.output.find('\n'));
+      const size_t err = r.output.find("ankletune ");
+      if (err != std::string::npos) {
+        const size_t at = r.output.rfind("ankletune ", r.output.find(": error: "));
+        line = r.output.substr(at, r.output.find('\n', at) - at);
+      }
+      const std::string tmp = work_.string() + "/";
+      for (size_t at = line.find(tmp); at != std::string::npos; at = line.find(tmp)) line.erase(at, tmp.size());
+      std::ofstream(table, std::ios::app) << "| `ankletune " << args << "` | " << r.exit_code << " | "
+                                          << line << " |\n";
+    }
     const auto after = Snapshot(work_);
     for (const auto& [file, hash] : before) {
       const auto it = after.find(file);

@@ -59,7 +59,8 @@ TEST_F(LutIo, WritesExactlyTheFiveFiles) {
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(*dir_ / "out")) names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
-  EXPECT_EQ(names, (std::vector<std::string>{"fit_report.json", "lut.json", "lut1.csv", "lut2.csv", "lut3.csv"}));
+  // and the manifest that marks the directory as this command's (datasets/output_guard.h)
+  EXPECT_EQ(names, (std::vector<std::string>{".ankletune-output", "fit_report.json", "lut.json", "lut1.csv", "lut2.csv", "lut3.csv"}));
 }
 
 TEST_F(LutIo, CsvColumnsAndValues) {
