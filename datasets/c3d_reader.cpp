@@ -10,6 +10,7 @@
 
 #include "datasets/atomic_file.h"
 #include "datasets/input_error.h"
+#include "datasets/number_rule.h"
 #include "datasets/units.h"
 
 namespace ankletune::datasets::c3d {
@@ -469,6 +470,13 @@ File ParseC3d(std::string_view bytes, const std::string& name) {
         if (f.float_storage) raw = static_cast<double>(r.F32(q));
         else if (unsigned_analog) raw = r.U16(q);
         else raw = r.I16(q);
+        // A point may be invalid (a gap), but an analog sample has no such
+        // mark: a non-finite one is a damaged file (datasets/number_rule.h).
+        if (!std::isfinite(raw)) {
+          r.Fail(q, "analog channel " + std::to_string(c + 1) + " '" + f.analog_labels[c] +
+                        "', frame " + std::to_string(fr + f.first_frame) + ": " +
+                        CompactNumber(raw) + " is not finite");
+        }
         f.analog[(fr * samples + s) * channels + c] = (raw - ch_offset[c]) * ch_scale[c] * gen_scale;
       }
     }

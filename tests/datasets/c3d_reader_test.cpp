@@ -5,6 +5,8 @@
 #include "datasets/c3d_reader.h"
 
 #include <gtest/gtest.h>
+
+#include <limits>
 #include <unistd.h>
 
 #include <cmath>
@@ -213,6 +215,20 @@ TEST(C3dErrors, TruncatedDataNamesBytes) {
   EXPECT_NE(e.find("bad.c3d: byte"), std::string::npos) << e;
   EXPECT_NE(e.find("truncated"), std::string::npos) << e;
   EXPECT_NE(e.find("3 frames"), std::string::npos) << e;
+}
+
+// Issue 20: an analog sample has no "invalid" mark as a point has, so a
+// non-finite one (float storage) is refused naming channel and frame.
+TEST(C3dErrors, NonFiniteAnalogSampleNamesChannelAndFrame) {
+  C3dSpec s = SmallSpec(C3dProc::kIntel, true);
+  s.frames[1][9] = std::numeric_limits<double>::infinity();  // frame 12, sample 0, ch1 'EMG'
+  const std::string e = ErrorOf(s.Build());
+  EXPECT_NE(e.find("bad.c3d: byte"), std::string::npos) << e;
+  EXPECT_NE(e.find("analog channel 2 'EMG', frame 12: inf is not finite"), std::string::npos) << e;
+  // A non-finite point is a gap, as the format allows.
+  C3dSpec gap = SmallSpec(C3dProc::kIntel, true);
+  gap.frames[1][0] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(ErrorOf(gap.Build()), "");
 }
 
 TEST(C3dErrors, TruncatedHeader) {
