@@ -170,6 +170,16 @@ class BadInput : public ::testing::Test {
     Write(w / "sim_nan.toml", WithLine(datasets::ReadFile(w / "sim.toml"), "speed_m_per_s",
                                        "speed_m_per_s = nan"));
 
+    // An imported CSV table (the real Moore 2013 recording, when present)
+    // with one cell of COM_x (line 301, column 22) non-finite or 300 digits.
+    const fs::path moore = fs::path(ANKLETUNE_REALDATA_DIR) / "moore2013_UnpertPre_data.csv";
+    if (fs::exists(moore)) {
+      fs::copy_file(fs::path(ANKLETUNE_REALDATA_DIR) / "moore2013_UnpertPre_event.csv",
+                    w / "moore2013_UnpertPre_event.csv");
+      Write(w / "moore_inf.csv", WithCell(moore, 301, 22, "inf"));
+      Write(w / "moore_300.csv", WithCell(moore, 301, 22, "1" + std::string(300, '0')));
+    }
+
     // Class 3: pathological shapes.
     {
       std::string wide;
@@ -289,6 +299,14 @@ TEST_F(BadInput, NonFiniteAndAbsurdNumbersNameFileLineColumn) {
   ExpectRefused("import sweep.csv --map map_big.toml --out o",
                 "subject.mass_kg: -1e+300 is outside the plausible range 0..1000 kg");
   ExpectRefused("simulate sim_nan.toml --out o", "speed_m_per_s: nan is not finite");
+  if (fs::exists(work_ / "moore_inf.csv")) {
+    ExpectRefused("import moore_inf.csv --map map.toml --out o",
+                  "moore_inf.csv:301:22: column 'COM_x': inf is not finite");
+    // The raw column carries no unit; the session it would become does.
+    ExpectRefused("import moore_300.csv --map map.toml --out o",
+                  "the imported session would not read back, nothing written: o/markers.csv:301:3: "
+                  "column 'COM_y_mm': 100000000000... (1e+303) is outside the plausible range");
+  }
 }
 
 TEST_F(BadInput, PathologicalShapesAreRefusedQuickly) {
