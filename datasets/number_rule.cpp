@@ -22,7 +22,7 @@ constexpr SuffixRange kRanges[] = {
     {"_deg_per_s", {-1e4, 1e4, "deg/s"}},
     {"_m_per_s", {-100.0, 100.0, "m/s"}},
     {"_deg", {-720.0, 720.0, "deg"}},
-    {"_mm", {-1e5, 1e5, "mm"}},
+    {"_mm", {-1e6, 1e6, "mm"}},  // a kilometre: an overground walk, not a unit slip
     {"_nm", {-1e4, 1e4, "N·m"}},
     {"_n", {-1e5, 1e5, "N"}},
     {"_hz", {0.0, 1e6, "Hz"}},

@@ -29,7 +29,7 @@ TEST(NumberRule, RangeComesFromTheUnitSuffixLongestFirst) {
   EXPECT_EQ(PlausibleRangeOf("tibia_gyro_deg_per_s")->unit, "deg/s");
   EXPECT_EQ(PlausibleRangeOf("ankle_angle_deg")->unit, "deg");
   EXPECT_EQ(PlausibleRangeOf("k_d_nm_per_deg")->unit, "N·m/deg");
-  EXPECT_EQ(PlausibleRangeOf("LASI_x_mm")->max, 1e5);
+  EXPECT_EQ(PlausibleRangeOf("LASI_x_mm")->max, 1e6);
   EXPECT_EQ(PlausibleRangeOf("moment_nm")->max, 1e4);
   EXPECT_EQ(PlausibleRangeOf("left_force_vt_n")->unit, "N");
   EXPECT_EQ(PlausibleRangeOf("speed_m_per_s")->unit, "m/s");
