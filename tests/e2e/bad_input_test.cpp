@@ -131,6 +131,7 @@ class BadInput : public ::testing::Test {
     Write(w / "run.toml", "[fit_lut]\nsweeps = [\"sweep.csv\"]\n");
     Write(w / "foreign" / "notes.txt", "the user's own notes\n");
     Write(w / "afile", "a file, not a directory\n");
+    Write(w / "runout" / "fit_lut" / "notes.txt", "the user's own notes\n");
     ASSERT_EQ(RunIn(w, "fit-lut sweep.csv --out lut --grid 8x8").exit_code, 0);
     ASSERT_EQ(RunIn(w, "export lut/lut.json --format json --out p.json").exit_code, 0);
     ASSERT_EQ(RunIn(w, "export p.json --format bin --out p.bin").exit_code, 0);
@@ -267,6 +268,8 @@ TEST_F(BadInput, OutputsNeverDestroyInputsOrForeignFiles) {
   ExpectRefused("tune job.toml --out .", "--out '.' contains the job 'job.toml'");
   ExpectRefused("run run.toml --out .", "contains the job 'run.toml'");
   ExpectRefused("run run.toml --out foreign/..", "contains the job 'run.toml'");
+  ExpectRefused("run run.toml --out runout",
+                "runout/fit_lut holds 1 file(s) no ankletune run wrote there (notes.txt)");
 }
 
 TEST_F(BadInput, NonFiniteAndAbsurdNumbersNameFileLineColumn) {
