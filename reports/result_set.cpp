@@ -5,6 +5,7 @@
 
 #include "datasets/atomic_file.h"
 #include "datasets/input_error.h"
+#include "datasets/json_text.h"
 
 namespace ankletune::reports {
 
@@ -23,18 +24,7 @@ bool ResultDir::Has(ResultKind k) const { return std::find(kinds.begin(), kinds.
 namespace {
 
 nlohmann::json Load(const std::filesystem::path& file) {
-  const std::string text = datasets::ReadFile(file);
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    // byte offset -> line:column for the message
-    size_t line = 1, col = 1;
-    for (size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
-      if (text[i] == '\n') { ++line; col = 1; } else { ++col; }
-    }
-    throw datasets::InputError(file.string() + ":" + std::to_string(line) + ":" + std::to_string(col) +
-                               ": not valid JSON (" + e.what() + ")");
-  }
+  return datasets::ParseJsonText(datasets::ReadFile(file), file.string());
 }
 
 }  // namespace

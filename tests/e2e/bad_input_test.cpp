@@ -135,6 +135,13 @@ class BadInput : public ::testing::Test {
     ASSERT_EQ(RunIn(w, "fit-lut sweep.csv --out lut --grid 8x8").exit_code, 0);
     ASSERT_EQ(RunIn(w, "export lut/lut.json --format json --out p.json").exit_code, 0);
     ASSERT_EQ(RunIn(w, "export p.json --format bin --out p.bin").exit_code, 0);
+    ASSERT_EQ(RunIn(w, "analyze S --out res --no-stability").exit_code, 0);
+    {
+      const std::string analysis = datasets::ReadFile(w / "res" / "analysis.json");
+      const size_t at = analysis.find("\"speed_m_per_s\": ") + std::string("\"speed_m_per_s\": ").size();
+      Write(w / "res_ovf" / "analysis.json",
+            analysis.substr(0, at) + "1e999" + analysis.substr(analysis.find_first_of(",\n", at)));
+    }
 
     // Class 2: non-finite and absurd numbers, one per reader.
     const fs::path sweep = w / "sweep.csv";
@@ -302,6 +309,7 @@ TEST_F(BadInput, NonFiniteAndAbsurdNumbersNameFileLineColumn) {
   ExpectRefused("import sweep.csv --map map_big.toml --out o",
                 "subject.mass_kg: -1e+300 is outside the plausible range 0..1000 kg");
   ExpectRefused("simulate sim_nan.toml --out o", "speed_m_per_s: nan is not finite");
+  ExpectRefused("report res_ovf --out o", "key 'speed_m_per_s': 1e999 is not finite");
   if (fs::exists(work_ / "moore_inf.csv")) {
     ExpectRefused("import moore_inf.csv --map map.toml --out o",
                   "moore_inf.csv:301:22: column 'COM_x': inf is not finite");
