@@ -173,7 +173,7 @@ void Setup(CLI::App& root) {
   CLI::App* cmd = root.add_subcommand(
       "analyze", "Gait events, strides, quasi-stiffness and phase portraits of one session");
   cmd->add_option("session", args->session, "session directory (datasets/ format)")->required();
-  cmd->add_option("--out", args->out, "output directory (replaced atomically)")->required();
+  cmd->add_option("--out", args->out, "output directory (replaced atomically; refused if it holds files no ankletune command wrote, unless --force)")->required();
   cmd->add_option("--events", args->events,
                   "event source: forcemat, markers or prosthesis (default: forcemat if "
                   "present, else markers, else prosthesis)");

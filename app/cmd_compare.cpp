@@ -96,7 +96,7 @@ void Setup(CLI::App& root) {
   cmd->add_option("--baseline", args->baselines,
                   "baseline session (tibia controller); repeat per subject and terrain")
       ->required();
-  cmd->add_option("--out", args->out, "output directory (replaced atomically)")->required();
+  cmd->add_option("--out", args->out, "output directory (replaced atomically; refused if it holds files no ankletune command wrote, unless --force)")->required();
   cmd->add_option("--alpha", args->alpha, "significance level of the rank-sum tests")
       ->capture_default_str()
       ->check(CLI::Range(1e-9, 0.5));

@@ -95,7 +95,7 @@ void Setup(CLI::App& root) {
   CLI::App* cmd = root.add_subcommand(
       "fit-lut", "Fit the ankle moment LUT1 and its inversions LUT2/LUT3 from calibration sweeps");
   cmd->add_option("sweeps", args->sweeps, "calibration sweep CSV files")->required();
-  cmd->add_option("--out", args->out, "output directory (replaced atomically)")->required();
+  cmd->add_option("--out", args->out, "output directory (replaced atomically; refused if it holds files no ankletune command wrote, unless --force)")->required();
   cmd->add_option("--grid", args->grid, "LUT1 / spline grid NxM (4..32 each)")->capture_default_str();
   cmd->add_option("--robust", args->robust, "robust loss: huber, cauchy or none")->capture_default_str();
   cmd->add_option("--branch", args->branch, "exported branch: mean, loading or unloading")

@@ -66,7 +66,7 @@ void Setup(CLI::App& root) {
   cmd->add_option("--map", args->map, "import map (TOML; examples in datasets/example/maps/)")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--out", args->out, "session directory to write (replaced atomically)")->required();
+  cmd->add_option("--out", args->out, "session directory to write (replaced atomically; refused if it holds files no ankletune command wrote, unless --force)")->required();
   cmd->add_option("--ankle-side", args->ankle_side,
                   "CSV: which side's ankle channels fill prosthesis.csv (default: the map's "
                   "subject.prosthetic_side)")

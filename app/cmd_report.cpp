@@ -39,7 +39,7 @@ void Setup(CLI::App& root) {
   auto args = std::make_shared<ReportArgs>();
   CLI::App* cmd = root.add_subcommand("report", "HTML/Markdown report with the paper's figures and tables");
   cmd->add_option("results", args->dirs, "result directories (analyze, compare, fit-lut, tune outputs)")->required();
-  cmd->add_option("--out", args->out, "output directory (replaced atomically)")->required();
+  cmd->add_option("--out", args->out, "output directory (replaced atomically; refused if it holds files no ankletune command wrote, unless --force)")->required();
   cmd->add_option("--alpha", args->options.alpha, "significance level for the asterisk (default 0.01)");
   cmd->add_option("--title", args->options.title, "report title");
   cmd->add_flag("--force", args->force, "replace an existing output directory even if it holds files no ankletune command wrote");
