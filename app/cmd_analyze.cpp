@@ -50,28 +50,13 @@ void Run(const AnalyzeArgs& a) {
 
   gait::AnalysisOptions options;
   if (!a.events.empty()) options.events = gait::ParseEventMethod(a.events);
-  if (a.drop_first == "auto") {
-    options.strides.drop_first_auto = true;
-  } else {
-    size_t used = 0;
-    unsigned long long n = 0;
-    try {
-      n = std::stoull(a.drop_first, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != a.drop_first.size() || a.drop_first[0] == '-') {
-      throw datasets::InputError("--drop-first: '" + a.drop_first +
-                                 "' is neither 'auto' nor a whole number of strides");
-    }
-    options.strides.drop_first = static_cast<size_t>(n);
-  }
+  options.strides = gait::ParseStrideRule(a.drop_first, a.keep);
   options.allow_short_trial = true;
-  options.strides.keep = a.keep;
   ident::QuasiStiffnessOptions qs;
   qs.bootstrap_samples = a.bootstrap;
   options.quasi_stiffness = ident::MakeQuasiStiffnessEstimator(qs);
   options.stability = !a.no_stability;
+  options.lyapunov_dimension_sensitivity = true;
   options.lyapunov_time_normalisation =
       gait::ParseTimeNormalisation(a.lyapunov_normalisation, "--lyapunov-normalisation");
   std::string why;
@@ -106,6 +91,7 @@ void Run(const AnalyzeArgs& a) {
   const std::string side = analysis["session"]["prosthetic_side"];
   const auto& summary = analysis["strides"]["summary"][side];
   std::printf("wrote %s: %s\n", a.out.c_str(), files.c_str());
+  std::printf("strides: %s\n", analysis["strides"]["rule"]["text"].get<std::string>().c_str());
   std::printf("events: %s; %s (prosthetic) side: %zu strides detected, %zu kept (%zu asked)\n",
               analysis["events"]["method"].get<std::string>().c_str(), side.c_str(),
               summary["detected"].get<size_t>(), summary["kept"].get<size_t>(),
@@ -175,8 +161,9 @@ void Setup(CLI::App& root) {
                   "event source: forcemat, markers or prosthesis (default: forcemat if "
                   "present, else markers, else prosthesis)");
   cmd->add_option("--drop-first", args->drop_first,
-                  "strides dropped at the start (transients): N, or auto = the paper's 25 "
-                  "when enough strides remain for --keep, fewer otherwise (stated in the output)")
+                  "strides dropped at the start (transients): N, or auto = the shared rule "
+                  "(gait/stride_rule.h): the paper's 25 when enough strides remain for --keep, "
+                  "fewer otherwise (stated in the output)")
       ->capture_default_str();
   cmd->add_option("--keep", args->keep, "strides kept after those")->capture_default_str();
   cmd->add_option("--bootstrap", args->bootstrap, "bootstrap resamples for the CI")

@@ -21,6 +21,10 @@
 #include "gait/signal.h"
 #include "gait/stability.h"
 #include "gait/statistics.h"
+#include "gait/analysis_json.h"
+#include "gait/analysis_steps.h"
+#include "gait/compare.h"
+#include "gait/controlled_dorsiflexion.h"
 
 namespace ankletune::gait {
 namespace {
@@ -29,15 +33,9 @@ using datasets::InputError;
 using datasets::units::kDegPerRad;
 using nlohmann::json;
 
-const char* SideName(int side) { return side == 0 ? "left" : "right"; }
-
-// JSON has no NaN: missing values are null.
-json Num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-json Nums(const std::vector<double>& v, double scale = 1.0) {
-  json a = json::array();
-  for (double x : v) a.push_back(Num(x * scale));
-  return a;
-}
+using analysis_json::Num;
+using analysis_json::Nums;
+using analysis_json::SideName;
 
 // Unfilled marker gaps (NaN runs) in the markers the analysis uses.
 std::vector<std::pair<double, double>> GapIntervals(const datasets::Session& s) {
@@ -113,297 +111,6 @@ double Range(const std::vector<double>& v) {
     hi = std::max(hi, x);
   }
   return hi > lo ? hi - lo : std::nan("");
-}
-
-std::string Csv(const std::vector<std::string>& header,
-                const std::vector<std::vector<std::string>>& rows) {
-  std::string out;
-  for (size_t i = 0; i < header.size(); ++i) out += (i ? "," : "") + header[i];
-  out += "\n";
-  for (const auto& r : rows) {
-    for (size_t i = 0; i < r.size(); ++i) out += (i ? "," : "") + r[i];
-    out += "\n";
-  }
-  return out;
-}
-
-std::string Cell(const json& v) {
-  if (v.is_null()) return "";
-  if (v.is_number()) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.9g", v.get<double>());
-    return buf;
-  }
-  if (v.is_boolean()) return v.get<bool>() ? "1" : "0";
-  if (v.is_string()) {
-    std::string s = v.get<std::string>();
-    if (s.find_first_of(",\"\n") == std::string::npos) return s;
-    std::string q = "\"";
-    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-    return q + "\"";
-  }
-  return v.dump();
-}
-
-// ---- Per-step measures: l over given strikes, CoM / XcoM / MOS per foot
-// ---- contact (mos.h MarginsPerStep), on the clocks stability.cpp uses.
-struct Steps {
-  std::optional<PendulumLength> l;
-  std::string heel_marker;
-  std::string com_error;   // no CoM or l: nothing per step
-  std::string mos_error;   // CoM and l, but no margins
-  std::vector<StepMargin> margins;
-  size_t n_contacts[2] = {0, 0};
-};
-
-Steps ComputeSteps(const SessionAnalysis& a, const std::vector<double>& strikes_for_l) {
-  Steps st;
-  const PreprocessedSession& pre = a.pre;
-  const datasets::Session& session = *pre.source;
-  const int ps = static_cast<int>(session.meta.subject.prosthetic_side);
-  ComTrack com;
-  try {
-    com = ComFromPelvis(pre.marker_time_s,
-                        PelvisMarkers([&](const char* role) { return pre.MarkerForRole(role); }),
-                        1.0 / session.meta.marker_rate_hz);
-    st.heel_marker = ps == 0 ? "LHEE" : "RHEE";
-    const datasets::MarkerTrajectory* heel = pre.MarkerForRole(st.heel_marker);
-    if (heel == nullptr) {
-      throw InputError("CoM: markers.csv has no prosthetic heel marker (role " + st.heel_marker + ")");
-    }
-    st.l = PendulumLengthAtStrikes(com, *heel, strikes_for_l);
-  } catch (const std::exception& e) {
-    st.com_error = e.what();
-    return st;
-  }
-  if (!pre.has_force) {
-    st.mos_error = "no force-mat data (cop.csv): margins of stability need the CoP";
-    return st;
-  }
-  try {
-    const std::vector<double>& tc = pre.cop_time_s;
-    const auto on_cop = [&](const std::vector<double>& x) {
-      return ResampleLinear(pre.marker_time_s, x, tc);
-    };
-    const std::vector<double> xml = on_cop(ExtrapolatedCom(com.position_m[0], com.velocity_m_per_s[0], st.l->l_m));
-    const std::vector<double> xap = on_cop(ExtrapolatedCom(com.position_m[1], com.velocity_m_per_s[1], st.l->l_m));
-    const std::vector<double> cml = on_cop(com.position_m[0]);
-    const std::vector<double> cap = on_cop(com.position_m[1]);
-    for (int side = 0; side < 2; ++side) {
-      const std::vector<FootContact> contacts =
-          FootContacts(a.events, static_cast<datasets::Side>(side));
-      st.n_contacts[side] = contacts.size();
-      const std::vector<StepMargin> m = MarginsPerStep(
-          tc, pre.cop[side].cop_ml_m, pre.cop[side].cop_ap_m, cml, cap, xml, xap, contacts);
-      st.margins.insert(st.margins.end(), m.begin(), m.end());
-    }
-    std::sort(st.margins.begin(), st.margins.end(),
-              [](const StepMargin& x, const StepMargin& y) { return x.strike_s < y.strike_s; });
-  } catch (const std::exception& e) {
-    st.mos_error = e.what();
-    st.margins.clear();
-  }
-  return st;
-}
-
-json Pair(const std::array<double, 2>& v_m) {
-  return json::array({Num(datasets::units::MToMm(v_m[0])), Num(datasets::units::MToMm(v_m[1]))});
-}
-
-// Per side: how much of the foot's stance the CoP covers, and a sentence
-// when margins are missing for some contacts (the Moore right belt: the
-// recording's right CoP is not under the right foot, the import dropped it).
-// `note` is set (for warnings and mos.<side>.note) only when fewer than half
-// the contacts have margins: one contact cut by the record's end is no news.
-json StepSideJson(const Steps& st, int side, std::string* note) {
-  size_t samples = 0, loaded = 0, computed = 0;
-  for (const StepMargin& m : st.margins) {
-    if (static_cast<int>(m.side) != side) continue;
-    samples += m.samples;
-    loaded += static_cast<size_t>(std::lround(m.loaded_fraction * static_cast<double>(m.samples)));
-    computed += m.skipped.empty() ? 1 : 0;
-  }
-  const size_t n = st.n_contacts[side];
-  const double coverage = samples ? static_cast<double>(loaded) / static_cast<double>(samples) : 0.0;
-  json j{{"n_contacts", n}, {"n_with_margins", computed},
-         {"cop_stance_coverage", samples ? json(coverage) : json(nullptr)}};
-  note->clear();
-  if (n == 0) {
-    *note = std::string(SideName(side)) + " foot: no complete contact (strike then toe-off) detected";
-  } else if (computed < n) {
-    char buf[320];
-    std::snprintf(buf, sizeof buf,
-                  "%s foot: the CoP covers %.0f %% of its stance samples; margins of stability "
-                  "for %zu of %zu contacts (a contact needs %.0f %%)%s",
-                  SideName(side), 100.0 * coverage, computed, n, 100.0 * kMinLoadedFraction,
-                  computed == 0 ? std::string(": no " + std::string(SideName(side)) +
-                                              "-side margins, the CoP is unusable or absent "
-                                              "(see the import notes)").c_str()
-                                : "");
-    *note = buf;
-  }
-  if (!note->empty()) j["note"] = *note;
-  if (2 * computed >= n) note->clear();
-  return j;
-}
-
-json StepsJson(const Steps& st, const std::string& basis, json* warnings,
-               std::string side_notes[2]) {
-  json out;
-  if (!st.com_error.empty()) return json{{"error", st.com_error}};
-  out["l_m"] = st.l->l_m;
-  out["l_basis"] = basis;
-  if (!st.mos_error.empty()) {
-    out["error"] = st.mos_error;
-    return out;
-  }
-  json contacts = json::array();
-  for (const StepMargin& m : st.margins) {
-    json c{{"side", SideName(static_cast<int>(m.side))},
-           {"strike_s", m.strike_s},
-           {"toe_off_s", m.toe_off_s},
-           {"cop_coverage", m.loaded_fraction}};
-    if (m.skipped.empty()) {
-      c["mos_ml_mm"] = datasets::units::MToMm(m.ml_m);
-      c["mos_ap_mm"] = datasets::units::MToMm(m.ap_m);
-      c["mos_ml_signed_mm"] = Num(datasets::units::MToMm(m.ml_signed_m));
-      c["com_mm"] = Pair(m.com_m);
-      c["xcom_mm"] = Pair(m.xcom_m);
-      c["cop_mm"] = Pair(m.cop_m);
-    } else {
-      c["skipped"] = m.skipped;
-    }
-    contacts.push_back(c);
-  }
-  out["contacts"] = contacts;
-  for (int side = 0; side < 2; ++side) {
-    out[SideName(side)] = StepSideJson(st, side, &side_notes[side]);
-    if (!side_notes[side].empty()) warnings->push_back(side_notes[side]);
-  }
-  return out;
-}
-
-// The stability fields of a short trial, from its steps (same schema as
-// stability.h writes, plus a `basis` saying where the numbers come from).
-void AppendShortTrialStability(const SessionAnalysis& a, const Steps& st,
-                               const std::string side_notes[2], json* out) {
-  const int ps = static_cast<int>(a.pre.source->meta.subject.prosthetic_side);
-  json& com = (*out)["com"];
-  if (st.l) {
-    com = {{"l_m", st.l->l_m},
-           {"n_strikes", st.l->n_strikes},
-           {"heel_marker", st.heel_marker},
-           {"basis", "every detected " + std::string(SideName(ps)) +
-                         " (prosthetic) foot strike: too few kept strides"}};
-  } else {
-    com = {{"l_m", nullptr}, {"error", st.com_error}};
-  }
-  json& mos = (*out)["mos"];
-  if (!st.com_error.empty() || !st.mos_error.empty()) {
-    mos = {{"error", st.com_error.empty() ? st.mos_error : st.com_error}};
-  } else {
-    mos["basis"] = "per foot contact (strike to toe-off, mos.h MarginsPerStep): too few kept "
-                   "strides for per-stride margins";
-    for (int side = 0; side < 2; ++side) {
-      std::vector<double> ml, ap, sg;
-      size_t skipped = 0;
-      double sign = 1.0;
-      for (const StepMargin& m : st.margins) {
-        if (static_cast<int>(m.side) != side) continue;
-        if (!m.skipped.empty()) {
-          ++skipped;
-          continue;
-        }
-        ml.push_back(m.ml_m);
-        ap.push_back(m.ap_m);
-        sg.push_back(m.ml_signed_m);
-        sign = m.lateral_sign;
-      }
-      json j{{"ml_mm", MarginValuesJson(ml)}, {"ap_mm", MarginValuesJson(ap)}, {"ml_signed_mm", MarginValuesJson(sg)},
-             {"n_cycles", ml.size()}, {"skipped", skipped}, {"lateral_sign", sign}};
-      if (!side_notes[side].empty()) j["note"] = side_notes[side];
-      mos[SideName(side)] = j;
-    }
-  }
-  json& ly = (*out)["lyapunov"];
-  ly = {{"strides", a.report[ps].kept},
-        {"error", "not available: " + a.short_trial +
-                      " (Lyapunov exponents need a run of consecutive strides)"}};
-}
-
-// ---- Quasi-stiffness over controlled dorsiflexion (the human ankle's
-// ---- second rocker): from the plantarflexion peak of loading response
-// ---- (within the first 30 % of stance) to the dorsiflexion peak before
-// ---- toe-off, the least-squares slope of moment on angle, per stance.
-constexpr double kLoadingResponseFraction = 0.3;
-constexpr size_t kMinPhaseSamples = 5;
-
-json ControlledDorsiflexionJson(const PreprocessedSession& pre,
-                                const std::vector<std::pair<double, double>>& stances,
-                                const std::string& basis, int side) {
-  const auto& t = pre.prosthesis_time_s;
-  std::vector<double> k, start_pct, end_pct;
-  size_t skipped = 0;
-  for (const auto& [strike_s, toe_off_s] : stances) {
-    const auto lo = std::lower_bound(t.begin(), t.end(), strike_s);
-    const auto hi = std::upper_bound(t.begin(), t.end(), toe_off_s);
-    const size_t i0 = static_cast<size_t>(lo - t.begin()), i1 = static_cast<size_t>(hi - t.begin());
-    if (i1 <= i0 + 2 * kMinPhaseSamples) {
-      ++skipped;
-      continue;
-    }
-    const size_t early = i0 + std::max<size_t>(1, static_cast<size_t>(kLoadingResponseFraction * static_cast<double>(i1 - i0)));
-    size_t a = i0, b = i0;
-    for (size_t i = i0; i < early; ++i) a = pre.ankle_angle_rad[i] < pre.ankle_angle_rad[a] ? i : a;
-    b = a;
-    for (size_t i = a; i < i1; ++i) b = pre.ankle_angle_rad[i] > pre.ankle_angle_rad[b] ? i : b;
-    std::vector<double> x, y;
-    for (size_t i = a; i <= b && i < i1; ++i) {
-      if (!std::isfinite(pre.ankle_angle_rad[i]) || !std::isfinite(pre.ankle_moment_nm[i])) continue;
-      x.push_back(pre.ankle_angle_rad[i] * kDegPerRad);
-      y.push_back(pre.ankle_moment_nm[i]);
-    }
-    if (x.size() < kMinPhaseSamples || b < a + kMinPhaseSamples) {
-      ++skipped;
-      continue;
-    }
-    k.push_back(LeastSquaresSlope(x, y));
-    const double stance = toe_off_s - strike_s;
-    start_pct.push_back(100.0 * (t[a] - strike_s) / stance);
-    end_pct.push_back(100.0 * (t[b] - strike_s) / stance);
-  }
-  json j;
-  j["side"] = SideName(side);
-  j["basis"] = basis;
-  j["method"] = "least-squares slope of moment on angle from the plantarflexion peak in the first 30 % "
-                "of stance to the dorsiflexion peak before toe-off, per stance";
-  j["units"] = "N·m/deg";
-  j["n_stances"] = k.size();
-  j["skipped"] = skipped;
-  if (k.empty()) {
-    j["computed"] = false;
-    j["reason"] = "no stance with a controlled-dorsiflexion phase of at least " +
-                  std::to_string(kMinPhaseSamples) + " samples";
-    return j;
-  }
-  std::vector<double> sorted = k;
-  std::sort(sorted.begin(), sorted.end());
-  const auto quantile = [&](double q) {
-    const double pos = q * static_cast<double>(sorted.size() - 1);
-    const size_t i = static_cast<size_t>(pos);
-    const double w = pos - static_cast<double>(i);
-    return i + 1 < sorted.size() ? sorted[i] * (1.0 - w) + sorted[i + 1] * w : sorted[i];
-  };
-  const MeanSd m = ComputeMeanSd(k, "controlled-dorsiflexion quasi-stiffness");
-  j["computed"] = true;
-  j["median_nm_per_deg"] = quantile(0.5);
-  j["iqr_nm_per_deg"] = {quantile(0.25), quantile(0.75)};
-  j["mean_nm_per_deg"] = m.mean;
-  j["sd_nm_per_deg"] = m.sd;
-  j["per_stance_nm_per_deg"] = k;
-  j["phase_start_pct_of_stance"] = ComputeMeanSd(start_pct, "phase start").mean;
-  j["phase_end_pct_of_stance"] = ComputeMeanSd(end_pct, "phase end").mean;
-  return j;
 }
 
 // One method-against-reference row of events.agreement.
@@ -537,6 +244,9 @@ json AnalyzeSession(const datasets::Session& session, const AnalysisOptions& opt
         Num(datasets::units::NPerMToKnPerM(meta.terrain.k_right_n_per_m));
     s["speed_m_per_s"] = meta.speed_m_per_s;
     s["source"] = meta.source;
+    // The labels comparison.json uses (gait/compare.h), for the report.
+    s["terrain_label"] = TerrainLabel(meta.terrain);
+    s["controller_label"] = ControllerLabel(meta.controller);
     out["session"] = s;
   }
 
@@ -607,6 +317,7 @@ json AnalyzeSession(const datasets::Session& session, const AnalysisOptions& opt
       }
     }
     st["drop_first_auto"] = options.strides.drop_first_auto;
+    st["rule"] = StrideRuleJson(options.strides);
     st["stance_fraction"] = options.strides.stance_fraction;
     out["strides"] = st;
   }
@@ -746,6 +457,7 @@ json AnalyzeSession(const datasets::Session& session, const AnalysisOptions& opt
   }
   StabilityOptions stability;
   stability.time_normalisation = options.lyapunov_time_normalisation;
+  stability.dimension_sensitivity = options.lyapunov_dimension_sensitivity;
   AppendStability(a, &out, stability);
   // Say per side when a foot's margins are missing or thin, next to them.
   for (int side = 0; side < 2; ++side) {
@@ -775,99 +487,6 @@ json AnalyzeSession(const datasets::Session& session, const AnalysisOptions& opt
     out["warnings"].push_back("lyapunov: " + note);
   }
   return out;
-}
-
-std::vector<std::pair<std::string, std::string>> AnalysisCsvs(const json& an) {
-  std::vector<std::pair<std::string, std::string>> files;
-  {
-    std::vector<std::vector<std::string>> rows;
-    for (const json& s : an.at("strides").at("kept"))
-      rows.push_back({Cell(s["side"]), Cell(s["start_s"]), Cell(s["end_s"]),
-                      Cell(s["duration_s"]), Cell(s["toe_off_s"]), "1", ""});
-    for (const json& s : an.at("strides").at("excluded"))
-      rows.push_back({Cell(s["side"]), Cell(s["start_s"]), Cell(s["end_s"]),
-                      Cell(s["duration_s"]), Cell(s["toe_off_s"]), "0", Cell(s["reason"])});
-    std::sort(rows.begin(), rows.end(), [](const auto& x, const auto& y) {
-      return std::make_pair(x[0], std::stod(x[1])) < std::make_pair(y[0], std::stod(y[1]));
-    });
-    files.emplace_back("strides.csv", Csv({"side", "start_s", "end_s", "duration_s", "toe_off_s",
-                                           "kept", "reason"}, rows));
-  }
-  {
-    std::vector<std::vector<std::string>> rows;
-    const json& fs = an.at("events").at("foot_strikes");
-    const json& to = an.at("events").at("toe_offs");
-    for (const char* side : {"left", "right"}) {
-      for (const json& t : fs.at(side)) rows.push_back({Cell(t), side, "foot_strike"});
-      for (const json& t : to.at(side)) rows.push_back({Cell(t), side, "toe_off"});
-    }
-    std::sort(rows.begin(), rows.end(),
-              [](const auto& x, const auto& y) { return std::stod(x[0]) < std::stod(y[0]); });
-    files.emplace_back("events.csv", Csv({"time_s", "side", "kind"}, rows));
-  }
-  if (an.contains("mean_curves")) {
-    const json& mc = an["mean_curves"];
-    std::vector<std::vector<std::string>> rows;
-    for (size_t i = 0; i < mc["cycle_pct"].size(); ++i) {
-      rows.push_back({Cell(mc["cycle_pct"][i]), Cell(mc["ankle_angle_deg"]["mean"][i]),
-                      Cell(mc["ankle_angle_deg"]["sd"][i]), Cell(mc["ankle_moment_nm"]["mean"][i]),
-                      Cell(mc["ankle_moment_nm"]["sd"][i]),
-                      Cell(mc["ankle_velocity_deg_per_s"]["mean"][i]),
-                      Cell(mc["ankle_velocity_deg_per_s"]["sd"][i])});
-    }
-    files.emplace_back("mean_curves.csv",
-                       Csv({"cycle_pct", "angle_mean_deg", "angle_sd_deg", "moment_mean_nm",
-                            "moment_sd_nm", "velocity_mean_deg_per_s", "velocity_sd_deg_per_s"},
-                           rows));
-  }
-  if (an.contains("phase_portrait")) {
-    const json& pp = an["phase_portrait"];
-    std::vector<std::vector<std::string>> rows;
-    for (size_t i = 0; i < pp["cycle_pct"].size(); ++i) {
-      rows.push_back({Cell(pp["cycle_pct"][i]), Cell(pp["mean"]["angle_deg"][i]),
-                      Cell(pp["mean"]["velocity_deg_per_s"][i]),
-                      Cell(pp["variability"]["angle_sd_deg"][i]),
-                      Cell(pp["variability"]["velocity_sd_deg_per_s"][i]),
-                      Cell(pp["variability"]["normalised"][i])});
-    }
-    files.emplace_back("phase_portrait.csv",
-                       Csv({"cycle_pct", "angle_mean_deg", "velocity_mean_deg_per_s",
-                            "angle_sd_deg", "velocity_sd_deg_per_s", "normalised_variability"},
-                           rows));
-  }
-  if (an.contains("steps") && an["steps"].contains("contacts")) {
-    std::vector<std::vector<std::string>> rows;
-    for (const json& c : an["steps"]["contacts"]) {
-      const auto at = [&](const char* key, size_t i) {
-        return c.contains(key) ? Cell(c[key][i]) : std::string();
-      };
-      rows.push_back({Cell(c["side"]), Cell(c["strike_s"]), Cell(c["toe_off_s"]),
-                      Cell(c["cop_coverage"]), c.contains("mos_ml_mm") ? Cell(c["mos_ml_mm"]) : "",
-                      c.contains("mos_ap_mm") ? Cell(c["mos_ap_mm"]) : "",
-                      c.contains("mos_ml_signed_mm") ? Cell(c["mos_ml_signed_mm"]) : "",
-                      at("com_mm", 0), at("com_mm", 1), at("xcom_mm", 0), at("xcom_mm", 1),
-                      at("cop_mm", 0), at("cop_mm", 1),
-                      c.contains("skipped") ? Cell(c["skipped"]) : ""});
-    }
-    files.emplace_back("steps.csv",
-                       Csv({"side", "strike_s", "toe_off_s", "cop_coverage", "mos_ml_mm",
-                            "mos_ap_mm", "mos_ml_signed_mm", "com_ml_mm", "com_ap_mm",
-                            "xcom_ml_mm", "xcom_ap_mm", "cop_ml_mm", "cop_ap_mm", "skipped"},
-                           rows));
-  }
-  const json& qs = an.at("quasi_stiffness");
-  if (qs.contains("curve")) {
-    std::vector<std::vector<std::string>> rows;
-    for (const json& r : qs["curve"]) {
-      rows.push_back({Cell(r["stance_pct"]), Cell(r["value"]), Cell(r["ci_low"]),
-                      Cell(r["ci_high"])});
-    }
-    files.emplace_back("quasi_stiffness.csv",
-                       Csv({"stance_pct", "quasi_stiffness_nm_per_deg", "ci_low_nm_per_deg",
-                            "ci_high_nm_per_deg"},
-                           rows));
-  }
-  return files;
 }
 
 }  // namespace ankletune::gait

@@ -53,6 +53,7 @@
 #include "gait/events.h"
 #include "gait/pipeline.h"
 #include "gait/stride_normalise.h"
+#include "gait/stride_rule.h"
 
 namespace ankletune::gait {
 
@@ -76,7 +77,9 @@ struct AnalysisOptions {
   std::optional<EventMethod> events;
   PipelineParameters pipeline;
   EventOptions event_options;
-  StrideOptions strides;
+  // The shared stride rule (gait/stride_rule.h): every command analyses
+  // with it unless told otherwise.
+  StrideOptions strides = DefaultStrideRule();
   size_t cycle_points = 101;
   // Fewest kept strides on the prosthetic side for the stride-based parts.
   size_t min_kept_strides = 5;
@@ -92,6 +95,9 @@ struct AnalysisOptions {
   // How the CoM velocity is time-normalised for the Lyapunov exponents
   // (gait/stride_normalise.h); the paper resamples the whole run.
   TimeNormalisation lyapunov_time_normalisation = TimeNormalisation::kRun;
+  // λ at d − 1 and d + 1 as well (lyapunov.<dir>.dimension_sensitivity,
+  // gait/stability.h); `ankletune analyze` asks for it.
+  bool lyapunov_dimension_sensitivity = false;
   bool IsValid(std::string* error) const;
 };
 

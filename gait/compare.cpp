@@ -14,6 +14,7 @@
 #include "datasets/units.h"
 #include "gait/ranksum.h"
 #include "gait/statistics.h"
+#include "gait/stride_rule.h"
 
 namespace ankletune::gait {
 
@@ -181,6 +182,59 @@ std::string ControllerLabel(const datasets::ControllerInfo& c) {
   return "none";
 }
 
+Trial AnalyseTrial(const datasets::Session& session, const std::string& path, const std::string& input_hash,
+                   const AnalysisOptions& analysis, const StabilityOptions& stability) {
+  const SessionAnalysis a = RunAnalysis(session, analysis);
+  Trial t;
+  t.path = path;
+  t.input_hash = input_hash;
+  t.subject = session.meta.subject.id;
+  t.terrain = TerrainLabel(session.meta.terrain);
+  t.controller = ControllerLabel(session.meta.controller);
+  t.stride_rule = analysis.strides;
+  t.strides = a.report[static_cast<int>(session.meta.subject.prosthetic_side)];
+  t.stability = ComputeStability(a, stability);
+  return t;
+}
+
+std::map<std::string, SubjectEmbedding> ChooseSubjectEmbeddings(const std::vector<const Trial*>& trials) {
+  std::map<std::string, std::array<std::vector<size_t>, 3>> delays, dims;
+  std::map<std::string, SubjectEmbedding> out;
+  for (const Trial* t : trials) {
+    out[t->subject].from_sessions.push_back(t->path);
+    for (size_t d = 0; d < 3; ++d) {
+      const auto& r = t->stability.lyapunov[d].result;
+      if (!r || r->windows.empty()) continue;
+      delays[t->subject][d].push_back(r->windows.front().delay);
+      dims[t->subject][d].push_back(r->windows.front().dim);
+    }
+  }
+  auto upper_median = [](std::vector<size_t> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  for (auto& [subject, e] : out) {
+    for (size_t d = 0; d < 3; ++d) {
+      if (delays[subject][d].empty()) {
+        throw InputError("compare: subject " + subject + ": no trial has Lyapunov exponents in " +
+                         kDirectionNames[d] + ", so no embedding can be fixed for the subject");
+      }
+      e.delay[d] = upper_median(delays[subject][d]);
+      e.dim[d] = upper_median(dims[subject][d]);
+    }
+  }
+  return out;
+}
+
+StabilityOptions WithEmbedding(const StabilityOptions& base, const SubjectEmbedding& e) {
+  StabilityOptions o = base;
+  for (size_t d = 0; d < 3; ++d) {
+    o.delay_per_direction[d] = e.delay[d];
+    o.dim_per_direction[d] = e.dim[d];
+  }
+  return o;
+}
+
 bool CompareOptions::IsValid(std::string* error) const {
   if (!(alpha > 0.0 && alpha < 1.0)) {
     if (error) *error = "alpha " + std::to_string(alpha) + " outside (0, 1)";
@@ -197,6 +251,29 @@ json CompareTrials(const std::vector<Trial>& trials, const std::vector<Trial>& b
   json out;
   out["tool_version"] = ANKLETUNE_VERSION;
   out["alpha"] = options.alpha;
+  // One stride rule for every trial (gait/stride_rule.h), stated once.
+  for (const Trial& t : trials) {
+    if (StrideRuleText(t.stride_rule) != StrideRuleText(baselines.front().stride_rule)) {
+      throw InputError("compare: " + t.path + " was analysed with the stride rule '" + StrideRuleText(t.stride_rule) +
+                       "', the baseline " + baselines.front().path + " with '" +
+                       StrideRuleText(baselines.front().stride_rule) + "'");
+    }
+  }
+  out["stride_rule"] = StrideRuleJson(baselines.front().stride_rule);
+  {
+    json& e = out["embedding"];
+    e["choice"] = options.subject_embeddings.empty() ? "per_trial" : "per_subject";
+    e["note"] = options.subject_embeddings.empty()
+                    ? "each trial chose its own delay (first AMI minimum) and dimension (FNN) per direction"
+                    : "per subject and direction, the median of its trials' own delays and dimensions, fixed for "
+                      "all of the subject's trials (baselines included)";
+    for (const auto& [subject, se] : options.subject_embeddings) {
+      for (size_t d = 0; d < 3; ++d) {
+        e["subjects"][subject][kDirectionNames[d]] = {{"delay", se.delay[d]}, {"dim", se.dim[d]}};
+      }
+      e["subjects"][subject]["from_sessions"] = se.from_sessions;
+    }
+  }
   out["baselines"] = json::array();
   for (const Trial& b : baselines) {
     out["baselines"].push_back({{"session", b.path}, {"subject", b.subject}, {"terrain", b.terrain},
@@ -226,6 +303,15 @@ json CompareTrials(const std::vector<Trial>& trials, const std::vector<Trial>& b
     j["controller"] = t->controller;
     j["baseline"] = b->path;
     j["is_baseline"] = is_baseline;
+    j["strides"] = {{"detected", t->strides.total}, {"dropped_first", t->strides.dropped_first},
+                    {"kept", t->strides.kept}};
+    for (size_t d = 0; d < 3; ++d) {
+      const auto& r = t->stability.lyapunov[d].result;
+      if (r && !r->windows.empty() && j["lyapunov"][kDirectionNames[d]].is_object()) {
+        j["lyapunov"][kDirectionNames[d]]["delay"] = r->windows.front().delay;
+        j["lyapunov"][kDirectionNames[d]]["dim"] = r->windows.front().dim;
+      }
+    }
     out["trials"].push_back(j);
 
     const auto key = std::make_pair(t->terrain, t->controller);
@@ -293,7 +379,8 @@ std::string CompareCsv(const json& c) {
         << "_p," << side << "_" << k << "_significant";
     }
   }
-  s << "\n";
+  s << ",strides_detected,strides_dropped_first,strides_kept,stride_rule\n";
+  const std::string rule = c.contains("stride_rule") ? "\"" + c["stride_rule"]["text"].get<std::string>() + "\"" : "";
   auto num = [](const json& j) {
     return j.is_number() ? Number(j.get<double>(), 6) : std::string();
   };
@@ -319,7 +406,9 @@ std::string CompareCsv(const json& c) {
           << (has ? num(m["p"]) : "") << "," << (has && Flag(m, "significant") ? 1 : 0);
       }
     }
-    s << "\n";
+    const json st = j.contains("strides") ? j["strides"] : json::object();
+    auto count = [&](const char* k) { return st.contains(k) ? std::to_string(st[k].get<size_t>()) : std::string(); };
+    s << "," << count("detected") << "," << count("dropped_first") << "," << count("kept") << "," << rule << "\n";
   };
   for (const json& j : c["trials"]) row(j, j["subject"].get<std::string>(), j["session"].get<std::string>());
   for (const json& j : c["averages"]) row(j, "average", "");
@@ -341,6 +430,8 @@ std::string CompareMarkdown(const json& c) {
     << "Mean ± SD (λ over windows, MOS over cycles). **Bold**: improved against the baseline "
        "(lower λ, higher MOS). (*): rank-sum p < "
     << Number(c["alpha"].get<double>(), 3) << " against the baseline. Average: all subjects pooled.\n";
+  if (c.contains("stride_rule")) s << "\nStrides: " << c["stride_rule"]["text"].get<std::string>() << ".\n";
+  if (c.contains("embedding")) s << "Embedding: " << c["embedding"]["note"].get<std::string>() << ".\n";
   for (const std::string& terrain : terrains) {
     const auto& ctls = controllers[terrain];
     for (const char* which : {"lambda_s", "lambda_l"}) {

@@ -18,12 +18,15 @@
 // baseline given; otherwise an InputError names the trial.
 #pragma once
 
+#include <array>
+#include <map>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json_fwd.hpp>
 
 #include "datasets/session.h"
+#include "gait/analysis.h"
 #include "gait/stability.h"
 
 namespace ankletune::gait {
@@ -35,7 +38,30 @@ struct Trial {
   std::string terrain;       // "rigid" or "63 kN/m" (equal belts) or "63/25 kN/m"
   std::string controller;    // "TC" or "AC 10 Nm/deg"
   StabilityResult stability;
+  StrideOptions stride_rule = DefaultStrideRule();  // as applied (gait/stride_rule.h)
+  StrideReport strides;                             // prosthetic side
 };
+
+// One session analysed as `ankletune compare` does: gait/analysis.h with
+// `analysis` (the shared stride rule by default), then gait/stability.h.
+Trial AnalyseTrial(const datasets::Session& session, const std::string& path, const std::string& input_hash,
+                   const AnalysisOptions& analysis, const StabilityOptions& stability);
+
+// One embedding (τ, d per direction ml/ap/vt) for every trial of a subject,
+// baselines included: comparing λ across trials is only meaningful in one
+// state space (the usual practice when trials are compared). Per direction
+// the median of the trials' own τ and of their own d (upper median for an
+// even count), from trials analysed with their own choice.
+struct SubjectEmbedding {
+  std::array<size_t, 3> delay{}, dim{};
+  std::vector<std::string> from_sessions;
+};
+// Throws InputError naming the subject when none of its trials has a
+// Lyapunov result in some direction.
+std::map<std::string, SubjectEmbedding> ChooseSubjectEmbeddings(const std::vector<const Trial*>& trials);
+
+// `base` with the subject's τ and d fixed per direction.
+StabilityOptions WithEmbedding(const StabilityOptions& base, const SubjectEmbedding& e);
 
 // Labels from the session's metadata.
 std::string TerrainLabel(const datasets::TerrainInfo& terrain);
@@ -43,6 +69,9 @@ std::string ControllerLabel(const datasets::ControllerInfo& controller);
 
 struct CompareOptions {
   double alpha = 0.01;
+  // Recorded in comparison.json `embedding`: empty = each trial chose its
+  // own τ and d; else the per-subject choice every trial was analysed with.
+  std::map<std::string, SubjectEmbedding> subject_embeddings;
   bool IsValid(std::string* error) const;
 };
 

@@ -1,5 +1,6 @@
 #include "gait/stability.h"
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 
@@ -89,7 +90,41 @@ void ComputeLyapunovPart(const SessionAnalysis& a, const StabilityOptions& o, St
           o.time_normalisation == TimeNormalisation::kRun
               ? NormaliseRun(com.time_s, com.velocity_m_per_s[d], boundaries, sps)
               : NormaliseStrides(com.time_s, com.velocity_m_per_s[d], boundaries, sps);
-      r->lyapunov[d].result = ComputeWindowedLyapunov(x, r->lyapunov_strides, o.lyapunov, o.windows);
+      LyapunovOptions lo = o.lyapunov;
+      if (o.delay_per_direction[d]) lo.delay = o.delay_per_direction[d];
+      if (o.dim_per_direction[d]) lo.dim = o.dim_per_direction[d];
+      r->lyapunov[d].result = ComputeWindowedLyapunov(x, r->lyapunov_strides, lo, o.windows);
+      const WindowedLyapunov& w = *r->lyapunov[d].result;
+      // The per-trial embedding is one τ and one d for every window: the
+      // neighbours at d ± 1 are searched on those same windows.
+      if (o.dimension_sensitivity && !o.windows.embedding_per_window && !w.windows.empty()) {
+        DimensionSensitivity s;
+        s.delay = w.windows.front().delay;
+        const size_t dim = w.windows.front().dim;
+        for (size_t k = dim > 1 ? dim - 1 : dim; k <= dim + 1; ++k) {
+          s.dims.push_back(k);
+          if (k == dim) {
+            s.lambda_s.push_back(w.lambda_s.mean);
+            s.lambda_l.push_back(w.lambda_l.mean);
+            s.errors.emplace_back();
+            continue;
+          }
+          LyapunovOptions fixed = lo;
+          fixed.delay = s.delay;
+          fixed.dim = k;
+          try {
+            const WindowedLyapunov wk = ComputeWindowedLyapunov(x, r->lyapunov_strides, fixed, o.windows);
+            s.lambda_s.push_back(wk.lambda_s.mean);
+            s.lambda_l.push_back(wk.lambda_l.mean);
+            s.errors.emplace_back();
+          } catch (const std::exception& e) {
+            s.lambda_s.push_back(std::nan(""));
+            s.lambda_l.push_back(std::nan(""));
+            s.errors.emplace_back(e.what());
+          }
+        }
+        r->lyapunov[d].sensitivity = s;
+      }
     } catch (const std::exception& e) {
       r->lyapunov[d].error = e.what();
     }
@@ -124,6 +159,24 @@ json DivergenceJson(const DivergenceSummary& d) {
           {"sd_ln_distance", FiniteOrNull(d.sd_ln_distance)},
           {"short_fit", FitJson(d.short_fit)},
           {"long_fit", FitJson(d.long_fit)}};
+}
+
+json SensitivityJson(const DimensionSensitivity& s) {
+  json j{{"delay", s.delay}, {"dims", s.dims}, {"lambda_s", FiniteOrNull(s.lambda_s)},
+         {"lambda_l", FiniteOrNull(s.lambda_l)}, {"errors", s.errors}};
+  // The chosen d is the middle entry (or the first when d = 1).
+  const size_t at = s.dims.size() == 3 ? 1 : 0;
+  for (const char* w : {"s", "l"}) {
+    const std::vector<double>& v = w[0] == 's' ? s.lambda_s : s.lambda_l;
+    double worst = std::nan("");
+    for (size_t i = 0; i < v.size(); ++i) {
+      if (i == at || !std::isfinite(v[i]) || !std::isfinite(v[at]) || v[at] == 0.0) continue;
+      const double rel = std::fabs(v[i] - v[at]) / std::fabs(v[at]);
+      worst = std::isfinite(worst) ? std::max(worst, rel) : rel;
+    }
+    j[std::string("max_relative_change_") + w] = std::isfinite(worst) ? json(worst) : json(nullptr);
+  }
+  return j;
 }
 
 }  // namespace
@@ -226,6 +279,12 @@ json StabilityJson(const StabilityResult& r, const StabilityOptions& options) {
     j["window_strides"] = w.window_strides;
     j["reduction"] = w.reduction;
     j["skipped"] = w.skipped;
+    if (dl.sensitivity) j["dimension_sensitivity"] = SensitivityJson(*dl.sensitivity);
+  }
+  ly["embedding_fixed"] = {{"delay", json::array()}, {"dim", json::array()}};
+  for (size_t d = 0; d < 3; ++d) {
+    ly["embedding_fixed"]["delay"].push_back(options.delay_per_direction[d] ? json(*options.delay_per_direction[d]) : json(nullptr));
+    ly["embedding_fixed"]["dim"].push_back(options.dim_per_direction[d] ? json(*options.dim_per_direction[d]) : json(nullptr));
   }
   return out;
 }

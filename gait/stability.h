@@ -28,7 +28,11 @@
 //       .windows[{start_stride,delay,dim,lambda_s,lambda_l,n_pairs}],
 //       .divergence.{time_strides,mean_ln_distance,sd_ln_distance}[],
 //       .divergence.{short_fit,long_fit}.{from_strides,to_strides,slope,intercept},
-//       .n_windows, .window_strides, .reduction, .skipped
+//       .n_windows, .window_strides, .reduction, .skipped,
+//       .dimension_sensitivity.{delay, dims[], lambda_s[], lambda_l[],
+//           max_relative_change_s, max_relative_change_l}  (when asked:
+//           λ at d − 1, d, d + 1; relative change = max |λ(d±1) − λ(d)| / |λ(d)|)
+//   lyapunov.embedding_fixed  true when τ and d were given (per direction)
 #pragma once
 
 #include <array>
@@ -50,13 +54,31 @@ struct StabilityOptions {
   WindowOptions windows;      // 25 windows of 150 strides
   TimeNormalisation time_normalisation = TimeNormalisation::kRun;
   bool compute_lyapunov = true;
+  // Per direction (ml, ap, vt): τ and d fixed for this trial (a comparison
+  // fixing one embedding for all trials of a subject); unset = lyapunov's.
+  std::array<std::optional<size_t>, 3> delay_per_direction, dim_per_direction;
+  // λ at d − 1 and d + 1 (τ fixed at the trial's), beside λ at the chosen d:
+  // how much the exponents hang on FNN's choice. Two more windowed runs per
+  // direction; `analyze` asks for it, the tuning loop does not.
+  bool dimension_sensitivity = false;
   bool IsValid(std::string* error) const;
 };
 
 inline constexpr std::array<const char*, 3> kDirectionNames = {"ml", "ap", "vt"};
 
+// λ over the same windows with the embedding dimension one below and one
+// above the chosen d (τ unchanged): dims {d − 1, d, d + 1} (d − 1 left out
+// when d = 1), λ_S and λ_L mean over windows at each.
+struct DimensionSensitivity {
+  size_t delay = 0;
+  std::vector<size_t> dims;
+  std::vector<double> lambda_s, lambda_l;
+  std::vector<std::string> errors;  // "" where computed
+};
+
 struct DirectionLyapunov {
   std::optional<WindowedLyapunov> result;
+  std::optional<DimensionSensitivity> sensitivity;
   std::string error;  // set when result is empty
 };
 

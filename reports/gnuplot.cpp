@@ -19,7 +19,8 @@ std::string GnuplotQuote(const std::string& text) {
 
 std::string GnuplotScript(const Figure& figure, Terminal terminal, const std::string& output) {
   std::string s;
-  const std::string size = std::to_string(figure.width_px) + "," + std::to_string(figure.height_px);
+  const std::string size = std::to_string(figure.width_px) + "," + std::to_string(figure.height_px) +
+                           (figure.enhanced ? " enhanced" : " noenhanced");
   if (terminal == Terminal::kSvg) {
     s += "set terminal svg size " + size + " font 'sans,11' background rgb 'white'\n";
   } else {

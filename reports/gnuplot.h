@@ -19,6 +19,9 @@ struct Figure {
   std::map<std::string, std::string> data;
   // gnuplot commands after the terminal/output lines (set ..., plot ...).
   std::string commands;
+  // gnuplot's enhanced text (λ_S as a subscript); false draws every label
+  // exactly as written (the Plot figures, reports/plot.h).
+  bool enhanced = true;
   int width_px = 720;
   int height_px = 460;
 };

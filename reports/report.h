@@ -2,10 +2,16 @@
 // paper's tables (reports/tables.h) for a set of result directories,
 // written as DIR/report.html (self-contained: SVG inline, PNG as data URIs,
 // no network), DIR/report.md and DIR/figures/<name>.{svg,png}, all through
-// one AtomicDirectory. Figures follow the paper's conventions: solid stance,
-// dashed swing, markers at foot strike and at 20 % and 85 % of stance (the
-// window of the quasi-stiffness, Methods), one colour per controller across
-// all figures. A figure whose inputs are missing is skipped with a note.
+// one AtomicDirectory. Figures follow the paper's layout and colours
+// (reports/paper_style.h): Δλ and MOS panels (comparison_figures.h),
+// moment-angle overlays per terrain and divergence panels per terrain
+// (trial_figures.h), tuning history and landscape per terrain
+// (tuning_figures.h), LUT maps (lut_figures.h). Every figure but the LUT
+// grids is a Plot (plot.h) whose manifest <name>.plot.json sits beside its
+// data. Tables: the comparison's, λ against the embedding dimension, tuning
+// optimum and costs per terrain, and the stride rule of every input (a note
+// when inputs disagree). A figure whose inputs are missing is skipped with a
+// note.
 #pragma once
 
 #include <filesystem>
@@ -31,8 +37,8 @@ struct ReportContent {
   std::string tables_html;
 };
 
-// Colour of a controller label, stable across figures: the i-th label of
-// the sorted set of all labels gets palette entry i.
+// Colour of a controller key (paper_style.h PaperColour), stable across
+// figures: the paper's five, then one fixed list in the order of `all`.
 std::string ControllerColour(const std::string& controller, const std::vector<std::string>& all);
 
 // Figures and tables for the results (no files written).

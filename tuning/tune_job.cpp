@@ -14,6 +14,8 @@
 
 #include "ankletune_version.h"
 #include "datasets/atomic_file.h"
+#include "gait/analysis.h"
+#include "datasets/content_hash.h"
 #include "datasets/input_error.h"
 #include "tuning/logged_surrogate.h"
 #include "tuning/synthetic_cost.h"
@@ -137,6 +139,7 @@ TuneJob ParseTuneJob(const std::string& text, const fs::path& origin) {
   }
   TuneJob job;
   job.job_file = origin;
+  job.job_hash = datasets::Fnv1a64Hex(text);
   CheckKeys(root,
             {"source", "evaluations", "wall_time_s", "seeds_per_evaluation", "fresh_seeds",
              "share_across_terrains", "terrains", "subject", "variables", "weights",
@@ -677,6 +680,36 @@ void ThrowIfTunedSetFell(const json& result) {
   }
 }
 
+void AddResultHeader(const TuneJob& job, json* out) {
+  json& result = *out;
+  result["tool_version"] = ANKLETUNE_VERSION;
+  result["job_file"] = job.job_file.string();
+  result["job_sha"] = job.job_hash;
+  result["job_hash_algorithm"] = "fnv1a64";
+  result["source"] = job.source == GaitSourceKind::kSimulated ? "simulated"
+                     : job.source == GaitSourceKind::kLogged  ? "logged"
+                                                              : "synthetic";
+  // Simulated and logged sessions are analysed with AnalysisOptions'
+  // default strides: the shared rule (gait/stride_rule.h).
+  result["stride_rule"] = gait::StrideRuleJson(gait::AnalysisOptions{}.strides);
+  result["lyapunov_normalisation"] = gait::TimeNormalisationName(job.lyapunov_normalisation);
+  result["search"] = {{"initial_radius", job.search_initial_radius},
+                      {"min_radius", job.search_min_radius}};
+  for (const char* k : {"optimum", "cost", "ipopt_status", "optima"}) result.erase(k);
+  const json& runs = result["runs"];
+  if (runs.is_array() && runs.size() == 1) {
+    const json& first = runs[0];
+    result["optimum"] = first["optimum"];
+    if (first.contains("cost")) result["cost"] = first["cost"];
+    if (first.contains("ipopt_status")) result["ipopt_status"] = first["ipopt_status"];
+  } else if (runs.is_array()) {
+    result["optima"] = json::array();
+    for (const json& r : runs) {
+      result["optima"].push_back({{"terrains", r.value("terrains", json::array())}, {"optimum", r.value("optimum", json())}});
+    }
+  }
+}
+
 json RunTuneJob(const TuneJob& job, const TuneRunOptions& opt) {
   if (opt.out_dir.empty()) throw InputError("tune: --out directory is required");
   std::error_code ec;
@@ -689,23 +722,7 @@ json RunTuneJob(const TuneJob& job, const TuneRunOptions& opt) {
     case GaitSourceKind::kSimulated: result = RunRolloutJob(job, opt); break;
     case GaitSourceKind::kLogged: result = RunLoggedJob(job, opt.out_dir); break;
   }
-  result["tool_version"] = ANKLETUNE_VERSION;
-  result["job_file"] = job.job_file.string();
-  result["job_sha"] = nullptr;
-  result["source"] = job.source == GaitSourceKind::kSimulated ? "simulated"
-                     : job.source == GaitSourceKind::kLogged  ? "logged"
-                                                              : "synthetic";
-  result["lyapunov_normalisation"] = gait::TimeNormalisationName(job.lyapunov_normalisation);
-  result["search"] = {{"initial_radius", job.search_initial_radius},
-                      {"min_radius", job.search_min_radius}};
-  // The single-run case (one terrain or shared) mirrors its fields at the
-  // top level: optimum.*, cost.*, ipopt_status.
-  if (result["runs"].size() >= 1) {
-    const json& first = result["runs"][0];
-    result["optimum"] = first["optimum"];
-    if (first.contains("cost")) result["cost"] = first["cost"];
-    if (first.contains("ipopt_status")) result["ipopt_status"] = first["ipopt_status"];
-  }
+  AddResultHeader(job, &result);
   datasets::WriteFileAtomic(opt.out_dir / "result.json", result.dump(2));
   return result;
 }

@@ -52,6 +52,9 @@ struct TuningVariable {
 
 struct TuneJob {
   std::filesystem::path job_file;
+  // FNV-1a 64 (datasets/content_hash.h) of the job file's bytes as parsed:
+  // result.json `job_sha`, so a result names the exact job it ran.
+  std::string job_hash;
   GaitSourceKind source = GaitSourceKind::kSimulated;
   int evaluations = 40;
   double wall_time_s = std::numeric_limits<double>::infinity();
@@ -87,6 +90,14 @@ struct TuneJob {
 // file, the key and the allowed values.
 TuneJob ReadTuneJob(const std::filesystem::path& path);
 TuneJob ParseTuneJob(const std::string& toml_text, const std::filesystem::path& origin);
+
+// The fields result.json carries besides runs[] (tuning/README.md
+// "result.json"): tool_version, job_file, job_sha, source, stride_rule,
+// lyapunov_normalisation, search; and, for a job of exactly one run, that
+// run's optimum / cost / ipopt_status mirrored at the top level. A job of
+// several runs (one per terrain) has no top-level optimum: each terrain's
+// is in runs[], listed by terrain in `optima`.
+void AddResultHeader(const TuneJob& job, nlohmann::json* result);
 
 // The controller a rollout runs.
 struct ControllerSetting {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -45,7 +46,7 @@ inline std::filesystem::path WriteAnalysisDir(const std::filesystem::path& root,
   const std::filesystem::path dir = root / "analysis";
   std::filesystem::create_directories(dir);
   gait::AnalysisOptions options;
-  options.strides.drop_first = 5;
+  options.strides = gait::ParseStrideRule("5", 175);
   options.quasi_stiffness = ident::MakeQuasiStiffnessEstimator();
   const datasets::Session s = MakeSession(TrialOptions(11, true, 15.0, strides), "S1");
   const nlohmann::json a = gait::AnalyzeSession(s, options);
@@ -60,7 +61,7 @@ inline std::filesystem::path WriteComparisonDir(const std::filesystem::path& roo
   const std::filesystem::path dir = root / "comparison";
   std::filesystem::create_directories(dir);
   gait::AnalysisOptions options;
-  options.strides.drop_first = 5;
+  options.strides = gait::ParseStrideRule("5", 175);
   std::vector<gait::Trial> baselines, trials;
   unsigned seed = 100;
   for (int s = 0; s < subjects; ++s) {
@@ -69,19 +70,63 @@ inline std::filesystem::path WriteComparisonDir(const std::filesystem::path& roo
       const bool ac = t >= 0;
       const double k_d = 10.0 + 5.0 * (t % 3);
       const datasets::Session session = MakeSession(TrialOptions(seed++, ac, ac ? k_d : 0.0, strides), subject);
-      gait::Trial trial;
-      trial.path = subject + (ac ? "_ac" + std::to_string(t) : "_tc");
-      trial.input_hash = "0";
-      trial.subject = subject;
-      trial.terrain = gait::TerrainLabel(session.meta.terrain);
-      trial.controller = gait::ControllerLabel(session.meta.controller);
-      trial.stability = gait::ComputeStability(gait::RunAnalysis(session, options));
-      (ac ? trials : baselines).push_back(trial);
+      (ac ? trials : baselines)
+          .push_back(gait::AnalyseTrial(session, subject + (ac ? "_ac" + std::to_string(t) : "_tc"), "0", options, {}));
     }
   }
   const nlohmann::json c = gait::CompareTrials(trials, baselines);
   datasets::WriteFileAtomic(dir / "comparison.json", c.dump(1));
   return dir;
+}
+
+// A two-terrain study as the paper's (TC rigid; TC, AC 10, AC 15, AC 20 on
+// 63 and on 25 kN/m) for `subjects` subjects: <root>/study/comparison
+// (comparison.json) and <root>/study/<subject>_<terrain>_<controller>
+// (analysis.json) for the first subject's trials. Admittance trials sway
+// less the stiffer they are, so the Δλ and MOS differ between controllers.
+inline std::vector<std::filesystem::path> WriteStudy(const std::filesystem::path& root, int subjects = 2,
+                                                     size_t strides = 60) {
+  const std::filesystem::path base = root / "study";
+  std::vector<std::filesystem::path> dirs;
+  gait::AnalysisOptions options;
+  options.quasi_stiffness = ident::MakeQuasiStiffnessEstimator();
+  // Short windows so that each trial has several (a within-trial SD).
+  gait::StabilityOptions stability;
+  stability.windows.window_strides = 30;
+  stability.windows.n_windows = 6;
+  std::vector<gait::Trial> baselines, trials;
+  unsigned seed = 300;
+  struct Condition {
+    double k_n_per_m;  // 0 = rigid
+    double k_d;        // 0 = TC
+  };
+  const Condition conditions[] = {{0, 0}, {63000, 0}, {63000, 10}, {63000, 15}, {63000, 20},
+                                  {25000, 0}, {25000, 10}, {25000, 15}, {25000, 20}};
+  for (int s = 0; s < subjects; ++s) {
+    const std::string subject = "S" + std::to_string(s + 1);
+    for (const Condition& c : conditions) {
+      datasets::synth::SessionGeneratorOptions o = TrialOptions(seed++, c.k_d > 0, c.k_d, strides);
+      o.ml_sway_m = 0.025 - 0.0002 * c.k_d - (c.k_n_per_m == 25000 ? 0.002 : 0.0) + 0.001 * s;
+      o.step_width_m = 0.18 + 0.002 * c.k_d;
+      datasets::Session session = MakeSession(o, subject);
+      const double k = c.k_n_per_m > 0 ? c.k_n_per_m : std::numeric_limits<double>::infinity();
+      session.meta.terrain.k_left_n_per_m = session.meta.terrain.k_right_n_per_m = k;
+      const std::string tag = subject + "_" + (c.k_n_per_m > 0 ? std::to_string(static_cast<int>(c.k_n_per_m / 1000)) : std::string("rigid")) +
+                              "_" + (c.k_d > 0 ? "ac" + std::to_string(static_cast<int>(c.k_d)) : std::string("tc"));
+      (c.k_d > 0 ? trials : baselines).push_back(gait::AnalyseTrial(session, tag, "0", options, stability));
+      if (s == 0 && c.k_n_per_m > 0) {
+        const std::filesystem::path dir = base / tag;
+        std::filesystem::create_directories(dir);
+        datasets::WriteFileAtomic(dir / "analysis.json", gait::AnalyzeSession(session, options).dump(1));
+        dirs.push_back(dir);
+      }
+    }
+  }
+  const std::filesystem::path dir = base / "comparison";
+  std::filesystem::create_directories(dir);
+  datasets::WriteFileAtomic(dir / "comparison.json", gait::CompareTrials(trials, baselines).dump(1));
+  dirs.insert(dirs.begin(), dir);
+  return dirs;
 }
 
 }  // namespace ankletune::reports::testing

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <set>
 #include <string>
 
 #include <unistd.h>
@@ -98,12 +99,6 @@ fs::path* Reports::comparison_ = nullptr;
 fs::path* Reports::lut_ = nullptr;
 fs::path* Reports::tune_ = nullptr;
 
-int CountLines(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
-
 TEST_F(Reports, StanceSwingSplitAndControllerColourKept) {
   const ReportContent c = BuildReport({DetectResults(*analysis_)});
   const Figure* ma = nullptr;
@@ -114,17 +109,30 @@ TEST_F(Reports, StanceSwingSplitAndControllerColourKept) {
   }
   ASSERT_NE(ma, nullptr);
   ASSERT_NE(qs, nullptr);
-  // 101 cycle points, stance ends at 60 %: points 0..60 stance, 60..100 swing.
-  EXPECT_EQ(CountLines(ma->data.at(ma->name + "_stance.dat")), 61);
-  EXPECT_EQ(CountLines(ma->data.at(ma->name + "_swing.dat")), 41);
-  EXPECT_EQ(CountLines(ma->data.at(ma->name + "_markers.dat")), 3);
+  // 101 cycle points, stance ends at 60 %: points 0..60 stance, 60..100
+  // swing (dashed); three markers, each its own symbol.
+  const nlohmann::json m = nlohmann::json::parse(ma->data.at(ma->name + ".plot.json"));
+  const nlohmann::json& series = m["panels"][0]["series"];
+  ASSERT_GE(series.size(), 5u);
+  EXPECT_EQ(series[0]["x"].size(), 61u);
+  EXPECT_EQ(series[1]["x"].size(), 41u);
   EXPECT_NE(ma->commands.find("dt 2"), std::string::npos);  // swing dashed
-  // Same controller, same colour in both figures; K_d = 15 drawn dashed.
-  const std::string label = DetectResults(*analysis_).analysis["session"]["controller"].get<std::string>() + " 15";
-  const std::string colour = ControllerColour(label, {label});
+  std::set<int> symbols;
+  for (size_t i = 2; i < 5; ++i) {
+    EXPECT_EQ(series[i]["x"].size(), 1u);
+    symbols.insert(series[i]["point_type"].get<int>());
+  }
+  EXPECT_EQ(symbols.size(), 3u);
+  // AC 15 Nm/deg in the paper's purple in both figures; K_d = 15 drawn dashed at 15.
+  const std::string colour = "#7e2f8e";
+  EXPECT_EQ(series[0]["colour"], colour);
   EXPECT_NE(ma->commands.find(colour), std::string::npos);
   EXPECT_NE(qs->commands.find(colour), std::string::npos);
-  EXPECT_NE(qs->commands.find("15 w l dt 2"), std::string::npos) << qs->commands;
+  const nlohmann::json q = nlohmann::json::parse(qs->data.at(qs->name + ".plot.json"));
+  bool kd = false;
+  for (const auto& x : q["panels"][0]["series"])
+    kd |= x["label"] == "K_d" && x["y"][0].get<double>() == 15.0 && x["y"][1].get<double>() == 15.0;
+  EXPECT_TRUE(kd) << q.dump();
   // Per direction: a divergence figure when gait/ wrote the curve, else a
   // note (never an empty frame).
   const nlohmann::json a = DetectResults(*analysis_).analysis;
