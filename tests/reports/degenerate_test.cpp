@@ -126,10 +126,24 @@ const Figure* Find(const ReportContent& c, const std::string& stem) {
 }
 
 
-TEST(DegenerateInputs, LambdaAsteriskSitsOnItsBar) {
+json Manifest(const Figure& f) { return json::parse(f.data.at(f.name + ".plot.json")); }
+
+const json* PanelTitled(const json& m, const std::string& title) {
+  for (const json& p : m["panels"])
+    if (p["title"] == title) return &p;
+  return nullptr;
+}
+
+const json* SeriesOfStyle(const json& panel, const std::string& style) {
+  for (const json& s : panel["series"])
+    if (s["style"] == style) return &s;
+  return nullptr;
+}
+
+TEST(DegenerateInputs, LambdaAsteriskSitsOverItsSubjectMarker) {
   const fs::path d = WriteReducedComparison();
   json c = json::parse(datasets::ReadFile(d / "comparison.json"));
-  // AC 10 (second trial, first bar group): ML λ_S p = 0.001; AP λ_L flagged.
+  // AC 10 (second trial): ML λ_S p = 0.001; AP λ_L flagged; AC 20 ML p = 0.5.
   c["trials"][1]["lyapunov"]["ml"]["p_s"] = 0.001;
   c["trials"][1]["lyapunov"]["ap"]["significant_l"] = true;
   c["trials"][2]["lyapunov"]["ml"]["p_s"] = 0.5;
@@ -137,15 +151,30 @@ TEST(DegenerateInputs, LambdaAsteriskSitsOnItsBar) {
   const ReportContent r = BuildReport({DetectResults(d)});
   const Figure* dl = Find(r, "delta_lambda");
   ASSERT_NE(dl, nullptr);
-  // 4 bars per cluster (VT dropped), gap 1: bar k centred at g + (k - 1.5) / 5.
-  // Values: ML Δλ_S = 0.2175 - 0.24, AP Δλ_L = 0; |max| = 0.0225, so the
-  // asterisk goes 2.5 * 4 % of that below a negative bar, 4 % above zero.
-  constexpr double kMaxAbs = 0.24 - 0.2175;
-  const std::string stars = dl->data.at(dl->name + "_stars.dat");
-  char expected[128];
-  std::snprintf(expected, sizeof(expected), "%.6g %.6g\n%.6g %.6g\n", -0.3, (0.2175 - 0.24) - 2.5 * 0.04 * kMaxAbs, 0.3,
-                0.04 * kMaxAbs);
-  EXPECT_EQ(stars, expected);
+  const json m = Manifest(*dl);
+  const json* ps = PanelTitled(m, "Δλ_S, 63 kN/m");
+  const json* pl = PanelTitled(m, "Δλ_L, 63 kN/m");
+  ASSERT_NE(ps, nullptr);
+  ASSERT_NE(pl, nullptr);
+  // The AC 10 marker at ML: Δλ_S = 0.2175 - 0.24 = -0.0225 ± 0.002 (negative:
+  // the asterisk goes below it, clear of its error bar).
+  const json* marker = nullptr;
+  for (const json& s : (*ps)["series"])
+    if (s["style"] == "error_points" && s["colour"] == "#edb120") marker = &s;
+  ASSERT_NE(marker, nullptr);
+  EXPECT_NEAR((*marker)["y"][0].get<double>(), 0.2175 - 0.24, 1e-12);
+  EXPECT_NEAR((*marker)["err"][0].get<double>(), 0.002, 1e-12);
+  const json* stars = SeriesOfStyle(*ps, "stars");
+  ASSERT_NE(stars, nullptr);
+  ASSERT_EQ((*stars)["x"].size(), 1u);
+  EXPECT_DOUBLE_EQ((*stars)["x"][0].get<double>(), (*marker)["x"][0].get<double>());
+  EXPECT_LT((*stars)["y"][0].get<double>(), (*marker)["y"][0].get<double>() - 0.002);
+  // λ_L: one asterisk, over AP (category 1).
+  const json* lstars = SeriesOfStyle(*pl, "stars");
+  ASSERT_NE(lstars, nullptr);
+  ASSERT_EQ((*lstars)["x"].size(), 1u);
+  EXPECT_GT((*lstars)["x"][0].get<double>(), 0.5);
+  EXPECT_LT((*lstars)["x"][0].get<double>(), 1.5);
   EXPECT_NE(dl->commands.find("w labels"), std::string::npos);
 }
 
@@ -157,14 +186,24 @@ TEST(DegenerateInputs, ReducedComparisonHasNoEmptyLabelsOrColumns) {
   const Figure* dl = Find(c, "delta_lambda");
   ASSERT_NE(mos, nullptr);
   ASSERT_NE(dl, nullptr);
-  // No asterisk (p = 0.59 > 0.01): no asterisk file, no labels element.
-  EXPECT_EQ(mos->data.count(mos->name + "_stars.dat"), 0u);
+  // No asterisk (p = 0.59 > 0.05): no asterisk series, no labels element.
+  const json mm = Manifest(*mos), dm = Manifest(*dl);
+  for (const json& p : mm["panels"]) EXPECT_EQ(SeriesOfStyle(p, "stars"), nullptr);
   EXPECT_EQ(mos->commands.find("w labels"), std::string::npos) << mos->commands;
-  // VT λ failed everywhere: its columns are left out, ML/AP stay.
-  EXPECT_EQ(dl->commands.find("VT"), std::string::npos) << dl->commands;
-  EXPECT_NE(dl->commands.find("'ML λ_S'"), std::string::npos);
-  EXPECT_NE(dl->commands.find("u 5 t 'AP λ_L'"), std::string::npos) << dl->commands;
-  EXPECT_EQ(dl->commands.find("u 6"), std::string::npos);
+  // VT λ failed everywhere: nothing is drawn over VT (category 2), ML/AP are.
+  bool ml = false, ap = false;
+  for (const json& p : dm["panels"])
+    for (const json& s : p["series"])
+      for (const json& x : s["x"]) {
+        EXPECT_LT(x.get<double>(), 1.5) << s.dump();
+        ml |= x.get<double>() < 0.5;
+        ap |= x.get<double>() > 0.5;
+      }
+  EXPECT_TRUE(ml);
+  EXPECT_TRUE(ap);
+  // No element over an empty data file.
+  for (const auto& [file, content] : dl->data) EXPECT_FALSE(content.empty()) << file;
+  for (const auto& [file, content] : mos->data) EXPECT_FALSE(content.empty()) << file;
 }
 
 TEST(DegenerateInputs, OneVariableTuningIsACostCurveOnALinearAxis) {
@@ -173,11 +212,10 @@ TEST(DegenerateInputs, OneVariableTuningIsACostCurveOnALinearAxis) {
   const Figure* l = Find(c, "cost_landscape");
   ASSERT_NE(h, nullptr);
   ASSERT_NE(l, nullptr);
-  EXPECT_EQ(h->commands.find("logscale"), std::string::npos);  // a zero cost
+  EXPECT_EQ(h->commands.find("\nset logscale"), std::string::npos);  // a zero cost
   // Three finite costs of four evaluations; x range holds 10..13 and the optimum 12.
-  int rows = 0;
-  for (char ch : l->data.at(l->name + ".dat")) rows += ch == '\n';
-  EXPECT_EQ(rows, 3);
+  const json m = Manifest(*l);
+  EXPECT_EQ(m["panels"][0]["series"][0]["x"].size(), 3u);
   EXPECT_NE(l->commands.find("set xrange [9.85:13.15]"), std::string::npos) << l->commands;
   EXPECT_NE(l->commands.find("set arrow from first 12, graph 0"), std::string::npos);
 }

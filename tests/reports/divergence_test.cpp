@@ -70,21 +70,6 @@ fs::path WriteAnalysis(const std::string& name, const std::string& controller, d
   return d;
 }
 
-std::vector<std::vector<double>> Rows(const std::string& data) {
-  std::vector<std::vector<double>> rows;
-  std::istringstream in(data);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    std::istringstream l(line);
-    std::vector<double> r;
-    double v;
-    while (l >> v) r.push_back(v);
-    rows.push_back(r);
-  }
-  return rows;
-}
-
 const Figure* Find(const ReportContent& c, const std::string& stem) {
   for (const auto& f : c.figures)
     if (f.name.find(stem) != std::string::npos) return &f;
@@ -101,42 +86,53 @@ TEST(DivergenceFigure, CurveBandAndFitLinesPerTrialInControllerColours) {
   ASSERT_NE(ml, nullptr);
   ASSERT_NE(vt, nullptr);
   ASSERT_NE(Find(c, "divergence_ap"), nullptr);
-  // Curve file: t, mean, mean - sd, mean + sd, from the closed form.
-  for (int trial = 1; trial <= 2; ++trial) {
-    const double scale = trial == 1 ? 1.0 : 0.5;
-    const std::string stem = ml->name + "_t" + std::to_string(trial);
-    const auto rows = Rows(ml->data.at(stem + ".dat"));
-    ASSERT_EQ(rows.size(), 101u);
-    for (const auto& r : rows) {
-      ASSERT_EQ(r.size(), 4u);
-      const double sd = 0.1 + 0.01 * r[0];
-      EXPECT_NEAR(r[1], scale * Curve(r[0]), 1e-5);
-      EXPECT_NEAR(r[2], scale * Curve(r[0]) - sd, 1e-5);
-      EXPECT_NEAR(r[3], scale * Curve(r[0]) + sd, 1e-5);
-    }
-    // Fit lines: two points each, on the closed-form line over their range.
-    const auto s = Rows(ml->data.at(stem + "_short_fit.dat"));
-    ASSERT_EQ(s.size(), 2u);
-    EXPECT_NEAR(s[0][0], 0.0, kTolerance);
-    EXPECT_NEAR(s[1][0], 0.5, kTolerance);
-    EXPECT_NEAR(s[1][1], scale * kShortSlope * 0.5, 1e-6);
-    const auto l = Rows(ml->data.at(stem + "_long_fit.dat"));
-    ASSERT_EQ(l.size(), 2u);
-    EXPECT_NEAR(l[0][1], scale * Curve(4.0), 1e-6);
-    EXPECT_NEAR(l[1][1], scale * Curve(10.0), 1e-6);
+  // One panel (the one terrain): per trial a band, a curve and two fit lines.
+  const json m = json::parse(ml->data.at(ml->name + ".plot.json"));
+  ASSERT_EQ(m["panels"].size(), 1u);
+  std::vector<json> bands, curves, fits;
+  for (const json& s : m["panels"][0]["series"]) {
+    if (s["style"] == "band") bands.push_back(s);
+    else if (s.value("reference", false)) fits.push_back(s);
+    else curves.push_back(s);
   }
-  // λ in the key, the controller's colour on its curve and its fits.
-  EXPECT_NE(ml->commands.find("λ_S = 0.800 λ_L = 0.050"), std::string::npos) << ml->commands;
-  // The file name's underscore is escaped for gnuplot's enhanced text.
-  EXPECT_NE(ml->commands.find("'admittance 15 (ac\\_15) λ_S = 0.400 λ_L = 0.025 /stride'"), std::string::npos) << ml->commands;
-  const std::vector<std::string> all{"tibia 5", "admittance 15"};
-  const std::string tc = ControllerColour("tibia 5", all), ac = ControllerColour("admittance 15", all);
-  ASSERT_NE(tc, ac);
-  EXPECT_TRUE(std::regex_search(ml->commands, std::regex(ml->name + "_t1_short_fit.dat' w l lw 2.5 dt 2 lc rgb '" + tc)));
-  EXPECT_TRUE(std::regex_search(ml->commands, std::regex(ml->name + "_t2_long_fit.dat' w l lw 2.5 dt 3 lc rgb '" + ac)));
+  ASSERT_EQ(bands.size(), 2u);
+  ASSERT_EQ(curves.size(), 2u);
+  ASSERT_EQ(fits.size(), 4u);
+  const std::string tc = "#0072bd", ac = "#7e2f8e";  // the paper's TC (rigid) and AC 15
+  for (int trial = 0; trial < 2; ++trial) {
+    const double scale = trial == 0 ? 1.0 : 0.5;
+    const json& c0 = curves[trial];
+    const json& b0 = bands[trial];
+    ASSERT_EQ(c0["x"].size(), 101u);
+    for (size_t i = 0; i < 101; ++i) {
+      const double t = c0["x"][i], sd = 0.1 + 0.01 * t;
+      EXPECT_NEAR(c0["y"][i].get<double>(), scale * Curve(t), 1e-5);
+      EXPECT_NEAR(b0["lo"][i].get<double>(), scale * Curve(t) - sd, 1e-5);
+      EXPECT_NEAR(b0["hi"][i].get<double>(), scale * Curve(t) + sd, 1e-5);
+    }
+    EXPECT_EQ(c0["colour"], trial == 0 ? tc : ac);
+    // Fit lines: two points each, on the closed-form line over their range.
+    const json& sf = fits[2 * trial];
+    const json& lf = fits[2 * trial + 1];
+    EXPECT_NEAR(sf["x"][0].get<double>(), 0.0, kTolerance);
+    EXPECT_NEAR(sf["x"][1].get<double>(), 0.5, kTolerance);
+    EXPECT_NEAR(sf["y"][1].get<double>(), scale * kShortSlope * 0.5, 1e-6);
+    EXPECT_NEAR(lf["y"][0].get<double>(), scale * Curve(4.0), 1e-6);
+    EXPECT_NEAR(lf["y"][1].get<double>(), scale * Curve(10.0), 1e-6);
+    EXPECT_EQ(sf["colour"], c0["colour"]);
+    EXPECT_EQ(lf["colour"], c0["colour"]);
+  }
+  // λ in the key, as written (no enhanced-text escapes needed).
+  EXPECT_EQ(curves[0]["label"], "TC rigid: λ_S = 0.800, λ_L = 0.050 /stride");
+  EXPECT_EQ(curves[1]["label"], "AC 15 Nm/deg: λ_S = 0.400, λ_L = 0.025 /stride");
+  EXPECT_NE(ml->commands.find("dt 2"), std::string::npos);
+  EXPECT_NE(ml->commands.find("dt 3"), std::string::npos);
   EXPECT_NE(ml->commands.find("filledcurves"), std::string::npos);
   // VT: only the TC trial has a curve; the AC file's gap is a note.
-  EXPECT_EQ(vt->data.count(vt->name + "_t2.dat"), 0u);
+  const json v = json::parse(vt->data.at(vt->name + ".plot.json"));
+  int vt_curves = 0;
+  for (const json& s : v["panels"][0]["series"]) vt_curves += s["style"] == "line" && !s.value("reference", false);
+  EXPECT_EQ(vt_curves, 1);
   bool noted = false;
   for (const auto& n : c.notes) noted |= n.find("Divergence curve VT (ac_15)") != std::string::npos;
   EXPECT_TRUE(noted);
@@ -161,8 +157,8 @@ TEST(DivergenceFigure, BrokenFitIsLeftOutNotDrawn) {
   const ReportContent c = BuildReport({DetectResults(d)});
   const Figure* ml = Find(c, "divergence_ml");
   ASSERT_NE(ml, nullptr);
-  EXPECT_EQ(ml->data.count(ml->name + "_t1_long_fit.dat"), 0u);
-  EXPECT_EQ(ml->data.count(ml->name + "_t1_short_fit.dat"), 0u);
+  for (const json& x : json::parse(ml->data.at(ml->name + ".plot.json"))["panels"][0]["series"])
+    EXPECT_FALSE(x.value("reference", false)) << "a broken fit was drawn";
   EXPECT_EQ(ml->commands.find("λ_S ="), std::string::npos);
   // A slope that rounds to zero prints without a minus sign.
   const Figure* ap = Find(c, "divergence_ap");
