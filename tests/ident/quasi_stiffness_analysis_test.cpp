@@ -70,6 +70,7 @@ TEST(QuasiStiffnessAnalysis, EveryBinMatchesWithAWiderFilter) {
   const auto gen = datasets::synth::GenerateSession(g);
   gait::AnalysisOptions o = Options();
   o.strides.drop_first = 5;
+  o.strides.drop_first_auto = false;  // exactly 5, whatever the count
   o.pipeline.prosthesis.cutoff_hz = 20.0;
   const nlohmann::json an = gait::AnalyzeSession(gen.session, o);
   const double truth = datasets::units::NmPerRadToNmPerDeg(gen.truth.quasi_stiffness_nm_per_rad);
@@ -114,6 +115,7 @@ TEST(QuasiStiffnessAnalysis, ProsthesisEventsAgreeWithForceMat) {
   gait::AnalysisOptions o = Options();
   o.events = gait::EventMethod::kProsthesisLog;
   o.strides.drop_first = 5;
+  o.strides.drop_first_auto = false;  // exactly 5, whatever the count
   const nlohmann::json an = gait::AnalyzeSession(gen.session, o);
   ExpectStiffness(an["quasi_stiffness"],
                   datasets::units::NmPerRadToNmPerDeg(gen.truth.quasi_stiffness_nm_per_rad));

@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -411,6 +412,44 @@ TEST(StabilityCostTest, LambdaTermsAreRelativeToTheBaselineWithAFloor) {
   GaitMetrics mos_ref{{"mos_ml_left_mm", 20.0}, {"mos_ml_right_mm", 20.0}};
   GaitMetrics mos{{"mos_ml_left_mm", 15.0}, {"mos_ml_right_mm", 30.0}};
   EXPECT_DOUBLE_EQ(StabilityCost(mos, mos_ref, w, 15.0, {}, {}), 0.25);
+}
+
+}  // namespace
+}  // namespace ankletune::tuning
+
+namespace ankletune::tuning {
+namespace {
+
+// result.json names its job by the FNV-1a 64 of the job file's bytes
+// (computed here from the published constants), and only a one-run job
+// mirrors its run at the top level.
+TEST(TuneResultHeader, JobHashAndTopLevelFieldsOnlyForOneRun) {
+  const std::string text = kSyntheticJob;
+  const TuneJob job = ParseTuneJob(text, "header.toml");
+  uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(h));
+  nlohmann::json one;
+  one["runs"] = nlohmann::json::array({{{"terrains", {"63"}}, {"optimum", {{"K_d_nm_per_deg", 14.0}}}, {"cost", {{"tuned", 2.8}}}}});
+  AddResultHeader(job, &one);
+  EXPECT_EQ(one["job_sha"], hex);
+  EXPECT_EQ(one["job_hash_algorithm"], "fnv1a64");
+  EXPECT_EQ(one["optimum"]["K_d_nm_per_deg"], 14.0);
+  EXPECT_EQ(one["cost"]["tuned"], 2.8);
+  EXPECT_TRUE(one["stride_rule"]["drop_first_auto"].get<bool>());
+  nlohmann::json two;
+  two["runs"] = nlohmann::json::array({{{"terrains", {"63"}}, {"optimum", {{"K_d_nm_per_deg", 14.0}}}},
+                                       {{"terrains", {"25"}}, {"optimum", {{"K_d_nm_per_deg", 18.0}}}}});
+  AddResultHeader(job, &two);
+  EXPECT_FALSE(two.contains("optimum"));  // not the first run's alone
+  EXPECT_FALSE(two.contains("cost"));
+  ASSERT_EQ(two["optima"].size(), 2u);
+  EXPECT_EQ(two["optima"][1]["terrains"][0], "25");
+  EXPECT_EQ(two["optima"][1]["optimum"]["K_d_nm_per_deg"], 18.0);
 }
 
 }  // namespace
