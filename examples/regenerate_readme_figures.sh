@@ -70,7 +70,7 @@ with open("docs/figures/readme_figures.md", "w") as f:
     f.write("# Figures quoted in the READMEs\n\n")
     f.write("From `ankletune run examples/demo.toml` (%s), %s s for the job on this machine.\n\n" % (version, seconds))
     f.write("Stride rule: %s.\n\n" % "; ".join(sorted(rules)))
-    f.write("| AC session | terrain | K_d [N·m/deg] | quasi-stiffness at 60 %% stance | deviation |\n|---|---|---|---|---|\n")
+    f.write("| AC session | terrain | K_d [N·m/deg] | quasi-stiffness at 60 % stance | deviation |\n|---|---|---|---|---|\n")
     for r in rows:
         f.write("| %s | %s | %g | %.2f | %+.1f %% |\n" % r)
     if worst:
@@ -83,7 +83,7 @@ with open("docs/figures/readme_figures.md", "w") as f:
                 % (min(mos_ml), max(mos_ml), min(mos_ap), max(mos_ap)))
     summary = os.path.join(out, "summary", "summary.md")
     if os.path.exists(summary):
-        f.write("\n## Demo summary (`%s`)\n\n" % summary)
+        f.write("\n## Demo summary (`<out>/summary/summary.md`)\n\n")
         f.write(open(summary).read())
 print("wrote docs/figures/demo_delta_lambda.png, demo_mos.png, demo_quasi_stiffness_ac10_63.png, readme_figures.md")
 EOF
