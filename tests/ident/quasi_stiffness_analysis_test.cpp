@@ -98,9 +98,10 @@ TEST(QuasiStiffnessAnalysis, AdmittanceSessionReportsTrackingAgainstKd) {
   EXPECT_NEAR(an["quasi_stiffness"]["k_d_nm_per_deg"].get<double>(), 15.0, 1e-9);
   EXPECT_NEAR(an["quasi_stiffness"]["tracking"]["error_at_60pct_nm_per_deg"].get<double>(),
               truth - 15.0, kStiffnessTolerance * truth);
-  // 80 strides - 25 dropped = 55 < 175: an explicit reduction, not silence.
+  // The shared stride rule drops min(25, 80 - 175) → none of 80; 80 < 175
+  // kept: an explicit reduction, not silence.
   const std::string reduction = an["strides"]["summary"]["left"]["reduction"];
-  EXPECT_EQ(reduction.rfind("55 strides kept, 175 asked", 0), 0u) << reduction;
+  EXPECT_EQ(reduction.rfind("80 strides kept, 175 asked", 0), 0u) << reduction;
   bool warned = false;
   for (const auto& w : an["warnings"]) warned |= w.get<std::string>().find("175 asked") != std::string::npos;
   EXPECT_TRUE(warned);
