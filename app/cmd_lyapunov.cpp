@@ -3,7 +3,8 @@
 //  [--exclusion N] [--tracked S] [--bins B] [--fnn-threshold F] --json`:
 // maximum Lyapunov exponents of one series (gait/lyapunov.h). The series is
 // taken as already stride-normalised (N samples per stride); with --strides K
-// the whole column is first resampled linearly to K × N samples. Prints JSON:
+// the whole column is first resampled linearly to K × N samples (the column
+// spans K strides, end point excluded: K × N samples pass unchanged). Prints JSON:
 // delay, dim, lambda_s, lambda_l (1/stride), n_points, n_pairs, divergence
 // (one value per sample offset), and the AMI/FNN curves when searched.
 #include <cmath>
@@ -24,6 +25,8 @@
 #include "datasets/csv_table.h"
 #include "datasets/input_error.h"
 #include "gait/lyapunov.h"
+#include "gait/rosenstein.h"
+#include "gait/stride_normalise.h"
 
 namespace ankletune::app {
 namespace {
@@ -39,7 +42,7 @@ struct LyapunovArgs {
   std::string dim = "auto";
   std::string short_range = "0:1";
   std::string long_range = "4:10";
-  size_t exclusion = 0;
+  std::optional<size_t> exclusion;  // unset: one stride
   double tracked = 10.0;
   int bins = 16;
   double fnn_threshold = 0.01;
@@ -80,20 +83,6 @@ std::pair<double, double> Range(const std::string& text, const char* option) {
   return {a, b};
 }
 
-// Linear resampling of the whole series to n samples (first to last sample).
-std::vector<double> ResampleTo(const std::vector<double>& x, size_t n) {
-  std::vector<double> out(n);
-  const double scale = static_cast<double>(x.size() - 1) / static_cast<double>(n);
-  for (size_t i = 0; i < n; ++i) {
-    const double pos = scale * static_cast<double>(i);
-    const size_t lo = static_cast<size_t>(pos);
-    const size_t hi = std::min(lo + 1, x.size() - 1);
-    const double w = pos - static_cast<double>(lo);
-    out[i] = x[lo] + w * (x[hi] - x[lo]);
-  }
-  return out;
-}
-
 void Run(const LyapunovArgs& a) {
   const datasets::CsvTable table = datasets::ReadCsv(a.input);
   const std::vector<double>& column = table.Column(a.column);
@@ -122,7 +111,7 @@ void Run(const LyapunovArgs& a) {
   std::vector<double> x = column;
   if (a.strides > 0) {
     const double n = static_cast<double>(a.strides) * a.samples_per_stride;
-    x = ResampleTo(column, static_cast<size_t>(std::lround(n)));
+    x = gait::ResampleStrideSeries(column, static_cast<size_t>(std::lround(n)));
   }
   const gait::LyapunovResult r = gait::ComputeLyapunov(x, o);
 
@@ -141,9 +130,10 @@ void Run(const LyapunovArgs& a) {
   j["lambda_l"] = r.lambda_l;
   j["short_range_strides"] = {o.short_from, o.short_to};
   j["long_range_strides"] = {o.long_from, o.long_to};
-  j["exclusion_samples"] = o.exclusion_samples != 0
-                               ? o.exclusion_samples
-                               : static_cast<size_t>(std::lround(o.samples_per_stride));
+  gait::DivergenceOptions used;
+  used.samples_per_stride = o.samples_per_stride;
+  used.exclusion_samples = o.exclusion_samples;
+  j["exclusion_samples"] = used.exclusion();
   j["tracked_strides"] = o.tracked_strides;
   j["n_points"] = r.n_points;
   j["n_pairs"] = r.n_pairs;
@@ -171,13 +161,16 @@ void Setup(CLI::App& root) {
       ->required()
       ->check(CLI::Range(2.0, 1e6));
   cmd->add_option("--strides", args->strides,
-                  "resample the whole column to this many strides first (default: none)");
+                  "resample the whole column to K strides = K x N samples first, the paper's "
+                  "convention: the column spans K strides, its end point (the next stride's "
+                  "start) excluded, so a column of K x N samples passes unchanged (default: none)");
   cmd->add_option("--delay", args->delay, "auto (first AMI minimum) or samples")->capture_default_str();
   cmd->add_option("--dim", args->dim, "auto (false nearest neighbours) or a dimension")->capture_default_str();
   cmd->add_option("--short", args->short_range, "λ_S fit range A:B in strides")->capture_default_str();
   cmd->add_option("--long", args->long_range, "λ_L fit range A:B in strides")->capture_default_str();
   cmd->add_option("--exclusion", args->exclusion,
-                  "temporal exclusion window in samples (default: one stride)");
+                  "Theiler window in samples: neighbours k of j need |j - k| > N; 0 allowed "
+                  "(default: one stride, round(--samples-per-stride))");
   cmd->add_option("--tracked", args->tracked, "strides each neighbour pair is followed")->capture_default_str();
   cmd->add_option("--bins", args->bins, "AMI histogram bins")->capture_default_str();
   cmd->add_option("--fnn-threshold", args->fnn_threshold,

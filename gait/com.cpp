@@ -1,5 +1,6 @@
 #include "gait/com.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "datasets/units.h"
@@ -55,13 +56,16 @@ namespace {
 // Linear interpolation on a uniform-or-not increasing clock; NaN outside or
 // next to a NaN.
 double Interpolate(const std::vector<double>& t, const std::vector<double>& x, double at) {
-  if (t.empty() || at < t.front() || at > t.back()) return datasets::kNaN;
+  const double tol = SameSampleTolerance_s(t);
+  if (t.empty() || at < t.front() - tol || at > t.back() + tol) return datasets::kNaN;
+  at = std::clamp(at, t.front(), t.back());
   size_t lo = 0, hi = t.size() - 1;
   while (hi - lo > 1) {
     const size_t mid = (lo + hi) / 2;
     (t[mid] <= at ? lo : hi) = mid;
   }
-  if (hi == lo) return x[lo];
+  if (hi == lo || at - t[lo] <= tol) return x[lo];
+  if (t[hi] - at <= tol) return x[hi];
   const double w = (at - t[lo]) / (t[hi] - t[lo]);
   return x[lo] + w * (x[hi] - x[lo]);
 }

@@ -19,11 +19,30 @@ using datasets::Side;
 const char* SideName(int side) { return side == 0 ? "left" : "right"; }
 const char* Prefix(int side) { return side == 0 ? "L" : "R"; }
 
+// The foot of the load ramp next to the loaded sample i, walking in `step`
+// (-1 back, +1 forward) while the load stays positive and keeps falling.
+size_t RampFoot(const std::vector<double>& load, size_t i, int step) {
+  size_t k = i;
+  while (true) {
+    if (step < 0 && k == 0) break;
+    if (step > 0 && k + 1 >= load.size()) break;
+    const size_t next = step < 0 ? k - 1 : k + 1;
+    if (!std::isfinite(load[next]) || !(load[next] < load[k])) break;
+    k = next;
+    if (load[k] <= 0.0) break;
+  }
+  return k;
+}
+
 // Contact onsets/offsets of a non-negative load signal (force, moment) by a
 // threshold with hysteresis. Each onset is extrapolated back along the slope
-// of the first two loaded samples to where the load left zero, never before
-// the last sample below the threshold; offsets symmetrically. Contacts and
-// gaps shorter than min_phase_s are dropped / merged.
+// of the first two loaded samples to where the load left zero, and kept
+// between the samples that bracket that zero crossing: the ramp's foot (the
+// last sample at or below zero, or where the load stops falling going back)
+// and the first loaded sample. A sample below the threshold may already carry
+// load (0, 25.5, 76.1 N at 65 Hz: the onset lies half a step before the
+// 25.5 N sample). Offsets symmetrically, forward. Contacts and gaps shorter
+// than min_phase_s are dropped / merged.
 void LoadEvents(const std::vector<double>& t, const std::vector<double>& load, double on,
                 double off, double min_phase_s, std::vector<double>* onsets,
                 std::vector<double>* offsets) {
@@ -50,7 +69,7 @@ void LoadEvents(const std::vector<double>& t, const std::vector<double>& load, d
           const double slope = (load[i + 1] - f) / (t[i + 1] - t[i]);
           onset = t[i] - f / slope;
         }
-        on_s = std::clamp(onset, i > 0 ? t[i - 1] : t[i], t[i]);
+        on_s = std::clamp(onset, t[RampFoot(load, i, -1)], t[i]);
       }
     } else if (f < off) {
       loaded = false;
@@ -61,7 +80,7 @@ void LoadEvents(const std::vector<double>& t, const std::vector<double>& load, d
         const double slope = (load[j - 1] - load[j]) / (t[j] - t[j - 1]);
         offset = t[j] + load[j] / slope;
       }
-      if (std::isfinite(on_s)) contacts.push_back({on_s, std::clamp(offset, t[j], t[i])});
+      if (std::isfinite(on_s)) contacts.push_back({on_s, std::clamp(offset, t[j], t[RampFoot(load, j, +1)])});
       on_s = std::nan("");
     }
   }

@@ -34,7 +34,9 @@ struct LyapunovOptions {
   AmiOptions ami;
   FnnOptions fnn;
   double tracked_strides = 10.0;
-  size_t exclusion_samples = 0;  // 0: one stride
+  // Theiler window |j − k| > exclusion; unset: one stride. 0 is a window
+  // of 0 (any other sample may be the neighbour).
+  std::optional<size_t> exclusion_samples;
   double short_from = 0.0, short_to = 1.0;  // strides
   double long_from = 4.0, long_to = 10.0;
   bool IsValid(std::string* error) const;

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "datasets/input_error.h"
+#include "gait/signal.h"
 
 namespace ankletune::gait {
 
@@ -40,10 +41,12 @@ Scan ScanInterval(const std::vector<double>& time_s, const std::vector<double>& 
                   double start_s, double end_s, bool end_inclusive) {
   Scan sc;
   const size_t n = time_s.size();
-  const auto first = std::lower_bound(time_s.begin(), time_s.end(), start_s);
-  sc.first = static_cast<size_t>(first - time_s.begin());
+  // The strike's own sample opens the interval even when its grid time is
+  // a rounding step before the event's stamp (signal.h kSameSampleFraction).
+  const double tol = SameSampleTolerance_s(time_s);
+  sc.first = FirstSampleAtOrAfter(time_s, start_s);
   for (size_t i = sc.first;
-       i < n && (time_s[i] < end_s || (end_inclusive && time_s[i] == end_s)); ++i) {
+       i < n && (time_s[i] < end_s - tol || (end_inclusive && time_s[i] <= end_s + tol)); ++i) {
     ++sc.samples;
     const double ml = cop_ml[i] - xml[i];
     const double ap = cop_ap[i] - xap[i];

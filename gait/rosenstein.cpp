@@ -362,8 +362,8 @@ size_t DivergenceOptions::tracked_samples() const {
 }
 
 size_t DivergenceOptions::exclusion() const {
-  return exclusion_samples != 0 ? exclusion_samples
-                                : static_cast<size_t>(std::lround(samples_per_stride));
+  return exclusion_samples ? *exclusion_samples
+                           : static_cast<size_t>(std::lround(samples_per_stride));
 }
 
 bool DivergenceOptions::IsValid(std::string* error) const {

@@ -30,7 +30,9 @@ struct DivergenceOptions {
   size_t delay = 10;
   double samples_per_stride = 100.0;
   double tracked_strides = 10.0;
-  size_t exclusion_samples = 0;  // 0: one stride (round(samples_per_stride))
+  // |j − k| > exclusion; unset: one stride (round(samples_per_stride)); 0 is
+  // a window of 0, never replaced.
+  std::optional<size_t> exclusion_samples;
   bool IsValid(std::string* error) const;
   size_t tracked_samples() const;
   size_t exclusion() const;

@@ -40,19 +40,23 @@ std::vector<double> ResampleLinear(const std::vector<double>& t_in,
     throw std::invalid_argument(m.str());
   }
   std::vector<double> y(t_out.size(), std::nan(""));
-  if (t_in.size() < 2) return y;
+  const size_t n = t_in.size();
+  if (n < 2) return y;
+  const double front_tol = kSameSampleFraction * (t_in[1] - t_in[0]);
+  const double back_tol = kSameSampleFraction * (t_in[n - 1] - t_in[n - 2]);
   size_t j = 0;
   for (size_t i = 0; i < t_out.size(); ++i) {
     const double t = t_out[i];
-    if (!(t >= t_in.front() && t <= t_in.back())) continue;
+    if (!(t >= t_in.front() - front_tol && t <= t_in.back() + back_tol)) continue;
     // t_out is usually increasing: advance from the last interval, restart if not.
     if (t < t_in[j]) j = 0;
-    while (j + 2 < t_in.size() && t_in[j + 1] < t) ++j;
+    while (j + 2 < n && t_in[j + 1] < t) ++j;
     const double t0 = t_in[j], t1 = t_in[j + 1];
+    const double tol = kSameSampleFraction * (t1 - t0);
     const double u = (t - t0) / (t1 - t0);
-    if (u == 0.0) {
+    if (t - t0 <= tol) {
       y[i] = x_in[j];
-    } else if (u == 1.0) {
+    } else if (t1 - t <= tol) {
       y[i] = x_in[j + 1];
     } else {
       y[i] = x_in[j] + u * (x_in[j + 1] - x_in[j]);
@@ -70,12 +74,26 @@ std::vector<double> FirstDifference(const std::vector<double>& x, double dt_s) {
   return d;
 }
 
+double SameSampleTolerance_s(const std::vector<double>& t) {
+  return t.size() < 2 ? 0.0 : kSameSampleFraction * (t[1] - t[0]);
+}
+
+size_t FirstSampleAtOrAfter(const std::vector<double>& t, double at_s) {
+  const auto it = std::lower_bound(t.begin(), t.end(), at_s - SameSampleTolerance_s(t));
+  return static_cast<size_t>(it - t.begin());
+}
+
 std::vector<double> UniformTime(double t0_s, double t1_s, double rate_hz) {
   std::vector<double> t;
   if (!(rate_hz > 0.0) || !(t1_s >= t0_s)) return t;
-  const auto n = static_cast<size_t>(std::floor((t1_s - t0_s) * rate_hz + 1e-9)) + 1;
+  const auto n = static_cast<size_t>(std::floor((t1_s - t0_s) * rate_hz + kSameSampleFraction)) + 1;
+  const double k0 = std::round(t0_s * rate_hz);
+  const bool on_grid = std::fabs(t0_s * rate_hz - k0) <= kSameSampleFraction;
   t.reserve(n);
-  for (size_t i = 0; i < n; ++i) t.push_back(t0_s + static_cast<double>(i) / rate_hz);
+  for (size_t i = 0; i < n; ++i) {
+    t.push_back(on_grid ? (k0 + static_cast<double>(i)) / rate_hz
+                        : t0_s + static_cast<double>(i) / rate_hz);
+  }
   return t;
 }
 

@@ -70,6 +70,23 @@ std::vector<double> NormaliseStrides(const std::vector<double>& time_s, const st
   return ResampleLinear(time_s, x, t);
 }
 
+std::vector<double> ResampleStrideSeries(const std::vector<double>& x, size_t n) {
+  if (x.empty() || n == 0) throw InputError("stride resampling: empty series or target");
+  std::vector<double> out(n);
+  const double scale = static_cast<double>(x.size()) / static_cast<double>(n);
+  for (size_t i = 0; i < n; ++i) {
+    const double pos = scale * static_cast<double>(i);
+    const auto lo = static_cast<size_t>(pos);
+    if (lo + 1 >= x.size()) {
+      out[i] = x.back();
+      continue;
+    }
+    const double w = pos - static_cast<double>(lo);
+    out[i] = w == 0.0 ? x[lo] : x[lo] + w * (x[lo + 1] - x[lo]);
+  }
+  return out;
+}
+
 std::vector<double> LongestContiguousRun(const std::vector<Stride>& strides) {
   // Contiguous when a stride starts within a microsecond of the previous end.
   constexpr double kJoinTolerance_s = 1e-6;

@@ -45,6 +45,13 @@ std::vector<double> NormaliseStrides(const std::vector<double>& time_s, const st
                                      const std::vector<double>& boundaries_s,
                                      size_t samples_per_stride);
 
+// A series already holding K strides, M samples, resampled linearly to n =
+// K·N samples by the same convention as NormaliseRun: the M samples span M
+// sample steps with the end point (the next stride's start) excluded, so
+// output j sits at input position j·M/n and n = M returns x unchanged; past
+// the last sample the last value holds. (`ankletune lyapunov --strides`.)
+std::vector<double> ResampleStrideSeries(const std::vector<double>& x, size_t n);
+
 // Boundaries of the longest run of consecutive kept strides (each starting
 // where the previous ended); the last run wins a tie, being furthest from
 // the start-up transient. Empty if no stride is kept.

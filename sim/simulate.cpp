@@ -162,6 +162,7 @@ SimulationResult Simulate(const SimulationConfig& config, const ProgressCallback
   bool recording = false;
   double t0 = 0.0, com_y0 = 0.0;
   long long step = 0, record_step0 = 0;
+  double step_time_at_record = 0.0;
   int next_cop = 0;
   double last_left_strike_s = 0.0;
   std::vector<double> left_strike_times;
@@ -195,6 +196,7 @@ SimulationResult Simulate(const SimulationConfig& config, const ProgressCallback
     t0 = d->time;
     com_y0 = d->subtree_com[3 * pelvis + 1];
     record_step0 = step;
+    step_time_at_record = d->time;
   };
   if (config.warmup_strides == 0) start_recording();
 
@@ -337,8 +339,12 @@ SimulationResult Simulate(const SimulationConfig& config, const ProgressCallback
     }
 
     if (!recording) continue;
-    const double t = d->time - t0;
+    // Recorded clocks from integer step counts (the integrator's summed
+    // d->time drifts by rounding steps from the sample grid); the clock's
+    // zero, the opening strike, lies `offset` steps before the first one.
     const long long k = step - record_step0;
+    const long long offset = std::llround((step_time_at_record - t0) / dt);
+    const double t = static_cast<double>(k + offset) * dt;
     const double y_shift = -config.speed_m_per_s * t;  // treadmill frame
     for (int s = 0; s < 2; ++s) {
       const double deflection = -d->xpos[3 * belt_body[s] + 2] - belt_tare_m[s];

@@ -139,5 +139,37 @@ TEST(Events, FlatForceFindsNoEventsAndSaysSo) {
   EXPECT_THROW(DetectEvents(g.session, EventMethod::kForceMat), datasets::InputError);
 }
 
+// Force-mat onsets and offsets on a 65 Hz ramp of 50.6 N per sample: the
+// sample below the 30 N threshold already carries 25.5 N, so the load left
+// zero 25.5 / 50.6 of a step before it (closed form), not at it (7.8 ms
+// late before). The unloading ramp ends 110, 60, 10, 0 N: the force reaches
+// zero 10 / 50 of a step after the 10 N sample, which is below the 15 N
+// release level.
+TEST(ForceMatEvents, OnsetAndOffsetInterpolatedBetweenTheBracketingSamples) {
+  constexpr double kRate = 65.0;
+  const std::vector<double> load = {0, 0, 0, 0, 25.5, 76.1, 126.7, 177.3, 227.9, 278.5,
+                                    300, 300, 300, 300, 300, 300, 300, 300, 300, 300,
+                                    300, 300, 300, 260, 210, 160, 110, 60, 10, 0,
+                                    0, 0, 0, 0, 0};
+  datasets::Session s;
+  for (size_t i = 0; i < load.size(); ++i) {
+    s.cop.time_s.push_back(static_cast<double>(i) / kRate);
+    s.cop.left.force_vt_n.push_back(load[i]);
+    s.cop.right.force_vt_n.push_back(0.0);
+    for (datasets::FootCop* f : {&s.cop.left, &s.cop.right}) {
+      f->cop_ml_m.push_back(0.0);
+      f->cop_ap_m.push_back(0.0);
+    }
+  }
+  PreprocessedSession pre;
+  pre.source = &s;
+  pre.has_force = true;
+  const GaitEvents ev = DetectEvents(pre, EventMethod::kForceMat);
+  ASSERT_EQ(ev.foot_strike_s[0].size(), 1u);
+  ASSERT_EQ(ev.toe_off_s[0].size(), 1u);
+  EXPECT_NEAR(ev.foot_strike_s[0][0], (4.0 - 25.5 / 50.6) / kRate, 1e-9);
+  EXPECT_NEAR(ev.toe_off_s[0][0], (28.0 + 10.0 / 50.0) / kRate, 1e-9);
+}
+
 }  // namespace
 }  // namespace ankletune::gait

@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -144,6 +146,38 @@ TEST(Mos, PerStepMarginsAndWhatTheyAreMadeOf) {
                datasets::InputError);
   EXPECT_THROW(MarginsPerStep(t, cop_ml, cop_ap, com_ml, {0.0}, x_ml, x_ap, contacts),
                datasets::InputError);
+}
+
+// A strike recorded at a sample's decimal stamp (C3D events, events.csv)
+// opens the contact at that sample even where the clock's grid time lies a
+// rounding step before it (8.37 + i/100 lies below the stamp for 132 of
+// 300 samples):
+// CoM and XcoM at strike are that sample's, not the next one's.
+TEST(MarginsPerStep, StrikeOnAGridPointIsThatSample) {
+  std::vector<double> t, cop_ml, cop_ap, com_ml, com_ap, x_ml, x_ap;
+  for (int i = 0; i < 300; ++i) {
+    t.push_back(8.37 + i / 100.0);
+    cop_ml.push_back(0.1);
+    cop_ap.push_back(0.01 * i);
+    com_ml.push_back(0.001 * i);
+    com_ap.push_back(0.002 * i);
+    x_ml.push_back(0.003 * i);
+    x_ap.push_back(0.004 * i);
+  }
+  size_t checked_below = 0;
+  for (int i = 0; i + 40 < 300; ++i) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.2f", (837.0 + i) / 100.0);
+    const double strike = std::strtod(buf, nullptr);
+    if (t[static_cast<size_t>(i)] < strike) ++checked_below;
+    const std::vector<StepMargin> m = MarginsPerStep(
+        t, cop_ml, cop_ap, com_ml, com_ap, x_ml, x_ap, {{datasets::Side::kLeft, strike, strike + 0.3}});
+    ASSERT_EQ(m.size(), 1u);
+    EXPECT_EQ(m[0].com_m[0], com_ml[static_cast<size_t>(i)]) << strike;
+    EXPECT_EQ(m[0].xcom_m[1], x_ap[static_cast<size_t>(i)]) << strike;
+    EXPECT_EQ(m[0].samples, 31u) << strike;  // strike to toe-off, both included
+  }
+  EXPECT_GT(checked_below, 0u);  // the clock does hold such grid times
 }
 
 }  // namespace

@@ -50,6 +50,7 @@ using datasets::Session;
 using datasets::Side;
 
 constexpr double kFrameTolerance = 2.0;      // frames, the agreement
+constexpr double kThresholdRiseFrames = 1.0; // see ExpectStrikesMatchRecorded
 constexpr double kSpeedTolerance = 0.05;     // relative
 constexpr double kThresholdN = 20.0;         // the in-test strike detector
 constexpr size_t kMinSwingFrames = 5;        // 50 ms of swing before a strike
@@ -120,15 +121,23 @@ std::vector<double> ThresholdStrikes(const Session& s, Side side) {
 }
 
 // Every detected strike has a recorded strike of the same side within two
-// frames; returns how many were checked.
+// frames; returns how many were checked. A recorded strike that marks the
+// first sample above a load threshold (Moore's: the first sample >= 20 N)
+// comes after the onset the force-mat detector reports (where the load
+// leaves zero) by the ramp's rise, at most one frame more: a detection may
+// precede the recorded strike by that much, never follow it by more than two.
 size_t ExpectStrikesMatchRecorded(const Session& s, const std::vector<double> detected[2],
                                   const char* what) {
   const double tol = kFrameTolerance / s.meta.marker_rate_hz + 1e-9;
+  const double rise = kThresholdRiseFrames / s.meta.marker_rate_hz;
   size_t n = 0;
   for (int side = 0; side < 2; ++side) {
     const auto rec = Recorded(s, side == 0 ? Side::kLeft : Side::kRight, EventKind::kFootStrike);
     for (double t : detected[side]) {
-      EXPECT_LE(Nearest(rec, t), tol) << what << " side " << side << " strike at " << t << " s";
+      const auto after = std::lower_bound(rec.begin(), rec.end(), t);
+      const bool early_ok = after != rec.end() && *after - t <= tol + rise;
+      EXPECT_TRUE(Nearest(rec, t) <= tol || early_ok)
+          << what << " side " << side << " strike at " << t << " s";
       ++n;
     }
   }
@@ -589,6 +598,33 @@ TEST(RealDataPiG, ShortTrialGivesMarginsPerStep) {
   }
   EXPECT_EQ(with_margins, 3u);  // the three clean steps on the plates
   EXPECT_EQ(an["mos"]["left"]["n_cycles"].get<size_t>() + an["mos"]["right"]["n_cycles"].get<size_t>(), 3u);
+}
+
+// The right foot's one plate contact: MOS_AP 685.42 mm (the issue's
+// reference, an independent computation of eqs. 7-10). The CoP clock starts
+// at an empty 7.24 s row; on it, a grid time a rounding step past the 9.04 s
+// stamp used to interpolate toward the empty sample after it, lose a loaded
+// sample and read 681.18 mm. Without that first row the grid starts at
+// 7.25 s and never straddled a stamp: both clocks must give the same margin.
+TEST(RealDataPiG, RightMosApIsExactOnEitherCopClock) {
+  SKIP_IF_ABSENT("PiG_Motion3_FF.c3d");
+  const Imported im = Import("PiG_Motion3_FF.c3d", "pig_overground.toml");
+  ASSERT_TRUE(std::isnan(im.session.cop.right.force_vt_n.front()) ||
+              im.session.cop.right.force_vt_n.front() == 0.0);
+  const nlohmann::json an = gait::AnalyzeSession(im.session, CommandLineOptions());
+  const double ap_mm = an["mos"]["right"]["ap_mm"]["mean"].get<double>();
+  EXPECT_NEAR(ap_mm, 685.42, 0.05);
+
+  Session trimmed = im.session;
+  datasets::CopTrack& c = trimmed.cop;
+  c.time_s.erase(c.time_s.begin());
+  for (datasets::FootCop* f : {&c.left, &c.right}) {
+    f->cop_ml_m.erase(f->cop_ml_m.begin());
+    f->cop_ap_m.erase(f->cop_ap_m.begin());
+    f->force_vt_n.erase(f->force_vt_n.begin());
+  }
+  const nlohmann::json an2 = gait::AnalyzeSession(trimmed, CommandLineOptions());
+  EXPECT_NEAR(an2["mos"]["right"]["ap_mm"]["mean"].get<double>(), ap_mm, 0.01);
 }
 
 // Marker-method strikes: each one near a recorded strike of its foot.

@@ -256,5 +256,23 @@ TEST(Rosenstein, RejectsBadInput) {
   EXPECT_THROW(FitDivergenceSlope(c, 1.0, 1.0), datasets::InputError);
 }
 
+// --exclusion 0 is a Theiler window of 0 (any other sample may be the
+// neighbour), never replaced by one stride; unset is one stride.
+TEST(Rosenstein, ExclusionOfZeroIsKept) {
+  DivergenceOptions o;
+  o.samples_per_stride = 100.0;
+  EXPECT_EQ(o.exclusion(), 100u);
+  o.exclusion_samples = 0;
+  EXPECT_EQ(o.exclusion(), 0u);
+  // The search runs with the window of 0: pairs are found on a sine.
+  std::vector<double> x(3000);
+  for (size_t i = 0; i < x.size(); ++i) x[i] = std::sin(0.0731 * static_cast<double>(i));
+  o.dim = 2;
+  o.delay = 5;
+  o.tracked_strides = 1.0;
+  const DivergenceCurve c = RosensteinDivergence(x, o);
+  EXPECT_GT(c.n_pairs, 0u);
+}
+
 }  // namespace
 }  // namespace ankletune::gait

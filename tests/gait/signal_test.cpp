@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <vector>
 
 #include "gait/signal.h"
@@ -61,6 +63,41 @@ TEST(Signal, FirstDifferenceOfAQuadratic) {
   for (size_t i = 0; i + 1 < x.size(); ++i) EXPECT_NEAR(d[i], 2 * (i * kDt) + kDt, 1e-9) << i;
   EXPECT_NEAR(d.back(), d[d.size() - 2], kTolerance);
   EXPECT_THROW(FirstDifference(x, 0.0), std::invalid_argument);
+}
+
+// Decimal time stamps as a session file holds them ("9.040000") against a
+// grid built in floating point: a grid time a rounding step past a stamp
+// must still take that stamp's value, not interpolate toward the empty
+// sample after it (the PiG CoP lost a loaded sample at 9.04 s this way).
+TEST(Signal, ResampleLinearTakesTheStampOfAGridTimeOneRoundingStepAway) {
+  std::vector<double> t_in, x_in;
+  char buf[32];
+  for (int k = 724; k <= 958; ++k) {
+    std::snprintf(buf, sizeof buf, "%.6f", k / 100.0);
+    t_in.push_back(std::strtod(buf, nullptr));
+    x_in.push_back(k <= 904 ? static_cast<double>(k) : std::nan(""));  // unloaded after 9.04 s
+  }
+  std::vector<double> t_out;  // the old grid: t0 + i / rate
+  for (int i = 0; i <= 234; ++i) t_out.push_back(7.24 + i / 100.0);
+  ASSERT_NE(t_out[180], t_in[180]);  // 9.040000000000001 vs 9.04: the case at hand
+  const std::vector<double> y = ResampleLinear(t_in, x_in, t_out);
+  for (int i = 0; i <= 180; ++i) EXPECT_EQ(y[static_cast<size_t>(i)], 724.0 + i) << t_out[static_cast<size_t>(i)];
+  EXPECT_TRUE(std::isnan(y[181]));
+}
+
+// The grid itself from integer indices: (724 + i) / 100 is the double
+// nearest each decimal stamp, so it meets the recorded stamps exactly.
+TEST(Signal, UniformTimeBuildsTheGridFromIntegerSampleIndices) {
+  const std::vector<double> t = UniformTime(7.24, 9.58, 100.0);
+  ASSERT_EQ(t.size(), 235u);
+  for (size_t i = 0; i < t.size(); ++i) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.2f", (724.0 + static_cast<double>(i)) / 100.0);
+    EXPECT_EQ(t[i], std::strtod(buf, nullptr)) << i;
+  }
+  EXPECT_EQ(FirstSampleAtOrAfter(t, 9.04), 180u);
+  EXPECT_EQ(FirstSampleAtOrAfter(t, 9.04 + 1e-12), 180u);  // a rounding step is the same sample
+  EXPECT_EQ(FirstSampleAtOrAfter(t, 9.0401), 181u);
 }
 
 }  // namespace

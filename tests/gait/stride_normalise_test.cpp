@@ -158,5 +158,42 @@ TEST(StrideNormalise, LongestContiguousRunSkipsHoles) {
   EXPECT_TRUE(LongestContiguousRun({}).empty());
 }
 
+// `ankletune lyapunov --strides K`: a column of K strides resampled to
+// K·N samples, the end point excluded (the paper's 150 strides ↔ 15000
+// points). A column already of K·N samples passes unchanged, and a stride
+// of period N' samples becomes one of N samples with its phase kept to the
+// last stride (closed form: sin(2π j / N)).
+TEST(StrideNormalise, StrideSeriesOfKTimesNSamplesIsUnchanged) {
+  std::vector<double> x(15000);
+  for (size_t i = 0; i < x.size(); ++i) x[i] = std::sin(0.0628 * static_cast<double>(i)) + 0.001 * static_cast<double>(i % 7);
+  EXPECT_EQ(ResampleStrideSeries(x, 15000), x);
+
+  constexpr size_t kStrides = 150, kFrom = 120, kTo = 100;
+  std::vector<double> y(kStrides * kFrom);
+  for (size_t i = 0; i < y.size(); ++i) y[i] = std::sin(2.0 * M_PI * static_cast<double>(i) / kFrom);
+  const std::vector<double> r = ResampleStrideSeries(y, kStrides * kTo);
+  ASSERT_EQ(r.size(), kStrides * kTo);
+  // Linear interpolation of a sine sampled 120 times a period: error below
+  // (2π/120)²/8 = 3.4e-4.
+  for (size_t j = 0; j < r.size(); ++j) {
+    ASSERT_NEAR(r[j], std::sin(2.0 * M_PI * static_cast<double>(j) / kTo), 3.5e-4) << j;
+  }
+}
+
+// analyze's run normalisation keeps the same convention: K strides give
+// K·N samples at s_0 + span·j/(K·N), the last one a sample step before s_K.
+TEST(StrideNormalise, RunNormalisationExcludesTheEndPoint) {
+  std::vector<double> t, x;
+  for (int i = 0; i <= 1000; ++i) {
+    t.push_back(0.01 * i);
+    x.push_back(0.01 * i);  // x = t: the output is the sample times
+  }
+  const std::vector<double> b = {1.0, 2.1, 3.0, 4.2};
+  const std::vector<double> r = NormaliseRun(t, x, b, 100);
+  ASSERT_EQ(r.size(), 300u);
+  EXPECT_NEAR(r.front(), 1.0, 1e-12);
+  EXPECT_NEAR(r.back(), 4.2 - 3.2 / 300.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace ankletune::gait
