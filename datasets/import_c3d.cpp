@@ -1,0 +1,222 @@
+// The C3D path of datasets/import.h: markers, axes, plates, events and
+// subject from a C3D file.
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "datasets/force_plate.h"
+#include "datasets/import.h"
+#include "datasets/import_detail.h"
+#include "datasets/input_error.h"
+#include "datasets/units.h"
+
+namespace ankletune::datasets {
+namespace {
+
+using namespace import_detail;
+
+// Walking speed from markers (step 6 of the header).
+double MarkerSpeed(const Session& s, const std::map<std::string, std::string>& roles, bool treadmill,
+                   std::string* source) {
+  const MarkerSet& m = s.markers;
+  const size_t n = m.size();
+  if (n < 2) return kNaN;
+  if (!treadmill) {
+    size_t a = 0, b = n - 1;
+    while (a < n && !Valid(PelvisCentroid(m, roles, a))) ++a;
+    while (b > a && !Valid(PelvisCentroid(m, roles, b))) --b;
+    if (b <= a) return kNaN;
+    *source = "pelvis centroid mean AP speed";
+    return std::fabs(PelvisCentroid(m, roles, b).y - PelvisCentroid(m, roles, a).y) /
+           (m.time_s[b] - m.time_s[a]);
+  }
+  // Treadmill: the loaded foot moves with the belt.
+  std::vector<double> v;
+  const MarkerTrajectory* heel[2] = {RoleMarker(m, roles, "LHEE"), RoleMarker(m, roles, "RHEE")};
+  const FootCop* cop[2] = {&s.cop.left, &s.cop.right};
+  for (int f = 0; f < 2; ++f) {
+    if (!heel[f] || cop[f]->force_vt_n.size() != n) continue;
+    for (size_t i = 1; i + 1 < n; ++i) {
+      if (!(cop[f]->force_vt_n[i] > 0.0) || std::isnan(cop[f]->cop_ml_m[i])) continue;
+      const Vec3& p0 = heel[f]->position_m[i - 1];
+      const Vec3& p1 = heel[f]->position_m[i + 1];
+      if (!Valid(p0) || !Valid(p1)) continue;
+      v.push_back(-(p1.y - p0.y) / (m.time_s[i + 1] - m.time_s[i - 1]));
+    }
+  }
+  *source = "median AP speed of the loaded heel (belt speed)";
+  return Median(v);
+}
+
+}  // namespace
+
+Session ImportC3d(const c3d::File& file, const ImportMap& map, ImportReport* report_out) {
+  ImportReport local;
+  ImportReport* report = report_out ? report_out : &local;
+  *report = ImportReport{};
+  Session s;
+  const size_t n = file.frame_count;
+  if (n < 2) throw InputError(file.path + ": " + std::to_string(n) + " frames, expected at least 2");
+
+  // 1. markers for the roles, in lab coordinates first.
+  MarkerSet lab;
+  lab.time_s.resize(n);
+  for (size_t i = 0; i < n; ++i) lab.time_s[i] = file.FrameTime(i);
+  std::map<std::string, std::string> roles;
+  for (const char* role : kMarkerRoles) {
+    std::vector<std::string> names;
+    const auto it = map.marker_names.find(role);
+    if (it != map.marker_names.end()) names.push_back(it->second);
+    else names = Candidates(role);
+    int idx = -1;
+    for (const auto& nm : names) {
+      idx = file.PointIndex(nm);
+      if (idx >= 0) {
+        roles[role] = nm;
+        break;
+      }
+    }
+    if (idx < 0) {
+      if (it != map.marker_names.end()) {
+        throw InputError(file.path + ": marker '" + it->second + "' (map " + map.path +
+                         ", markers." + role + ") is not in POINT:LABELS");
+      }
+      report->missing_roles.push_back(role);
+      continue;
+    }
+    if (lab.Find(roles[role])) continue;  // one label serving two roles
+    MarkerTrajectory t;
+    t.name = roles[role];
+    t.position_m.resize(n);
+    for (size_t i = 0; i < n; ++i) t.position_m[i] = file.Point(i, static_cast<size_t>(idx));
+    lab.markers.push_back(std::move(t));
+  }
+  report->markers = roles;
+  if (lab.markers.empty()) {
+    throw InputError(file.path + ": none of the marker roles LASI RASI LPSI RPSI LHEE RHEE LTOE "
+                     "RTOE was found; name them in the map's [markers]");
+  }
+
+  // 2. axes.
+  SignedAxis vertical{2, 1.0};
+  if (const c3d::Parameter* ys = file.Find("POINT", "Y_SCREEN"); ys && !ys->strings.empty()) {
+    vertical = ParseSignedAxis(ys->strings[0], file.path + ": parameter POINT:Y_SCREEN");
+  }
+  AxisMap axes;
+  if (map.axes) {
+    axes = *map.axes;
+  } else {
+    axes = DetectAxes(lab, roles, vertical, &report->axes_reason);
+    report->axes_detected = true;
+  }
+  report->axes = axes.ToString();
+  bool treadmill = false;
+  {
+    size_t a = 0, b = n - 1;
+    while (a < n && !Valid(PelvisCentroid(lab, roles, a))) ++a;
+    while (b > a && !Valid(PelvisCentroid(lab, roles, b))) --b;
+    if (b > a) {
+      const Vec3 d = ToSession(PelvisCentroid(lab, roles, b), axes);
+      const Vec3 c = ToSession(PelvisCentroid(lab, roles, a), axes);
+      treadmill = std::hypot(d.x - c.x, d.y - c.y) <= kOvergroundMinTravel_m;
+    }
+  }
+  MarkersToSession(lab, axes, &s.markers);
+  s.meta.marker_map = roles;
+
+  // 3-4. plates -> CoP per foot.
+  s.cop.time_s = lab.time_s;
+  ForcePlateOptions po;
+  po.min_vertical_force_n = map.min_vertical_force_n;
+  po.lab_up_axis = axes.vt.lab_axis;
+  po.lab_up_sign = axes.vt.sign;
+  const auto plates = ComputeForcePlates(file, po);
+  std::vector<std::vector<Vec3>> cop(plates.size());
+  std::vector<std::vector<double>> fz(plates.size());
+  for (size_t p = 0; p < plates.size(); ++p) {
+    if (plates[p].sign_flipped) {
+      report->notes.push_back("plate " + std::to_string(p + 1) +
+                              ": channels carry the force on the plate; negated to the reaction");
+    }
+    fz[p] = plates[p].vertical_force_n;
+    cop[p].reserve(n);
+    for (const auto& c : plates[p].cop_m) cop[p].push_back(Valid(c) ? ToSession(c, axes) : Vec3{});
+  }
+  if (plates.empty()) {
+    report->notes.push_back("no FORCE_PLATFORM: cop.csv has no force data");
+    s.cop.time_s.clear();
+  } else {
+    BuildCop(cop, fz, map.plate_feet, s.markers, roles, treadmill, s.cop.time_s, &s, report);
+  }
+
+  // 5. events.
+  if (map.events == EventSource::kRecorded) {
+    size_t ignored = 0;
+    for (const auto& e : file.events) {
+      const std::string label = Lower(e.label), ctx = Lower(e.context);
+      GaitEvent g;
+      g.time_s = e.time_s;
+      if (ctx == "left") g.side = Side::kLeft;
+      else if (ctx == "right") g.side = Side::kRight;
+      else {
+        ++ignored;
+        continue;
+      }
+      if (label.find("strike") != std::string::npos || label.find("contact") != std::string::npos) {
+        g.kind = EventKind::kFootStrike;
+      } else if (label.find("off") != std::string::npos) {
+        g.kind = EventKind::kToeOff;
+      } else {
+        ++ignored;
+        continue;
+      }
+      s.recorded_events.push_back(g);
+    }
+    if (ignored > 0) {
+      report->notes.push_back(std::to_string(ignored) + " C3D events other than Left/Right "
+                              "Foot Strike/Foot Off were not kept");
+    }
+    if (file.events.empty()) report->notes.push_back("the C3D file has no EVENT group events");
+    SortEvents(&s.recorded_events);
+  } else if (map.events == EventSource::kCsv) {
+    const auto dir = std::filesystem::path(file.path).parent_path();
+    s.recorded_events = EventsFromCsv(dir / map.events_file, map);
+  } else if (map.events == EventSource::kDetect) {
+    report->notes.push_back("events: none recorded; detected at analysis (gait/events.h)");
+  }
+  report->events = s.recorded_events.size();
+
+  // Subject from the file's PROCESSING group, then the map.
+  if (const c3d::Parameter* bm = file.Find("PROCESSING", "BODYMASS"); bm && !bm->numbers.empty() &&
+                                                                     bm->numbers[0] > 10.0) {
+    s.meta.subject.mass_kg = bm->numbers[0];
+  }
+  {
+    const c3d::Parameter* ll = file.Find("PROCESSING", "LLEGLENGTH");
+    const c3d::Parameter* rl = file.Find("PROCESSING", "RLEGLENGTH");
+    if (ll && rl && !ll->numbers.empty() && !rl->numbers.empty() && ll->numbers[0] > 300.0 &&
+        rl->numbers[0] > 300.0) {
+      s.meta.subject.leg_length_m = units::MmToM(0.5 * (ll->numbers[0] + rl->numbers[0]));
+    }
+  }
+  if (const c3d::Parameter* sn = file.Find("SUBJECTS", "NAMES"); sn && !sn->strings.empty() &&
+                                                                !sn->strings[0].empty()) {
+    s.meta.subject.id = sn->strings[0];
+  }
+  FinishMeta(&s, map, file.point_rate_hz);
+  if (s.meta.notes.empty()) s.meta.notes = "imported from " + std::filesystem::path(file.path).filename().string();
+
+  // 6. speed.
+  if (map.speed_m_per_s) {
+    s.meta.speed_m_per_s = *map.speed_m_per_s;
+    report->speed_source = "map";
+  } else {
+    const double v = MarkerSpeed(s, roles, treadmill, &report->speed_source);
+    if (std::isfinite(v) && v > 0.0) s.meta.speed_m_per_s = v;
+    else report->speed_source = "unknown (default kept)";
+  }
+  report->speed_m_per_s = s.meta.speed_m_per_s;
+  return s;
+}
+
+}  // namespace ankletune::datasets

@@ -1,0 +1,45 @@
+// Pieces the C3D and CSV import paths share (datasets/import.h); not part of
+// the datasets/ interface.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "datasets/column_map.h"
+#include "datasets/import.h"
+#include "datasets/session.h"
+
+namespace ankletune::datasets::import_detail {
+
+inline constexpr double kOvergroundMinTravel_m = 0.5;  // pelvis net travel: overground
+
+using RoleMap = std::map<std::string, std::string>;
+
+inline double Component(const Vec3& v, int axis) { return axis == 0 ? v.x : axis == 1 ? v.y : v.z; }
+inline bool Valid(const Vec3& v) { return !std::isnan(v.x) && !std::isnan(v.y) && !std::isnan(v.z); }
+// Lab -> session coordinates.
+Vec3 ToSession(const Vec3& lab, const AxisMap& a);
+std::string Lower(std::string s);
+double Median(std::vector<double> v);  // of the non-NaN values; NaN if none
+// Names a role may go by in common marker sets, after the map's own name.
+std::vector<std::string> Candidates(const std::string& role);
+// Pelvis centroid of one frame (mean of the pelvis markers present).
+Vec3 PelvisCentroid(const MarkerSet& m, const RoleMap& roles, size_t i);
+const MarkerTrajectory* RoleMarker(const MarkerSet& m, const RoleMap& roles, const char* role);
+// Horizontal distance from p to segment a-b (b may be invalid: point a).
+double DistanceToSegment(double px, double py, const Vec3& a, const Vec3& b);
+
+// Lab-frame markers converted to session axes.
+void MarkersToSession(const MarkerSet& lab, const AxisMap& axes, MarkerSet* out);
+// Step 3-4 of import.h: plate contacts -> CoP per foot (C3D).
+void BuildCop(const std::vector<std::vector<Vec3>>& cop, const std::vector<std::vector<double>>& fz,
+              const std::vector<PlateFoot>& fixed, const MarkerSet& m, const RoleMap& roles,
+              bool treadmill, const std::vector<double>& time, Session* s, ImportReport* report);
+// Session metadata common to both paths; records what was assumed.
+void FinishMeta(Session* s, const ImportMap& map, double rate_hz);
+void SortEvents(std::vector<GaitEvent>* e);
+std::vector<GaitEvent> EventsFromCsv(const std::filesystem::path& path, const ImportMap& map);
+
+}  // namespace ankletune::datasets::import_detail
