@@ -1,9 +1,11 @@
 // `ankletune import FILE.c3d|FILE.csv --map MAP.toml --out SESSION_DIR
-//  [--ankle-side left|right] [--report REPORT.json]`: turn a lab recording
+//  [--ankle-side left|right] [--mass-kg M] [--leg-length-m L] [--speed V]
+//  [--report REPORT.json]`: turn a lab recording
 // into a session directory (datasets/import.h), printing what was mapped,
 // detected and left out.
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -27,6 +29,7 @@ struct ImportArgs {
   std::string out;
   std::string ankle_side;
   std::string report;
+  std::optional<double> mass_kg, leg_length_m, speed_m_per_s;
   bool quiet = false;
   bool force = false;
 };
@@ -54,6 +57,7 @@ nlohmann::json ReportJson(const datasets::ImportReport& r, const ImportArgs& a) 
   j["events"] = r.events;
   j["speed_m_per_s"] = r.speed_m_per_s;
   j["speed_source"] = r.speed_source;
+  j["assumed"] = r.assumed;
   j["notes"] = r.notes;
   return j;
 }
@@ -72,6 +76,15 @@ void Setup(CLI::App& root) {
                   "subject.prosthetic_side)")
       ->check(CLI::IsMember({"left", "right"}));
   cmd->add_option("--report", args->report, "also write the import report as JSON here");
+  cmd->add_option("--mass-kg", args->mass_kg,
+                  "subject body mass (overrides the map and the recording)")
+      ->check(CLI::Range(10.0, 300.0));
+  cmd->add_option("--leg-length-m", args->leg_length_m,
+                  "subject leg length (overrides the map and the recording)")
+      ->check(CLI::Range(0.3, 1.5));
+  cmd->add_option("--speed", args->speed_m_per_s,
+                  "walking / belt speed in m/s (overrides the map, belt columns and markers)")
+      ->check(CLI::Range(0.01, 5.0));
   cmd->add_flag("-q,--quiet", args->quiet, "print nothing on success");
   cmd->add_flag("--force", args->force, "replace an existing output directory even if it holds files no ankletune command wrote");
   cmd->callback([args] {
@@ -85,6 +98,9 @@ void Setup(CLI::App& root) {
     datasets::ImportOptions options;
     if (args->ankle_side == "left") options.ankle_side = datasets::Side::kLeft;
     if (args->ankle_side == "right") options.ankle_side = datasets::Side::kRight;
+    options.mass_kg = args->mass_kg;
+    options.leg_length_m = args->leg_length_m;
+    options.speed_m_per_s = args->speed_m_per_s;
     datasets::ImportReport report;
     const datasets::Session session = datasets::ImportRecording(args->input, map, &report, options);
     // The session must read back as it will be read for analysis (the same

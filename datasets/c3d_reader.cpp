@@ -270,7 +270,15 @@ int File::PointIndex(std::string_view label) const {
   for (size_t i = 0; i < point_labels.size(); ++i) {
     if (point_labels[i] == label) return static_cast<int>(i);
   }
-  return -1;
+  int found = -1;
+  for (size_t i = 0; i < point_labels.size(); ++i) {
+    const std::string_view l = point_labels[i];
+    const size_t colon = l.find(':');
+    if (colon == std::string_view::npos || l.substr(colon + 1) != label) continue;
+    if (found >= 0) return -1;  // two subjects: ambiguous
+    found = static_cast<int>(i);
+  }
+  return found;
 }
 
 int File::AnalogIndex(std::string_view label) const {

@@ -118,7 +118,9 @@ struct File {
   const Group* FindGroup(std::string_view group) const;
   // Case-insensitive lookup; nullptr if absent.
   const Parameter* Find(std::string_view group, std::string_view name) const;
-  // Index of a point label (exact match after trimming); -1 if absent.
+  // Index of a point label (exact match after trimming), else of the one
+  // label whose Nexus "Subject:" prefix removed matches ("Pat01:LASI" for
+  // "LASI"); -1 if absent or if several subjects carry the name.
   int PointIndex(std::string_view label) const;
   int AnalogIndex(std::string_view label) const;
   const Vec3& Point(size_t frame, size_t point) const {

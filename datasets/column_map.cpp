@@ -305,10 +305,30 @@ ImportMap ParseImportMap(const std::string& toml_text, const std::string& name) 
       if (!v) continue;
       const std::string key = std::string("cop.") + side;
       const toml::table& ct = p.Table(*v, key);
-      p.OnlyKeys(ct, key, {"x", "y", "z", "unit", "force_x", "force_y", "force_z"});
+      p.OnlyKeys(ct, key, {"x", "y", "z", "unit", "force_x", "force_y", "force_z", "force_vertical"});
       CsvCopColumns& c = m.cop[s];
-      c.lab_xyz = p.Xyz(ct, *v, key, "");
-      c.force_lab_xyz = p.Xyz(ct, *v, key, "force_");
+      if (const toml::node* fv = ct.get("force_vertical")) {
+        // A force mat: vertical force and a 2-D CoP (the vertical CoP axis
+        // may be left out).
+        c.force_vertical = p.String(*fv, key + ".force_vertical");
+        for (const char* k : {"force_x", "force_y", "force_z"}) {
+          if (const toml::node* f = ct.get(k)) {
+            p.Fail(f, key + "." + k, "not with force_vertical (give force_x/y/z or force_vertical)");
+          }
+        }
+        size_t given = 0;
+        const char* axes[3] = {"x", "y", "z"};
+        for (size_t i = 0; i < 3; ++i) {
+          if (const toml::node* a = ct.get(axes[i])) {
+            c.lab_xyz[i] = p.String(*a, key + "." + axes[i]);
+            ++given;
+          }
+        }
+        if (given < 2) p.Fail(v, key, "at least two CoP columns (x, y, z in lab axes)");
+      } else {
+        c.lab_xyz = p.Xyz(ct, *v, key, "");
+        c.force_lab_xyz = p.Xyz(ct, *v, key, "force_");
+      }
       const toml::node* u = ct.get("unit");
       if (!u) p.Fail(v, key + ".unit", "missing (m or mm)");
       c.to_m = p.LengthUnit(*u, key + ".unit");

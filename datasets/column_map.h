@@ -20,6 +20,7 @@
 //   [cop.left]                      # CSV: CoP and force columns per foot
 //   x = "LeftCOP_x"; y = ...; z = ...; unit = "m"
 //   force_x = "LeftGRF_x"; force_y = "LeftGRF_y"; force_z = "LeftGRF_z"
+//   # or, a force mat: two CoP columns and force_vertical = "LeftForce"
 //   [csv]
 //   time_column = "time"; time_unit = "s"
 //   speed_columns = ["LeftBeltSpeed", "RightBeltSpeed"]   # m/s, averaged
@@ -84,10 +85,15 @@ struct CsvMarkerColumns {
 };
 
 struct CsvCopColumns {
-  std::array<std::string, 3> lab_xyz;         // CoP columns
+  // CoP columns; a force mat's 2-D CoP leaves its lab vertical axis empty
+  // (read as 0: only the horizontal CoP is used).
+  std::array<std::string, 3> lab_xyz;
   std::array<std::string, 3> force_lab_xyz;   // ground reaction force, N
+  // Instead of force_x/y/z: the vertical force alone (N, the reaction,
+  // positive up), what a force mat gives.
+  std::string force_vertical;
   double to_m = 1.0;
-  bool present() const { return !lab_xyz[0].empty(); }
+  bool present() const { return !lab_xyz[0].empty() || !lab_xyz[1].empty() || !lab_xyz[2].empty(); }
 };
 
 struct CsvAnkleColumns {

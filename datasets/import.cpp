@@ -85,17 +85,121 @@ void MarkersToSession(const MarkerSet& lab, const AxisMap& axes, MarkerSet* out)
   }
 }
 
-void FinishMeta(Session* s, const ImportMap& map, double rate_hz) {
+namespace {
+
+void Assume(Session* s, ImportReport* report, const std::string& key, const std::string& value,
+            const std::string& how_to_give) {
+  s->meta.assumed.push_back(key);
+  report->assumed.push_back(key + " = " + value + " (session default; " + how_to_give + ")");
+}
+
+std::string Short(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+
+}  // namespace
+
+void FinishMeta(Session* s, const ImportMap& map, double rate_hz, const ImportOptions& options,
+                const FromRecording& recorded, ImportReport* report) {
   s->meta.source = "imported";
   s->meta.controller.kind = ControllerKind::kNone;
   s->meta.marker_rate_hz = rate_hz;
   s->meta.cop_rate_hz = rate_hz;
   s->meta.prosthesis_rate_hz = rate_hz;
-  if (map.subject_id_given) s->meta.subject.id = map.subject.id;
-  if (map.mass_given) s->meta.subject.mass_kg = map.subject.mass_kg;
-  if (map.leg_length_given) s->meta.subject.leg_length_m = map.subject.leg_length_m;
-  if (map.side_given) s->meta.subject.prosthetic_side = map.subject.prosthetic_side;
+  SubjectInfo& subj = s->meta.subject;
+  if (map.subject_id_given) subj.id = map.subject.id;
+  if (map.mass_given) subj.mass_kg = map.subject.mass_kg;
+  if (options.mass_kg) subj.mass_kg = *options.mass_kg;
+  if (!map.mass_given && !options.mass_kg && !recorded.mass) {
+    Assume(s, report, "subject.mass_kg", Short(subj.mass_kg) + " kg",
+           "the recording carries no body mass: give [subject] mass_kg in the map or --mass-kg");
+  }
+  if (map.leg_length_given) subj.leg_length_m = map.subject.leg_length_m;
+  if (options.leg_length_m) subj.leg_length_m = *options.leg_length_m;
+  if (!map.leg_length_given && !options.leg_length_m && !recorded.leg_length) {
+    Assume(s, report, "subject.leg_length_m", Short(subj.leg_length_m) + " m",
+           "give [subject] leg_length_m in the map or --leg-length-m");
+  }
+  if (map.side_given) subj.prosthetic_side = map.subject.prosthetic_side;
+  if (options.ankle_side) subj.prosthetic_side = *options.ankle_side;
+  if (!map.side_given && !options.ankle_side) {
+    Assume(s, report, "subject.prosthetic_side", ToString(subj.prosthetic_side),
+           "give [subject] prosthetic_side in the map or --ankle-side");
+  }
   if (!map.notes.empty()) s->meta.notes = map.notes;
+}
+
+bool IsTreadmill(const MarkerSet& m, const RoleMap& roles) {
+  const size_t n = m.size();
+  size_t a = 0, b = n == 0 ? 0 : n - 1;
+  while (a < n && !Valid(PelvisCentroid(m, roles, a))) ++a;
+  while (b > a && !Valid(PelvisCentroid(m, roles, b))) --b;
+  if (b <= a) return false;
+  const Vec3 d = PelvisCentroid(m, roles, b), c = PelvisCentroid(m, roles, a);
+  return std::hypot(d.x - c.x, d.y - c.y) <= kOvergroundMinTravel_m;
+}
+
+namespace {
+
+// Walking speed from markers (step 6 of import.h), session axes.
+double MarkerSpeed(const Session& s, const RoleMap& roles, bool treadmill, std::string* source) {
+  const MarkerSet& m = s.markers;
+  const size_t n = m.size();
+  if (n < 2) return kNaN;
+  if (!treadmill) {
+    size_t a = 0, b = n - 1;
+    while (a < n && !Valid(PelvisCentroid(m, roles, a))) ++a;
+    while (b > a && !Valid(PelvisCentroid(m, roles, b))) --b;
+    if (b <= a) return kNaN;
+    *source = "pelvis centroid mean AP speed";
+    return std::fabs(PelvisCentroid(m, roles, b).y - PelvisCentroid(m, roles, a).y) /
+           (m.time_s[b] - m.time_s[a]);
+  }
+  // Treadmill: the loaded foot moves with the belt.
+  std::vector<double> v;
+  const MarkerTrajectory* heel[2] = {RoleMarker(m, roles, "LHEE"), RoleMarker(m, roles, "RHEE")};
+  const FootCop* cop[2] = {&s.cop.left, &s.cop.right};
+  for (int f = 0; f < 2; ++f) {
+    if (!heel[f] || cop[f]->force_vt_n.size() != n) continue;
+    for (size_t i = 1; i + 1 < n; ++i) {
+      if (!(cop[f]->force_vt_n[i] > 0.0) || std::isnan(cop[f]->cop_ml_m[i])) continue;
+      const Vec3& p0 = heel[f]->position_m[i - 1];
+      const Vec3& p1 = heel[f]->position_m[i + 1];
+      if (!Valid(p0) || !Valid(p1)) continue;
+      v.push_back(-(p1.y - p0.y) / (m.time_s[i + 1] - m.time_s[i - 1]));
+    }
+  }
+  *source = "median AP speed of the loaded heel (belt speed)";
+  return Median(v);
+}
+
+}  // namespace
+
+void FinishSpeed(Session* s, const ImportMap& map, const ImportOptions& options, double belt_speed,
+                 const RoleMap& roles, bool treadmill, ImportReport* report) {
+  if (options.speed_m_per_s) {
+    s->meta.speed_m_per_s = *options.speed_m_per_s;
+    report->speed_source = "--speed";
+  } else if (map.speed_m_per_s) {
+    s->meta.speed_m_per_s = *map.speed_m_per_s;
+    report->speed_source = "map";
+  } else if (std::isfinite(belt_speed)) {
+    s->meta.speed_m_per_s = belt_speed;
+    report->speed_source = "median of the belt-speed columns";
+  } else {
+    const double v = MarkerSpeed(*s, roles, treadmill, &report->speed_source);
+    if (std::isfinite(v) && v > 0.0) {
+      s->meta.speed_m_per_s = v;
+    } else {
+      report->speed_source = "assumed";
+      Assume(s, report, "speed_m_per_s", Short(s->meta.speed_m_per_s) + " m/s",
+             "no belt-speed column and no usable pelvis/heel markers: give speed_m_per_s in the "
+             "map or --speed");
+    }
+  }
+  report->speed_m_per_s = s->meta.speed_m_per_s;
 }
 
 void SortEvents(std::vector<GaitEvent>* e) {
@@ -153,6 +257,7 @@ std::string ImportReport::Summary() const {
   }
   o << "events: " << events << "\n";
   o << "speed: " << speed_m_per_s << " m/s (" << speed_source << ")\n";
+  for (const auto& a : assumed) o << "assumed: " << a << "\n";
   for (const auto& n : notes) o << "note: " << n << "\n";
   return o.str();
 }
@@ -234,7 +339,7 @@ Session ImportRecording(const std::filesystem::path& path, const ImportMap& map,
                        "': set format = \"c3d\" or \"csv\" in the map");
     }
   }
-  if (f == RecordingFormat::kC3d) return ImportC3d(c3d::ReadC3d(path), map, report);
+  if (f == RecordingFormat::kC3d) return ImportC3d(c3d::ReadC3d(path), map, report, options);
   return ImportCsvTable(ReadCsv(path), map, path.parent_path(), report, options);
 }
 

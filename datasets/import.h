@@ -29,9 +29,18 @@
 //     events CSV with one column of times per side and kind, none, or left
 //     for detection at analysis time (gait/events.h; datasets/ may not call
 //     gait/).
-//  6. Speed: the map's value, else the mean of the CSV's belt-speed columns,
-//     else the pelvis' mean AP speed (overground), else the median AP speed
-//     of the loaded foot's heel (treadmill: the belt speed).
+//  6. Speed: --speed, else the map's value, else the median of the CSV's
+//     belt-speed columns, else (both paths) the pelvis' mean AP speed
+//     (overground), else the median AP speed of the loaded foot's heel
+//     (treadmill: the belt speed).
+//  7. Subject: each of mass, leg length and prosthetic side from the flag,
+//     else the map, else the recording (C3D PROCESSING BODYMASS,
+//     L/RLEGLENGTH); a value none of them gives keeps the session default
+//     and is listed in ImportReport::assumed and session.toml `assumed`.
+//  8. Plausibility: sampling rate, pelvis height above the heels, heel-toe
+//     marker distance and walking speed in human ranges, else an InputError
+//     naming the likely unit mistake (time in ms declared s, mm declared m);
+//     CSV time-stamp gaps reported with their lengths.
 // Errors are InputError naming the file and what was missing or invalid.
 #pragma once
 
@@ -70,17 +79,26 @@ struct ImportReport {
   double speed_m_per_s = 0.0;
   std::string speed_source;
   size_t events = 0;
+  // Values no recording, map or flag gave, as "key = value (why)": also in
+  // session.toml `assumed` (SessionMeta::assumed).
+  std::vector<std::string> assumed;
+  size_t time_gaps = 0;              // time-stamp gaps (> 1.5 steps), CSV
+  double longest_time_gap_s = 0.0;
   std::vector<std::string> notes;    // everything worth telling the user
   std::string Summary() const;       // multi-line, for the CLI
 };
 
 struct ImportOptions {
   // Which side's ankle channels of a CSV fill Session::prosthesis (the CSV
-  // map may name both); default: the map's subject.prosthetic_side.
+  // map may name both), and the side analyses treat as prosthetic; default:
+  // the map's subject.prosthetic_side.
   std::optional<Side> ankle_side;
+  // Command-line values; each overrides the map and the recording.
+  std::optional<double> mass_kg, leg_length_m, speed_m_per_s;
 };
 
-Session ImportC3d(const c3d::File& file, const ImportMap& map, ImportReport* report = nullptr);
+Session ImportC3d(const c3d::File& file, const ImportMap& map, ImportReport* report = nullptr,
+                  const ImportOptions& options = {});
 // `data_dir` resolves the map's events file.
 Session ImportCsvTable(const CsvTable& table, const ImportMap& map,
                        const std::filesystem::path& data_dir, ImportReport* report = nullptr,

@@ -15,42 +15,10 @@ namespace {
 
 using namespace import_detail;
 
-// Walking speed from markers (step 6 of the header).
-double MarkerSpeed(const Session& s, const std::map<std::string, std::string>& roles, bool treadmill,
-                   std::string* source) {
-  const MarkerSet& m = s.markers;
-  const size_t n = m.size();
-  if (n < 2) return kNaN;
-  if (!treadmill) {
-    size_t a = 0, b = n - 1;
-    while (a < n && !Valid(PelvisCentroid(m, roles, a))) ++a;
-    while (b > a && !Valid(PelvisCentroid(m, roles, b))) --b;
-    if (b <= a) return kNaN;
-    *source = "pelvis centroid mean AP speed";
-    return std::fabs(PelvisCentroid(m, roles, b).y - PelvisCentroid(m, roles, a).y) /
-           (m.time_s[b] - m.time_s[a]);
-  }
-  // Treadmill: the loaded foot moves with the belt.
-  std::vector<double> v;
-  const MarkerTrajectory* heel[2] = {RoleMarker(m, roles, "LHEE"), RoleMarker(m, roles, "RHEE")};
-  const FootCop* cop[2] = {&s.cop.left, &s.cop.right};
-  for (int f = 0; f < 2; ++f) {
-    if (!heel[f] || cop[f]->force_vt_n.size() != n) continue;
-    for (size_t i = 1; i + 1 < n; ++i) {
-      if (!(cop[f]->force_vt_n[i] > 0.0) || std::isnan(cop[f]->cop_ml_m[i])) continue;
-      const Vec3& p0 = heel[f]->position_m[i - 1];
-      const Vec3& p1 = heel[f]->position_m[i + 1];
-      if (!Valid(p0) || !Valid(p1)) continue;
-      v.push_back(-(p1.y - p0.y) / (m.time_s[i + 1] - m.time_s[i - 1]));
-    }
-  }
-  *source = "median AP speed of the loaded heel (belt speed)";
-  return Median(v);
-}
-
 }  // namespace
 
-Session ImportC3d(const c3d::File& file, const ImportMap& map, ImportReport* report_out) {
+Session ImportC3d(const c3d::File& file, const ImportMap& map, ImportReport* report_out,
+                  const ImportOptions& options) {
   ImportReport local;
   ImportReport* report = report_out ? report_out : &local;
   *report = ImportReport{};
@@ -110,19 +78,9 @@ Session ImportC3d(const c3d::File& file, const ImportMap& map, ImportReport* rep
     report->axes_detected = true;
   }
   report->axes = axes.ToString();
-  bool treadmill = false;
-  {
-    size_t a = 0, b = n - 1;
-    while (a < n && !Valid(PelvisCentroid(lab, roles, a))) ++a;
-    while (b > a && !Valid(PelvisCentroid(lab, roles, b))) --b;
-    if (b > a) {
-      const Vec3 d = ToSession(PelvisCentroid(lab, roles, b), axes);
-      const Vec3 c = ToSession(PelvisCentroid(lab, roles, a), axes);
-      treadmill = std::hypot(d.x - c.x, d.y - c.y) <= kOvergroundMinTravel_m;
-    }
-  }
   MarkersToSession(lab, axes, &s.markers);
   s.meta.marker_map = roles;
+  const bool treadmill = IsTreadmill(s.markers, roles);
 
   // 3-4. plates -> CoP per foot.
   s.cop.time_s = lab.time_s;
@@ -186,10 +144,12 @@ Session ImportC3d(const c3d::File& file, const ImportMap& map, ImportReport* rep
   }
   report->events = s.recorded_events.size();
 
-  // Subject from the file's PROCESSING group, then the map.
+  // Subject from the file's PROCESSING group, then the map and the flags.
+  FromRecording recorded;
   if (const c3d::Parameter* bm = file.Find("PROCESSING", "BODYMASS"); bm && !bm->numbers.empty() &&
                                                                      bm->numbers[0] > 10.0) {
     s.meta.subject.mass_kg = bm->numbers[0];
+    recorded.mass = true;
   }
   {
     const c3d::Parameter* ll = file.Find("PROCESSING", "LLEGLENGTH");
@@ -197,25 +157,19 @@ Session ImportC3d(const c3d::File& file, const ImportMap& map, ImportReport* rep
     if (ll && rl && !ll->numbers.empty() && !rl->numbers.empty() && ll->numbers[0] > 300.0 &&
         rl->numbers[0] > 300.0) {
       s.meta.subject.leg_length_m = units::MmToM(0.5 * (ll->numbers[0] + rl->numbers[0]));
+      recorded.leg_length = true;
     }
   }
   if (const c3d::Parameter* sn = file.Find("SUBJECTS", "NAMES"); sn && !sn->strings.empty() &&
                                                                 !sn->strings[0].empty()) {
     s.meta.subject.id = sn->strings[0];
   }
-  FinishMeta(&s, map, file.point_rate_hz);
+  FinishMeta(&s, map, file.point_rate_hz, options, recorded, report);
   if (s.meta.notes.empty()) s.meta.notes = "imported from " + std::filesystem::path(file.path).filename().string();
 
   // 6. speed.
-  if (map.speed_m_per_s) {
-    s.meta.speed_m_per_s = *map.speed_m_per_s;
-    report->speed_source = "map";
-  } else {
-    const double v = MarkerSpeed(s, roles, treadmill, &report->speed_source);
-    if (std::isfinite(v) && v > 0.0) s.meta.speed_m_per_s = v;
-    else report->speed_source = "unknown (default kept)";
-  }
-  report->speed_m_per_s = s.meta.speed_m_per_s;
+  FinishSpeed(&s, map, options, kNaN, roles, treadmill, report);
+  CheckPlausible(s, file.path);
   return s;
 }
 

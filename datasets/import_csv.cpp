@@ -70,19 +70,22 @@ Session ImportCsvTable(const CsvTable& t, const ImportMap& map, const std::files
     const CsvCopColumns& c = map.cop[f];
     if (!c.present()) continue;
     any_cop = true;
+    // An axis without a column reads 0 (a force mat's vertical CoP axis).
+    const std::vector<double> zeros(n, 0.0);
     std::array<const std::vector<double>*, 3> pos, force;
     for (size_t k = 0; k < 3; ++k) {
-      pos[k] = &t.Column(c.lab_xyz[k]);
-      force[k] = &t.Column(c.force_lab_xyz[k]);
+      pos[k] = c.lab_xyz[k].empty() ? &zeros : &t.Column(c.lab_xyz[k]);
+      force[k] = c.force_vertical.empty() ? &t.Column(c.force_lab_xyz[k]) : &zeros;
     }
+    const std::vector<double>* vertical = c.force_vertical.empty() ? nullptr : &t.Column(c.force_vertical);
     feet[f]->cop_ml_m.resize(n);
     feet[f]->cop_ap_m.resize(n);
     feet[f]->force_vt_n.resize(n);
     for (size_t i = 0; i < n; ++i) {
       const Vec3 p = ToSession(Vec3{(*pos[0])[i] * c.to_m, (*pos[1])[i] * c.to_m, (*pos[2])[i] * c.to_m}, axes);
       const Vec3 fv = ToSession(Vec3{(*force[0])[i], (*force[1])[i], (*force[2])[i]}, axes);
-      feet[f]->force_vt_n[i] = fv.z;
-      const bool loaded = fv.z >= map.min_vertical_force_n;
+      feet[f]->force_vt_n[i] = vertical ? (*vertical)[i] : fv.z;
+      const bool loaded = feet[f]->force_vt_n[i] >= map.min_vertical_force_n;
       feet[f]->cop_ml_m[i] = loaded ? p.x : kNaN;
       feet[f]->cop_ap_m[i] = loaded ? p.y : kNaN;
     }
@@ -133,7 +136,7 @@ Session ImportCsvTable(const CsvTable& t, const ImportMap& map, const std::files
   }
 
   // Ankle channels of one side -> prosthesis log.
-  FinishMeta(&s, map, rate);
+  FinishMeta(&s, map, rate, options, FromRecording{}, report);
   const Side side = options.ankle_side ? *options.ankle_side : s.meta.subject.prosthetic_side;
   const int si = side == Side::kLeft ? 0 : 1;
   if (map.ankle[si]) {
@@ -166,22 +169,19 @@ Session ImportCsvTable(const CsvTable& t, const ImportMap& map, const std::files
   report->events = s.recorded_events.size();
 
   // Speed.
-  if (map.speed_m_per_s) {
-    s.meta.speed_m_per_s = *map.speed_m_per_s;
-    report->speed_source = "map";
-  } else if (!map.speed_columns.empty()) {
+  double belt_speed = kNaN;
+  if (!map.speed_columns.empty()) {
     std::vector<double> all;
     for (const auto& c : map.speed_columns) {
       const auto& v = t.Column(c);
       all.insert(all.end(), v.begin(), v.end());
     }
-    s.meta.speed_m_per_s = Median(all);
-    report->speed_source = "median of the belt-speed columns";
-  } else {
-    report->speed_source = "unknown (default kept)";
+    belt_speed = Median(all);
   }
-  report->speed_m_per_s = s.meta.speed_m_per_s;
+  FinishSpeed(&s, map, options, belt_speed, roles, IsTreadmill(s.markers, roles), report);
   if (s.meta.notes.empty()) s.meta.notes = "imported from " + std::filesystem::path(t.path).filename().string();
+  ReportTimeGaps(time, t.path + " column '" + map.time_column + "'", report);
+  CheckPlausible(s, t.path);
   return s;
 }
 

@@ -37,9 +37,29 @@ void MarkersToSession(const MarkerSet& lab, const AxisMap& axes, MarkerSet* out)
 void BuildCop(const std::vector<std::vector<Vec3>>& cop, const std::vector<std::vector<double>>& fz,
               const std::vector<PlateFoot>& fixed, const MarkerSet& m, const RoleMap& roles,
               bool treadmill, const std::vector<double>& time, Session* s, ImportReport* report);
-// Session metadata common to both paths; records what was assumed.
-void FinishMeta(Session* s, const ImportMap& map, double rate_hz);
+// What the recording itself gave (C3D PROCESSING group).
+struct FromRecording {
+  bool mass = false, leg_length = false;
+};
+// Session metadata common to both paths (step 7 of import.h); records what
+// was assumed in s->meta.assumed and the report.
+void FinishMeta(Session* s, const ImportMap& map, double rate_hz, const ImportOptions& options,
+                const FromRecording& recorded, ImportReport* report);
+// Step 6 of import.h. `belt_speed` (CSV belt columns) NaN when absent.
+void FinishSpeed(Session* s, const ImportMap& map, const ImportOptions& options, double belt_speed,
+                 const RoleMap& roles, bool treadmill, ImportReport* report);
+// Whether the pelvis stays within kOvergroundMinTravel_m (session axes).
+bool IsTreadmill(const MarkerSet& session_markers, const RoleMap& roles);
 void SortEvents(std::vector<GaitEvent>* e);
 std::vector<GaitEvent> EventsFromCsv(const std::filesystem::path& path, const ImportMap& map);
+
+// Plausibility of the imported session (import.h step 8): sampling rate,
+// leg (pelvis-to-heel) length, walking speed and foot marker spacing each in
+// a human range, else an InputError naming `file`, the value and the likely
+// unit mistake (time in ms declared s, mm declared m).
+void CheckPlausible(const Session& s, const std::string& file);
+// Time-stamp gaps of a clock (steps longer than 1.5 median steps) as one
+// report note with their count, longest length and the first few.
+void ReportTimeGaps(const std::vector<double>& time_s, const std::string& what, ImportReport* report);
 
 }  // namespace ankletune::datasets::import_detail

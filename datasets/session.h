@@ -63,6 +63,10 @@ struct SessionMeta {
   std::map<std::string, std::string> marker_map;  // role -> column name stem
   std::string source = "recorded";   // recorded | simulated | synthetic | imported
   std::string notes;
+  // Keys whose value no recording, map or flag gave ("subject.mass_kg",
+  // "subject.leg_length_m", "subject.prosthetic_side", "speed_m_per_s"):
+  // session.toml `assumed = [...]`, so a reader of the results can tell.
+  std::vector<std::string> assumed;
 };
 
 // prosthesis.csv: time_s, ankle_angle_deg, motor_position_mm, ankle_moment_nm,

@@ -38,6 +38,9 @@ std::string Describe(const toml::node& node) {
 
 // One TOML table: hands out fields by name, remembers which were used and
 // rejects the rest, so a misspelt key is an error instead of a silent default.
+constexpr const char* kAssumableKeys =
+    "\"subject.mass_kg\", \"subject.leg_length_m\", \"subject.prosthetic_side\", \"speed_m_per_s\"";
+
 class TableReader {
  public:
   TableReader(const toml::table& table, std::string file, std::string prefix)
@@ -255,8 +258,20 @@ SessionMeta ParseSessionMeta(const std::string& toml_text, const std::string& na
     meta.source = *source;
   }
   if (const auto notes = root.String("notes", false)) meta.notes = *notes;
+  if (const toml::node* a = root.Find("assumed")) {
+    const std::string expected = "an array of assumed keys among " + std::string(kAssumableKeys);
+    const toml::array* arr = a->as_array();
+    if (!arr) root.Fail(*a, "assumed", expected);
+    for (const toml::node& e : *arr) {
+      const auto* s = e.as_string();
+      if (!s || std::string(kAssumableKeys).find("\"" + s->get() + "\"") == std::string::npos) {
+        root.Fail(e, "assumed", expected);
+      }
+      meta.assumed.push_back(s->get());
+    }
+  }
   root.RejectUnknown("subject, controller, terrain, rates, markers, speed_m_per_s, "
-                     "source, notes");
+                     "source, notes, assumed");
   return meta;
 }
 
@@ -276,7 +291,13 @@ std::string FormatSessionMeta(const SessionMeta& meta) {
   out << "# ankletune session (schema: datasets/README.md)\n";
   out << "speed_m_per_s = " << TomlNumber(meta.speed_m_per_s) << "\n";
   out << "source = " << TomlString(meta.source) << "\n";
-  out << "notes = " << TomlString(meta.notes) << "\n\n";
+  out << "notes = " << TomlString(meta.notes) << "\n";
+  if (!meta.assumed.empty()) {
+    out << "assumed = [";
+    for (size_t i = 0; i < meta.assumed.size(); ++i) out << (i ? ", " : "") << TomlString(meta.assumed[i]);
+    out << "]  # not in the recording, the map or a flag: defaults\n";
+  }
+  out << "\n";
   out << "[subject]\n";
   out << "id = " << TomlString(meta.subject.id) << "\n";
   out << "mass_kg = " << TomlNumber(meta.subject.mass_kg) << "\n";
