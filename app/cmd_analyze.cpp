@@ -161,8 +161,9 @@ void Setup(CLI::App& root) {
   cmd->add_option("session", args->session, "session directory (datasets/ format)")->required();
   cmd->add_option("--out", args->out, "output directory (replaced atomically; refused if it holds files no ankletune command wrote, unless --force)")->required();
   cmd->add_option("--events", args->events,
-                  "event source: forcemat, markers or prosthesis (default: forcemat if "
-                  "present, else markers, else prosthesis)");
+                  "event source: forcemat, markers, prosthesis or recorded (the session's "
+                  "events.csv, as imported) (default: forcemat if present, else markers, else "
+                  "prosthesis)");
   cmd->add_option("--drop-first", args->drop_first,
                   "strides dropped at the start (transients): N, or auto = the shared rule "
                   "(gait/stride_rule.h): the paper's 25 when enough strides remain for --keep, "

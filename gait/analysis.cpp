@@ -280,7 +280,7 @@ json AnalyzeSession(const datasets::Session& session, const AnalysisOptions& opt
     }
     // Events recorded with the session (events.csv: C3D imports,
     // simulations) are the reference a lab trusts: compare against them too.
-    if (!session.recorded_events.empty()) {
+    if (!session.recorded_events.empty() && a.method != EventMethod::kRecorded) {
       const GaitEvents recorded = FromRecorded(session.recorded_events);
       for (const EventAgreement& r : CompareEvents(a.method, a.events, a.method, recorded)) {
         agreement.push_back(AgreementJson(r, "recorded"));

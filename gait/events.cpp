@@ -199,6 +199,7 @@ const char* ToString(EventMethod method) {
     case EventMethod::kForceMat: return "forcemat";
     case EventMethod::kMarkers: return "markers";
     case EventMethod::kProsthesisLog: return "prosthesis";
+    case EventMethod::kRecorded: return "recorded";
   }
   return "?";
 }
@@ -207,8 +208,9 @@ EventMethod ParseEventMethod(const std::string& text) {
   if (text == "forcemat") return EventMethod::kForceMat;
   if (text == "markers") return EventMethod::kMarkers;
   if (text == "prosthesis") return EventMethod::kProsthesisLog;
-  throw InputError("--events: '" + text + "' is not an event method; expected forcemat, markers "
-                   "or prosthesis");
+  if (text == "recorded") return EventMethod::kRecorded;
+  throw InputError("--events: '" + text + "' is not an event method; expected forcemat, markers, "
+                   "prosthesis or recorded");
 }
 
 bool EventOptions::IsValid(std::string* error) const {
@@ -237,6 +239,10 @@ bool HasChannelsFor(const PreprocessedSession& pre, EventMethod method, std::str
     case EventMethod::kProsthesisLog:
       if (pre.prosthesis_time_s.empty())
         why = "prosthesis.csv is empty or absent (needed by --events prosthesis)";
+      break;
+    case EventMethod::kRecorded:
+      if (pre.source->recorded_events.empty())
+        why = "the session has no recorded events (events.csv; needed by --events recorded)";
       break;
     case EventMethod::kMarkers: {
       if (pre.marker_time_s.empty()) {
@@ -268,6 +274,7 @@ GaitEvents DetectEvents(const PreprocessedSession& pre, EventMethod method,
     case EventMethod::kForceMat: ev = ForceMatEvents(pre, options); break;
     case EventMethod::kMarkers: ev = MarkerEvents(pre, options); break;
     case EventMethod::kProsthesisLog: ev = ProsthesisEvents(pre, options); break;
+    case EventMethod::kRecorded: ev = FromRecorded(pre.source->recorded_events); break;
   }
   size_t total = 0;
   for (int side = 0; side < 2; ++side) total += ev.foot_strike_s[side].size();

@@ -8,6 +8,8 @@
 //                   the minimum of the toe's (heel's when no toe marker).
 //   kProsthesisLog  the prosthesis' own ankle moment: strike at moment onset,
 //                   toe-off at moment offset (prosthetic side only).
+//   kRecorded       the session's recorded events (events.csv: a C3D EVENT
+//                   group or an events CSV kept by the import), as they are.
 // Times are in s on the session's clock. Signals are expected preprocessed
 // (gait/pipeline.h); DetectEvents(Session, ...) runs Preprocess itself.
 #pragma once
@@ -23,10 +25,11 @@ namespace ankletune::gait {
 
 struct PreprocessedSession;
 
-enum class EventMethod { kForceMat, kMarkers, kProsthesisLog };
+enum class EventMethod { kForceMat, kMarkers, kProsthesisLog, kRecorded };
 
 const char* ToString(EventMethod method);
-// "forcemat" | "markers" | "prosthesis"; throws datasets::InputError otherwise.
+// "forcemat" | "markers" | "prosthesis" | "recorded"; throws
+// datasets::InputError otherwise.
 EventMethod ParseEventMethod(const std::string& text);
 
 struct GaitEvents {

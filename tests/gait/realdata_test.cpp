@@ -627,6 +627,26 @@ TEST(RealDataPiG, RightMosApIsExactOnEitherCopClock) {
   EXPECT_NEAR(an2["mos"]["right"]["ap_mm"]["mean"].get<double>(), ap_mm, 0.01);
 }
 
+// --events recorded: the treadmill file's 43 recorded events (its C3D EVENT
+// group, counted here from the file) drive the analysis as they are.
+TEST(RealDataTreadmill, RecordedEventsDriveTheAnalysis) {
+  SKIP_IF_ABSENT("gaitalytics_treadmill_events.c3d");
+  const datasets::c3d::File f = datasets::c3d::ReadC3d(Real("gaitalytics_treadmill_events.c3d"));
+  ASSERT_EQ(f.events.size(), 43u);
+  const Imported im = Import("gaitalytics_treadmill_events.c3d", "gaitalytics_treadmill.toml");
+  gait::AnalysisOptions o = CommandLineOptions();
+  o.events = gait::EventMethod::kRecorded;
+  const nlohmann::json an = gait::AnalyzeSession(im.session, o);
+  EXPECT_EQ(an["events"]["method"], "recorded");
+  size_t n = 0;
+  for (const char* side : {"left", "right"}) {
+    n += an["events"]["foot_strikes"][side].size() + an["events"]["toe_offs"][side].size();
+  }
+  EXPECT_EQ(n, 43u);
+  EXPECT_EQ(an["events"]["foot_strikes"]["left"][0].get<double>(),
+            gait::FromRecorded(im.session.recorded_events).foot_strike_s[0][0]);
+}
+
 // Marker-method strikes: each one near a recorded strike of its foot.
 size_t ExpectMarkerStrikesNearRecorded(const Session& s) {
   const gait::GaitEvents ev = gait::DetectEvents(s, gait::EventMethod::kMarkers);
