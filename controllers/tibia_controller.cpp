@@ -5,6 +5,8 @@
 #include <cmath>
 #include <initializer_list>
 
+#include "controllers/portable_math.h"
+
 namespace ankletune::controllers {
 namespace {
 
@@ -111,7 +113,7 @@ TibiaOutput TibiaController::Step(const TibiaConfig& c, const TibiaTables& table
   if (s.stride_valid) {
     const float u = s.tibia_angle_rad / angle_amplitude;
     const float v = w_rad_per_s / rate_amplitude;
-    float phi = std::atan2(v, -u) - c.phase_offset_rad;
+    float phi = PortableAtan2(v, -u) - c.phase_offset_rad;
     // Two conditional wraps suffice: atan2 is in [-pi, pi] and the offset
     // is validated to |offset| <= 2 pi.
     if (phi < 0.0f) phi += kTwoPi;
@@ -121,7 +123,7 @@ TibiaOutput TibiaController::Step(const TibiaConfig& c, const TibiaTables& table
     if (percent >= 100.0f) percent = 0.0f;  // float rounding at the wrap
     s.gait_percent = percent;
     const float a = angle_amplitude < 0.5f * kPi ? angle_amplitude : 0.5f * kPi;
-    s.stride_length_m = 4.0f * c.leg_length_m * std::sin(a);
+    s.stride_length_m = 4.0f * c.leg_length_m * PortableSin(a);
     s.normalised_stride_length = s.stride_length_m / c.ssp_stride_length_m;
   } else {
     s.stride_length_m = 0.0f;
@@ -150,7 +152,7 @@ TibiaOutput TibiaController::Step(const TibiaConfig& c, const TibiaTables& table
   out.moment_command_m = xg.value + c.moment_feedback_gain_m_per_nm * moment_nm;
   const float ln = s.normalised_stride_length;
   if (ln < 1.0f) {
-    out.blend_a = 0.5f * std::cos(kPi * ln) + 0.5f;
+    out.blend_a = 0.5f * PortableCos(kPi * ln) + 0.5f;
     out.motor_position_m =
         out.blend_a * out.moment_command_m + (1.0f - out.blend_a) * out.reference_motor_m;
   } else {

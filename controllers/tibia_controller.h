@@ -30,6 +30,8 @@
 // Below min_angle_amplitude_rad or min_rate_amplitude_rad_per_s there is no
 // stride: the gait percent holds and L_n = 0. |w| below
 // standstill_gyro_rad_per_s for standstill_time_s is standstill.
+// atan2, sin and cos come from controllers/portable_math.h, so a step gives
+// the same bits on the host and on the device.
 #ifndef ANKLETUNE_CONTROLLERS_TIBIA_CONTROLLER_H_
 #define ANKLETUNE_CONTROLLERS_TIBIA_CONTROLLER_H_
 

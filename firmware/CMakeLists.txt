@@ -42,7 +42,8 @@ target_include_directories(controllers PUBLIC ${ANKLETUNE_ROOT})
 target_compile_options(controllers PRIVATE ${ANKLETUNE_FIRMWARE_WARNINGS})
 
 # Startup, semihosting, stack painting, cycle counter: linked into every ELF.
-add_library(runtime OBJECT startup.cpp semihosting.cpp stack_paint.cpp cycle_counter.cpp)
+add_library(runtime OBJECT startup.cpp semihosting.cpp stack_paint.cpp cycle_counter.cpp
+            command_line.cpp host_file.cpp)
 target_include_directories(runtime PUBLIC ${ANKLETUNE_ROOT})
 target_compile_options(runtime PRIVATE ${ANKLETUNE_FIRMWARE_WARNINGS})
 

@@ -16,7 +16,7 @@ function(ankletune_add_folder_tests folder)
   endforeach()
 endfunction()
 
-foreach(dir controllers datasets gait ident sim tuning deploy reports app e2e)
+foreach(dir controllers datasets gait ident sim tuning deploy reports app e2e firmware)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

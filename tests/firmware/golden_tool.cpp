@@ -1,0 +1,108 @@
+// firmware_golden_tool: the host half of the golden-trajectory harness.
+//   firmware_golden_tool record INPUTS [STEPS]   record the scenarios (closed
+//       loop on the host plant) and check that they cover every fault case
+//   firmware_golden_tool compare INPUTS FIRMWARE_OUTPUTS   rerun INPUTS on
+//       the host's controllers/ and compare bit for bit; exit 1 on any
+//       difference (each is printed)
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "controllers/safety.h"
+#include "tests/firmware/golden_trajectory.h"
+
+namespace fh = ankletune::firmware::host;
+namespace c = ankletune::controllers;
+
+namespace {
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error(path + ": cannot open");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+void WriteAll(const std::string& path, const std::string& bytes) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  if (!f) throw std::runtime_error(path + ": cannot write");
+}
+
+// The recorded run must exercise what the harness claims to compare.
+void CheckCoverage(const std::vector<fh::GoldenScenario>& scenarios) {
+  uint32_t faults = 0;
+  uint32_t limits = 0;
+  bool admittance_effective = false;
+  for (const fh::GoldenScenario& s : scenarios) {
+    for (const auto& o : s.outputs) {
+      faults |= o.faults;
+      limits |= o.limit_flags;
+      admittance_effective |= o.effective_mode == 1;
+    }
+  }
+  const c::Fault needed_faults[] = {c::Fault::kGyroNotFinite, c::Fault::kGyroOutOfRange,
+                                    c::Fault::kAngleNotFinite, c::Fault::kMotorPositionOutOfRange,
+                                    c::Fault::kPeriodInvalid};
+  for (c::Fault f : needed_faults) {
+    if (!(faults & c::FaultBit(f))) {
+      throw std::runtime_error("recorded run never raises fault bit " +
+                               std::to_string(static_cast<int>(f)));
+    }
+  }
+  const c::LimitFlag needed_limits[] = {c::LimitFlag::kMotorPositionClamped,
+                                        c::LimitFlag::kMotorRateClamped,
+                                        c::LimitFlag::kLutClamped};
+  for (c::LimitFlag f : needed_limits) {
+    if (!(limits & c::LimitBit(f))) {
+      throw std::runtime_error("recorded run never sets limit flag " +
+                               std::to_string(static_cast<int>(f)));
+    }
+  }
+  if (!admittance_effective) throw std::runtime_error("recorded run never runs the AC");
+}
+
+int Run(int argc, char** argv) {
+  if (argc >= 3 && std::strcmp(argv[1], "record") == 0) {
+    const int steps = argc >= 4 ? std::atoi(argv[3]) : 3000;
+    if (steps < 1000 || steps > 20000) throw std::runtime_error("STEPS must be in [1000, 20000]");
+    const auto scenarios = fh::MakeGoldenScenarios(steps);
+    CheckCoverage(scenarios);
+    WriteAll(argv[2], fh::FormatGoldenInputs(scenarios));
+    std::printf("recorded %zu scenarios x %d steps into %s\n", scenarios.size(), steps, argv[2]);
+    return 0;
+  }
+  if (argc == 4 && std::strcmp(argv[1], "compare") == 0) {
+    auto scenarios = fh::ParseGoldenInputs(ReadAll(argv[2]));
+    size_t steps = 0;
+    for (fh::GoldenScenario& s : scenarios) {
+      fh::RunOnHost(&s);
+      steps += s.outputs.size();
+    }
+    const auto actual = fh::ParseGoldenOutputs(ReadAll(argv[3]), scenarios);
+    const auto diffs = fh::CompareGoldenOutputs(scenarios, actual);
+    for (const std::string& line : diffs) std::printf("DIFFERENT: %s\n", line.c_str());
+    if (!diffs.empty()) return 1;
+    std::printf("identical: %zu scenarios, %zu steps, every output bit for bit\n",
+                scenarios.size(), steps);
+    return 0;
+  }
+  std::fprintf(stderr, "usage: %s record INPUTS [STEPS] | compare INPUTS OUTPUTS\n", argv[0]);
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return Run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "firmware_golden_tool: %s\n", e.what());
+    return 1;
+  }
+}
