@@ -73,10 +73,10 @@ void Run(const ExportArgs& a) {
 void Setup(CLI::App& root) {
   auto args = std::make_shared<ExportArgs>();
   CLI::App* cmd = root.add_subcommand(
-      "export", "Write a parameter set for the device as JSON, binary image or C++ header");
+      "export", "Write a parameter set for the device as JSON, binary image, C11 or C++ header");
   cmd->add_option("source", args->source, "parameter set (json/bin/header) or lut.json")
       ->required();
-  cmd->add_option("--format", args->format, "json | bin | header")->required();
+  cmd->add_option("--format", args->format, "json | bin | header (C11) | cpp-header")->required();
   cmd->add_option("--out", args->out, "output file (written atomically)")->required();
   cmd->add_option("--params", args->params,
                   "parameter set whose controller parameters go with a lut.json source");

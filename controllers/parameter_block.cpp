@@ -111,8 +111,11 @@ ParameterFault ValidateParameterBlock(const ParameterBlock& b) {
   return ParameterFault::kNone;
 }
 
-ParameterBlock MakeParameterBlockFromGeometry(const SeaGeometry& geometry) {
-  ParameterBlock b{};
+void FillParameterBlockFromGeometry(const SeaGeometry& geometry, ParameterBlock* block) {
+  // In place and zeroed byte by byte: a 12 KiB temporary would land on the
+  // device stack (ProsthesisController::Init() had a 12.6 KiB frame).
+  std::memset(static_cast<void*>(block), 0, sizeof *block);
+  ParameterBlock& b = *block;
   b.magic = kParameterBlockMagic;
   b.schema_version = kParameterSchemaVersion;
   b.admittance = AdmittanceConfig{};
@@ -122,6 +125,11 @@ ParameterBlock MakeParameterBlockFromGeometry(const SeaGeometry& geometry) {
   FillLutsFromGeometry(geometry, &b.lut1, &b.lut2, &b.lut3);
   FillDefaultGaitLut(&b.gait_lut);
   SealParameterBlock(&b);
+}
+
+ParameterBlock MakeParameterBlockFromGeometry(const SeaGeometry& geometry) {
+  ParameterBlock b;
+  FillParameterBlockFromGeometry(geometry, &b);
   return b;
 }
 

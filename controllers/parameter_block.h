@@ -133,6 +133,8 @@ void ShiftGaitReference(ParameterBlock* block, float offset_rad);
 ParameterBlock MakeDefaultParameterBlock();
 // Same from a given geometry (tables only; the rest as above).
 ParameterBlock MakeParameterBlockFromGeometry(const SeaGeometry& geometry);
+// The same, written in place (no block-sized temporary on the stack).
+void FillParameterBlockFromGeometry(const SeaGeometry& geometry, ParameterBlock* block);
 
 }  // namespace ankletune::controllers
 

@@ -11,7 +11,7 @@ ParameterFault ProsthesisController::Init(const ParameterBlock& params, Controll
   if (fault == ParameterFault::kNone) {
     buffers_[0] = params;
   } else {
-    buffers_[0] = MakeDefaultParameterBlock();
+    FillParameterBlockFromGeometry(SeaGeometry{}, &buffers_[0]);  // the defaults, in place
     state_.latched_faults |= FaultBit(Fault::kParameterRejected);
   }
   buffers_[1] = buffers_[0];

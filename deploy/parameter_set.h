@@ -7,9 +7,12 @@
 //           then recomputed, otherwise a mismatch means a damaged file);
 //   bin     the ParameterBlock byte for byte, little-endian, sealed with its
 //           CRC-32: what a firmware loads without parsing (no provenance);
-//   header  a C++ header for firmware builds: constant arrays of the tables,
-//           the scalar parameters, the image bytes, and a static_assert that
-//           the firmware's kParameterSchemaVersion is the one it was made for.
+//   header  a C11 header for firmware builds (also valid C++): constant
+//           arrays of the tables, the scalar parameters, the image bytes (the
+//           .bin's), and macros with the schema version and image size the
+//           firmware checks against its own build;
+//   cpp-header  the same as C++ (namespace ankletune_parameter_set,
+//           constexpr, a static_assert on the firmware's schema version).
 // Every reader and writer runs the device's own ValidateParameterBlock()
 // (controllers/parameter_block.h): nothing invalid is read without an error
 // naming file, field, value and range, and nothing invalid is written.
@@ -54,9 +57,9 @@ struct ParameterSet {
   uint32_t firmware_max = 0xFFFFFFFF;
 };
 
-enum class ParameterFormat { kJson, kBinary, kHeader };
+enum class ParameterFormat { kJson, kBinary, kHeader, kCppHeader };
 
-// "json" | "bin" | "header"; throws InputError otherwise.
+// "json" | "bin" | "header" | "cpp-header"; throws InputError otherwise.
 ParameterFormat ParseParameterFormat(const std::string& name);
 const char* ParameterFormatName(ParameterFormat format);
 
@@ -79,7 +82,8 @@ void WriteParameterSet(const std::filesystem::path& path, const ParameterSet& se
 
 std::string FormatParameterJson(const ParameterSet& set);
 std::string FormatParameterBinary(const ParameterSet& set);
-std::string FormatParameterHeader(const ParameterSet& set);
+std::string FormatParameterHeader(const ParameterSet& set);     // C11
+std::string FormatParameterCppHeader(const ParameterSet& set);  // C++17
 ParameterSet ParseParameterJson(const std::string& text, const std::string& where);
 ParameterSet ParseParameterBinary(const std::string& bytes, const std::string& where);
 ParameterSet ParseParameterHeader(const std::string& text, const std::string& where);

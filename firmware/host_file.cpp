@@ -26,4 +26,6 @@ bool HostFile::WriteAll(const void* buffer, uint32_t size) {
   return HostWrite(handle_, buffer, size);
 }
 
+bool HostFile::Seek(uint32_t position) { return HostSeek(handle_, position); }
+
 }  // namespace ankletune::firmware

@@ -30,6 +30,7 @@ class HostFile {
   // Reads exactly size bytes; false at a short read.
   bool ReadExact(void* buffer, uint32_t size);
   bool WriteAll(const void* buffer, uint32_t size);
+  bool Seek(uint32_t position);
 
  private:
   int32_t handle_;

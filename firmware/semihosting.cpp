@@ -12,6 +12,7 @@ constexpr uint32_t kSysClose = 0x02;
 constexpr uint32_t kSysWrite0 = 0x04;
 constexpr uint32_t kSysWrite = 0x05;
 constexpr uint32_t kSysRead = 0x06;
+constexpr uint32_t kSysSeek = 0x0A;
 constexpr uint32_t kSysGetCmdline = 0x15;
 constexpr uint32_t kSysExitExtended = 0x20;
 // ADP_Stopped_ApplicationExit: with SYS_EXIT_EXTENDED the second word is
@@ -59,6 +60,11 @@ bool HostWrite(int32_t handle, const void* buffer, uint32_t size) {
   const uint32_t args[3] = {static_cast<uint32_t>(handle), reinterpret_cast<uint32_t>(buffer),
                             size};
   return Call(kSysWrite, args) == 0;
+}
+
+bool HostSeek(int32_t handle, uint32_t position) {
+  const uint32_t args[2] = {static_cast<uint32_t>(handle), position};
+  return Call(kSysSeek, args) == 0;
 }
 
 void HostPrint(const char* text) { Call(kSysWrite0, text); }

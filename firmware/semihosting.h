@@ -16,6 +16,8 @@ int32_t HostOpen(const char* path, bool write);
 void HostClose(int32_t handle);
 // Reads up to size bytes; returns the number read (0 at the end of file).
 uint32_t HostRead(int32_t handle, void* buffer, uint32_t size);
+// Moves to an absolute byte position; false on failure.
+bool HostSeek(int32_t handle, uint32_t position);
 // Writes all bytes; false when the host wrote fewer.
 bool HostWrite(int32_t handle, const void* buffer, uint32_t size);
 // Text to the host console (stderr of QEMU's semihosting console).

@@ -122,7 +122,7 @@ TEST_F(ParameterSetTest, BinaryIsTheBlockByteForByteCheckedByPython) {
 TEST_F(ParameterSetTest, HeaderCompilesAndItsSchemaAssertionBites) {
   const ParameterSet set = Example();
   const fs::path h = dir_ / "set.h";
-  WriteParameterSet(h, set, ParameterFormat::kHeader);
+  WriteParameterSet(h, set, ParameterFormat::kCppHeader);
   const ParameterSet back = ReadParameterSet(h);
   const c::ParameterBlock canonical = CanonicalBlock(set.block);
   EXPECT_EQ(std::memcmp(&back.block, &canonical, sizeof canonical), 0);

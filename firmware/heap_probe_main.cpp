@@ -1,0 +1,16 @@
+// heap_probe.elf must NOT link: it calls malloc and operator new, which the
+// firmware link wraps without a definition (firmware/CMakeLists.txt). The
+// test firmware_no_heap_link builds it and expects the link to fail with
+// "undefined reference to `__wrap_malloc'" and `__wrap__Znwj'.
+#include <cstdlib>
+
+struct Probe {
+  int value;
+};
+
+extern "C" int FirmwareMain() {
+  void* p = std::malloc(16);
+  Probe* q = new Probe{3};
+  const int v = (p != nullptr ? 1 : 0) + q->value;
+  return v;
+}

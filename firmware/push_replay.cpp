@@ -1,0 +1,78 @@
+// Replayed device side of a push (see push_replay.h).
+#include "firmware/push_replay.h"
+
+#include <cstring>
+
+#include "controllers/can_protocol.h"
+
+namespace ankletune::firmware {
+namespace ctl = ankletune::controllers;
+namespace {
+
+ctl::CanReceiverConfig ReceiverConfig(const PushReplayDevice::Options& o) {
+  ctl::CanReceiverConfig c;
+  c.node_id = o.node;
+  c.schema_id = ctl::kParameterSchemaVersion;
+  c.firmware_version = o.firmware_version;
+  return c;
+}
+
+// The boot image as an aligned block (the bytes carry no alignment).
+ctl::ParameterBlock g_boot_block;
+
+}  // namespace
+
+PushReplayDevice::PushReplayDevice(const Options& options, const uint8_t* image, uint32_t size,
+                                   uint32_t generation)
+    : hooks_(&controller_), receiver_(ReceiverConfig(options), &hooks_) {
+  if (size != sizeof g_boot_block) return;
+  std::memcpy(&g_boot_block, image, sizeof g_boot_block);
+  boot_image_id_ = ctl::CanImageId(image, size);
+  ok_ = receiver_.config_ok() &&
+        controller_.Init(g_boot_block, options.mode) == ctl::ParameterFault::kNone &&
+        receiver_.InstallActive(image, size, generation);
+}
+
+void PushReplayDevice::Drain(uint32_t step, PushAnswerSink* sink) {
+  PushFrame out{};
+  while (receiver_.PopTx(&out.frame)) {
+    out.time_us = step * kPushTickUs;
+    sink->Answer(out);
+  }
+}
+
+GoldenOutput PushReplayDevice::Tick(uint32_t step, const GoldenInput& sample,
+                                    const PushFrame* frames, uint32_t count,
+                                    PushAnswerSink* sink) {
+  const uint32_t swaps_before = controller_.state().swaps_applied;
+  ApplyGoldenEvents(&controller_, sample.events);
+  const ctl::ControlOutput o = controller_.Step(
+      ctl::SensorSample{sample.ankle_angle_rad, sample.motor_position_m,
+                        sample.tibia_gyro_rad_per_s},
+      sample.period_s);
+  if (controller_.state().swaps_applied != swaps_before && commit_step_ == kNoStep) {
+    commit_step_ = step;
+  }
+  for (uint32_t i = 0; i < count; ++i) {
+    receiver_.HandleFrame(frames[i].frame, step);
+    Drain(step, sink);
+  }
+  receiver_.Poll(step);
+  Drain(step, sink);
+  return MakeGoldenOutput(o, controller_.state());
+}
+
+PushOutputHeader PushReplayDevice::Summary() const {
+  PushOutputHeader h{};
+  h.magic = kPushOutputMagic;
+  h.version = kPushVersion;
+  h.commit_step = commit_step_;
+  h.active_image_id = receiver_.active().crc32;
+  h.active_generation = receiver_.active().generation;
+  h.swaps_applied = controller_.state().swaps_applied;
+  h.boot_image_id = boot_image_id_;
+  h.tx_overflows = receiver_.tx_overflows();
+  return h;
+}
+
+}  // namespace ankletune::firmware
