@@ -51,6 +51,15 @@ void KeysWeights(float t, float w[4]) {
 // with two nodes the line is extended linearly.
 template <typename Get>
 void Stencil(int cell, int count, Get get, float f[4]) {
+  // Interior cells (all but the first and last): four plain reads, the
+  // common case; the same values as the loop below, without its branches.
+  if (cell >= 1 && cell + 2 < count) {
+    f[0] = get(cell - 1);
+    f[1] = get(cell);
+    f[2] = get(cell + 1);
+    f[3] = get(cell + 2);
+    return;
+  }
   for (int k = 0; k < 4; ++k) {
     const int i = cell - 1 + k;
     if (i >= 0 && i < count) {

@@ -103,6 +103,8 @@ int Replay(const fw::CommandLine& cl) {
   if (!summary.WriteAll(&s, sizeof s)) return fw::kExitWriteFailed;
   fw::HostPrintU32("push_replay: frames delivered ", frames_read);
   fw::HostPrintU32("push_replay: answers ", sink.count());
+  fw::HostPrintU32("push_replay: sizeof CanReceiver ", sizeof(ankletune::controllers::CanReceiver));
+  fw::HostPrintU32("push_replay: sizeof PushReplayDevice ", sizeof(fw::PushReplayDevice));
   fw::HostPrintU32("push_replay: stack high-water bytes ", fw::StackHighWaterBytes());
   return fw::kExitOk;
 }

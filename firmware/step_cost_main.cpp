@@ -136,6 +136,8 @@ extern "C" int FirmwareMain() {
     std::strcat(label, " max_instructions ");
     PrintMilli(label, (uint64_t{worst} * 1000000u) / milli_ticks_per_instr);
   }
+  fw::HostPrintU32("sizeof ProsthesisController ", sizeof(ctl::ProsthesisController));
+  fw::HostPrintU32("sizeof ParameterBlock ", sizeof(ctl::ParameterBlock));
   fw::HostPrintU32("stack high_water_bytes ", fw::StackHighWaterBytes());
   return fw::kExitOk;
 }

@@ -68,10 +68,13 @@ c::ParameterBlock ScenarioBlock(c::Interpolation interp, double k_d_nm_per_deg,
   return p;
 }
 
+}  // namespace
+
 // Closed-loop walking trial; the controller sees the (faulted) samples, the
 // plant the commands.
-std::vector<GoldenInput> RecordTrial(const c::ParameterBlock& block, c::ControllerMode mode,
-                                     double tibia_amplitude_rad, int steps) {
+std::vector<GoldenInput> RecordWalkingTrial(const c::ParameterBlock& block, c::ControllerMode mode,
+                                            double tibia_amplitude_rad, int steps,
+                                            bool inject_faults) {
   c::host::SeaPlant plant{c::host::SeaPlantConfig{}};
   plant.Reset(0.0);
   c::ProsthesisController ctl;
@@ -97,6 +100,7 @@ std::vector<GoldenInput> RecordTrial(const c::ParameterBlock& block, c::Controll
     in.tibia_gyro_rad_per_s = static_cast<float>(gyro);
     in.period_s = static_cast<float>(h);
     for (const Scheduled& s : kSchedule) {
+      if (!inject_faults) break;
       const int at = static_cast<int>(s.at * steps);
       if (i < at || i >= at + s.length) continue;
       in.events |= (i == at) ? s.events : 0u;
@@ -120,6 +124,8 @@ std::vector<GoldenInput> RecordTrial(const c::ParameterBlock& block, c::Controll
   }
   return inputs;
 }
+
+namespace {
 
 void Append(std::string* out, const void* p, size_t n) {
   out->append(static_cast<const char*>(p), n);
@@ -152,7 +158,7 @@ std::vector<GoldenScenario> MakeGoldenScenarios(int steps) {
           // Every other trial with a shorter stride (L_n < 1): the TC then
           // blends in its moment feedback (eqs. (2)-(3)).
           const double amplitude = (scenarios.size() % 2 == 0) ? 0.2976 : 0.22;
-          s.inputs = RecordTrial(s.block, mode, amplitude, steps);
+          s.inputs = RecordWalkingTrial(s.block, mode, amplitude, steps, true);
           RunOnHost(&s);
           scenarios.push_back(std::move(s));
         }

@@ -28,6 +28,15 @@ struct GoldenScenario {
 // speed limits so that the command limiter engages.
 std::vector<GoldenScenario> MakeGoldenScenarios(int steps);
 
+// One closed-loop walking trial on the host plant at 1 kHz: a 0.6 s
+// standstill, then strides of 1.47 s (tibia swing amplitude
+// tibia_amplitude_rad, stance moment peak 71 N m); with inject_faults the
+// fault cases above are written into the samples the controller sees.
+std::vector<GoldenInput> RecordWalkingTrial(const controllers::ParameterBlock& block,
+                                            controllers::ControllerMode mode,
+                                            double tibia_amplitude_rad, int steps,
+                                            bool inject_faults);
+
 // Runs the inputs through the host's controllers/ (fills outputs).
 void RunOnHost(GoldenScenario* scenario);
 

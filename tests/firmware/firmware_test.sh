@@ -1,0 +1,97 @@
+#!/usr/bin/env bash
+# The firmware tests (tests/firmware/CMakeLists.txt registers each step):
+#   firmware_test.sh build   WORK SRC ANKLETUNE PUSH_TOOL
+#       exports the boot set as a C header with `ankletune export --format
+#       header`, records a push of a tuned set with `ankletune push --iface
+#       sim --log`, and builds firmware/ with cmake/arm-none-eabi.cmake
+#   firmware_test.sh golden  WORK GOLDEN_TOOL
+#       records the golden trajectories on the host, replays them in QEMU,
+#       compares bit for bit
+#   firmware_test.sh push    WORK PUSH_TOOL MUTATION
+#       replays the recorded push (MUTATION: none, drop-segment, flip-segment,
+#       flip-commit, truncate) through the device side in QEMU and checks it
+#   firmware_test.sh no-heap WORK SRC
+#       builds heap_probe.elf, which calls malloc and new: the link must fail
+# QEMU runs under a timeout and reports the firmware's exit status through
+# semihosting (SYS_EXIT_EXTENDED).
+set -euo pipefail
+
+qemu_timeout_s=120
+step="$1"
+work="$2"
+
+run_qemu() {  # ELF ARGS...
+  local elf="$1"
+  shift
+  local semi="enable=on,target=native,arg=$(basename "$elf" .elf)"
+  for a in "$@"; do semi+=",arg=$a"; done
+  local status=0
+  timeout "$qemu_timeout_s" qemu-system-arm -M mps2-an500 -nographic -monitor none -serial none \
+    -semihosting-config "$semi" -kernel "$elf" || status=$?
+  if [ "$status" -eq 124 ]; then
+    echo "firmware_test: $(basename "$elf") did not finish within ${qemu_timeout_s} s" >&2
+  elif [ "$status" -ne 0 ]; then
+    echo "firmware_test: $(basename "$elf") exited with status $status" >&2
+  fi
+  return "$status"
+}
+
+case "$step" in
+  build)
+    src="$3"; ankletune="$4"; push_tool="$5"
+    for tool in arm-none-eabi-g++ qemu-system-arm; do
+      command -v "$tool" >/dev/null || { echo "firmware_test: $tool missing: run scripts/setup" >&2; exit 1; }
+    done
+    rm -rf "$work" && mkdir -p "$work" && cd "$work"
+    "$push_tool" default-set boot.bin
+    "$ankletune" export boot.bin --format header --out boot_set.h
+    "$ankletune" export boot.bin --format bin --kd 20 --bd 0.05 --set-id 7 --generation 2 \
+      --out tuned.bin
+    "$ankletune" push tuned.bin --iface sim --log push.log --quiet
+    generator=()
+    command -v ninja >/dev/null 2>&1 && generator=(-G Ninja)
+    launcher=()
+    command -v ccache >/dev/null 2>&1 && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+    cmake -S "$src/firmware" -B build "${generator[@]}" "${launcher[@]}" \
+      -DCMAKE_TOOLCHAIN_FILE="$src/cmake/arm-none-eabi.cmake" \
+      -DANKLETUNE_FIRMWARE_PARAMETER_HEADER="$work/boot_set.h" >/dev/null
+    cmake --build build -j2
+    ;;
+  golden)
+    tool="$3"
+    cd "$work"
+    "$tool" record golden_in.bin
+    run_qemu build/golden_replay.elf golden_in.bin golden_out.bin
+    "$tool" compare golden_in.bin golden_out.bin
+    ;;
+  push)
+    tool="$3"; mutation="$4"
+    cd "$work"
+    "$tool" prepare push.log boot.bin "$mutation" "push_in_$mutation.bin"
+    run_qemu build/push_replay.elf "push_in_$mutation.bin" "answers_$mutation.bin" \
+      "steps_$mutation.bin" "summary_$mutation.bin"
+    "$tool" check push.log boot.bin tuned.bin "$mutation" "push_in_$mutation.bin" \
+      "answers_$mutation.bin" "steps_$mutation.bin" "summary_$mutation.bin"
+    ;;
+  no-heap)
+    src="$3"
+    cd "$work"
+    rm -rf build-heap-probe
+    launcher=()
+    command -v ccache >/dev/null 2>&1 && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+    cmake -S "$src/firmware" -B build-heap-probe "${launcher[@]}" \
+      -DCMAKE_TOOLCHAIN_FILE="$src/cmake/arm-none-eabi.cmake" \
+      -DANKLETUNE_FIRMWARE_HEAP_PROBE=ON >/dev/null
+    if cmake --build build-heap-probe --target heap_probe > heap_probe.log 2>&1; then
+      echo "firmware_test: heap_probe.elf linked although it calls malloc and new" >&2
+      exit 1
+    fi
+    grep -q "undefined reference to \`__wrap_malloc'" heap_probe.log
+    grep -q "undefined reference to \`__wrap__Znwj'" heap_probe.log
+    echo "heap_probe.elf refused at link time: malloc and operator new are poisoned"
+    ;;
+  *)
+    echo "firmware_test: unknown step '$step'" >&2
+    exit 2
+    ;;
+esac
