@@ -8,9 +8,13 @@ struct Probe {
   int value;
 };
 
+// The pointers escape, so the compiler may not elide the allocations.
+void* volatile g_escape;
+
 extern "C" int FirmwareMain() {
   void* p = std::malloc(16);
+  g_escape = p;
   Probe* q = new Probe{3};
-  const int v = (p != nullptr ? 1 : 0) + q->value;
-  return v;
+  g_escape = q;
+  return q->value;
 }

@@ -28,9 +28,11 @@ PushReplayDevice::PushReplayDevice(const Options& options, const uint8_t* image,
   if (size != sizeof g_boot_block) return;
   std::memcpy(&g_boot_block, image, sizeof g_boot_block);
   boot_image_id_ = ctl::CanImageId(image, size);
-  ok_ = receiver_.config_ok() &&
-        controller_.Init(g_boot_block, options.mode) == ctl::ParameterFault::kNone &&
-        receiver_.InstallActive(image, size, generation);
+  // Receiver first: InstallActive() hands the image to the hooks, which ask
+  // the controller for a swap; Init() then starts the controller clean with
+  // the same set (no swap left pending).
+  ok_ = receiver_.config_ok() && receiver_.InstallActive(image, size, generation) &&
+        controller_.Init(g_boot_block, options.mode) == ctl::ParameterFault::kNone;
 }
 
 void PushReplayDevice::Drain(uint32_t step, PushAnswerSink* sink) {
@@ -44,13 +46,13 @@ void PushReplayDevice::Drain(uint32_t step, PushAnswerSink* sink) {
 GoldenOutput PushReplayDevice::Tick(uint32_t step, const GoldenInput& sample,
                                     const PushFrame* frames, uint32_t count,
                                     PushAnswerSink* sink) {
-  const uint32_t swaps_before = controller_.state().swaps_applied;
   ApplyGoldenEvents(&controller_, sample.events);
   const ctl::ControlOutput o = controller_.Step(
       ctl::SensorSample{sample.ankle_angle_rad, sample.motor_position_m,
                         sample.tibia_gyro_rad_per_s},
       sample.period_s);
-  if (controller_.state().swaps_applied != swaps_before && commit_step_ == kNoStep) {
+  const GoldenOutput step_output = MakeGoldenOutput(o, controller_.state());
+  if (commit_step_ == kNoStep && controller_.active_parameters().crc32 != boot_image_id_) {
     commit_step_ = step;
   }
   for (uint32_t i = 0; i < count; ++i) {
@@ -59,7 +61,7 @@ GoldenOutput PushReplayDevice::Tick(uint32_t step, const GoldenInput& sample,
   }
   receiver_.Poll(step);
   Drain(step, sink);
-  return MakeGoldenOutput(o, controller_.state());
+  return step_output;
 }
 
 PushOutputHeader PushReplayDevice::Summary() const {
@@ -70,6 +72,7 @@ PushOutputHeader PushReplayDevice::Summary() const {
   h.active_image_id = receiver_.active().crc32;
   h.active_generation = receiver_.active().generation;
   h.swaps_applied = controller_.state().swaps_applied;
+  h.controller_image_id = controller_.active_parameters().crc32;
   h.boot_image_id = boot_image_id_;
   h.tx_overflows = receiver_.tx_overflows();
   return h;

@@ -57,17 +57,18 @@ struct PushOutputHeader {
   uint32_t version;
   uint32_t step_count;
   uint32_t answer_count;
-  uint32_t commit_step;        // step at which the new set took over (kNoStep: none)
+  uint32_t commit_step;        // first step run with another set than the boot set (kNoStep: none)
   uint32_t active_image_id;    // after the last tick
   uint32_t active_generation;
   uint32_t swaps_applied;
   uint32_t boot_image_id;
   uint32_t tx_overflows;
+  uint32_t controller_image_id;  // seal (crc32) of the set the controller runs
 };
 
 static_assert(sizeof(PushInputHeader) == 24);
 static_assert(sizeof(PushFrame) == 4 + sizeof(controllers::CanFrame));
-static_assert(sizeof(PushOutputHeader) == 40);
+static_assert(sizeof(PushOutputHeader) == 44);
 
 // Where the receiver's answers go.
 class PushAnswerSink {

@@ -310,7 +310,9 @@ int Check(char** argv) {
   if (mutation == "none") {
     Check(AnswersMatchLog(fa, log), "the answers are the log's device frames (" +
                                         std::to_string(log.device.size()) + "), in order");
-    Check(fs.commit_step != fw::kNoStep && fs.swaps_applied == 1, "the new set was committed");
+    Check(fs.commit_step != fw::kNoStep && fs.swaps_applied == 1 &&
+              fs.controller_image_id == c::CanImageId(fresh.data(), static_cast<uint32_t>(fresh.size())),
+          "the controller runs the new set");
     Check(fs.active_image_id == c::CanImageId(fresh.data(), static_cast<uint32_t>(fresh.size())) &&
               fs.active_generation == new_block.generation,
           "the active slot holds the pushed image and generation");
@@ -323,7 +325,9 @@ int Check(char** argv) {
             "and not those of the old set after it");
     }
   } else {
-    Check(fs.commit_step == fw::kNoStep && fs.swaps_applied == 0, "nothing was committed");
+    Check(fs.commit_step == fw::kNoStep && fs.swaps_applied == 0 &&
+              fs.controller_image_id == fs.boot_image_id,
+          "nothing was committed: the controller runs the old set");
     Check(fs.active_image_id == fs.boot_image_id, "the active slot still holds the old set");
     Check(SameOutputs(old_only, fsteps), "every output is the old set's");
     bool aborted = false;
