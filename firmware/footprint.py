@@ -27,6 +27,8 @@ def origin(obj):
         return "startup/runtime (firmware/)"
     if obj.strip() == "" or "linker stubs" in obj:
         return "linker"
+    if "boot_parameter_set" in obj:
+        return "compiled-in parameter set (kImage)"
     return "program (firmware/*_main, replay)"
 
 

@@ -20,6 +20,18 @@ qemu_timeout_s=120
 step="$1"
 work="$2"
 
+# Worst stack depth the firmware may reach (16 KiB reserved, mps2_an500.ld):
+# the painted high-water mark it prints must stay below this.
+stack_limit_bytes=4096
+
+check_stack() {  # LOG
+  local used
+  used=$(sed -n 's/.*stack high-water bytes \([0-9]*\).*/\1/p' "$1" | tail -1)
+  [ -n "$used" ] || { echo "firmware_test: no stack high-water mark reported" >&2; return 1; }
+  echo "stack high-water mark: $used bytes (limit $stack_limit_bytes)"
+  [ "$used" -le "$stack_limit_bytes" ]
+}
+
 run_qemu() {  # ELF ARGS...
   local elf="$1"
   shift
@@ -61,7 +73,8 @@ case "$step" in
     tool="$3"
     cd "$work"
     "$tool" record golden_in.bin
-    run_qemu build/golden_replay.elf golden_in.bin golden_out.bin
+    run_qemu build/golden_replay.elf golden_in.bin golden_out.bin 2>&1 | tee golden_qemu.log
+    check_stack golden_qemu.log
     "$tool" compare golden_in.bin golden_out.bin
     ;;
   push)
@@ -69,7 +82,8 @@ case "$step" in
     cd "$work"
     "$tool" prepare push.log boot.bin "$mutation" "push_in_$mutation.bin"
     run_qemu build/push_replay.elf "push_in_$mutation.bin" "answers_$mutation.bin" \
-      "steps_$mutation.bin" "summary_$mutation.bin"
+      "steps_$mutation.bin" "summary_$mutation.bin" 2>&1 | tee "push_qemu_$mutation.log"
+    check_stack "push_qemu_$mutation.log"
     "$tool" check push.log boot.bin tuned.bin "$mutation" "push_in_$mutation.bin" \
       "answers_$mutation.bin" "steps_$mutation.bin" "summary_$mutation.bin"
     ;;
