@@ -72,10 +72,10 @@ case "$step" in
   golden)
     tool="$3"
     cd "$work"
-    "$tool" record golden_in.bin
+    "$tool" record golden_in.bin golden_expected.bin
     run_qemu build/golden_replay.elf golden_in.bin golden_out.bin 2>&1 | tee golden_qemu.log
     check_stack golden_qemu.log
-    "$tool" compare golden_in.bin golden_out.bin
+    "$tool" compare golden_in.bin golden_expected.bin golden_out.bin
     ;;
   push)
     tool="$3"; mutation="$4"

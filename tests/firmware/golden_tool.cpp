@@ -1,9 +1,12 @@
 // firmware_golden_tool: the host half of the golden-trajectory harness.
-//   firmware_golden_tool record INPUTS [STEPS]   record the scenarios (closed
-//       loop on the host plant) and check that they cover every fault case
-//   firmware_golden_tool compare INPUTS FIRMWARE_OUTPUTS   rerun INPUTS on
-//       the host's controllers/ and compare bit for bit; exit 1 on any
-//       difference (each is printed)
+//   firmware_golden_tool record INPUTS EXPECTED [STEPS]   record the
+//       scenarios (closed loop on the host plant): every input, and every
+//       output of the host's controllers/; check that they cover every
+//       fault case
+//   firmware_golden_tool compare INPUTS EXPECTED FIRMWARE_OUTPUTS   compare
+//       the firmware's outputs with the recorded ones bit for bit (and the
+//       recording with a fresh host run of INPUTS); exit 1 on any difference
+//       (each is printed)
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -68,23 +71,31 @@ void CheckCoverage(const std::vector<fh::GoldenScenario>& scenarios) {
 }
 
 int Run(int argc, char** argv) {
-  if (argc >= 3 && std::strcmp(argv[1], "record") == 0) {
-    const int steps = argc >= 4 ? std::atoi(argv[3]) : 3000;
+  if (argc >= 4 && std::strcmp(argv[1], "record") == 0) {
+    const int steps = argc >= 5 ? std::atoi(argv[4]) : 3000;
     if (steps < 1000 || steps > 20000) throw std::runtime_error("STEPS must be in [1000, 20000]");
     const auto scenarios = fh::MakeGoldenScenarios(steps);
     CheckCoverage(scenarios);
     WriteAll(argv[2], fh::FormatGoldenInputs(scenarios));
-    std::printf("recorded %zu scenarios x %d steps into %s\n", scenarios.size(), steps, argv[2]);
+    WriteAll(argv[3], fh::FormatGoldenOutputs(scenarios));
+    std::printf("recorded %zu scenarios x %d steps into %s and %s\n", scenarios.size(), steps,
+                argv[2], argv[3]);
     return 0;
   }
-  if (argc == 4 && std::strcmp(argv[1], "compare") == 0) {
+  if (argc == 5 && std::strcmp(argv[1], "compare") == 0) {
     auto scenarios = fh::ParseGoldenInputs(ReadAll(argv[2]));
     size_t steps = 0;
     for (fh::GoldenScenario& s : scenarios) {
       fh::RunOnHost(&s);
       steps += s.outputs.size();
     }
-    const auto actual = fh::ParseGoldenOutputs(ReadAll(argv[3]), scenarios);
+    if (fh::FormatGoldenOutputs(scenarios) != ReadAll(argv[3])) {
+      throw std::runtime_error(std::string(argv[3]) + " is not what the host computes from " +
+                               argv[2]);
+    }
+    const auto expected = fh::ParseGoldenOutputs(ReadAll(argv[3]), scenarios);
+    for (size_t k = 0; k < scenarios.size(); ++k) scenarios[k].outputs = expected[k];
+    const auto actual = fh::ParseGoldenOutputs(ReadAll(argv[4]), scenarios);
     const auto diffs = fh::CompareGoldenOutputs(scenarios, actual);
     for (const std::string& line : diffs) std::printf("DIFFERENT: %s\n", line.c_str());
     if (!diffs.empty()) return 1;
@@ -92,7 +103,7 @@ int Run(int argc, char** argv) {
                 scenarios.size(), steps);
     return 0;
   }
-  std::fprintf(stderr, "usage: %s record INPUTS [STEPS] | compare INPUTS OUTPUTS\n", argv[0]);
+  std::fprintf(stderr, "usage: %s record INPUTS EXPECTED [STEPS] | compare INPUTS EXPECTED OUTPUTS\n", argv[0]);
   return 2;
 }
 
