@@ -116,6 +116,16 @@ LutResult Evaluate(const Lut2d& t, float x, float y, Interpolation mode) {
     float wx[4];
     KeysWeights(py.t, wy);
     KeysWeights(px.t, wx);
+    if (px.cell >= 1 && px.cell + 2 < nx && py.cell >= 1 && py.cell + 2 < ny) {
+      // Interior: the 4 x 4 nodes straight from the table, summed in the
+      // same order as the general path below (same bits, fewer branches).
+      const float* p = t.values + (px.cell - 1) * ny + (py.cell - 1);
+      float row[4];
+      for (int k = 0; k < 4; ++k, p += ny) {
+        row[k] = wy[0] * p[0] + wy[1] * p[1] + wy[2] * p[2] + wy[3] * p[3];
+      }
+      return LutResult{wx[0] * row[0] + wx[1] * row[1] + wx[2] * row[2] + wx[3] * row[3], out};
+    }
     // Interpolate along y on each row the x stencil touches, then along x;
     // rows outside the table are extended with Keys' rule on the row results
     // (the cubic is separable, so the order does not matter).
