@@ -8,6 +8,7 @@
 
 #include "ankletune_version.h"
 #include "app/command.h"
+#include "tuning/mpi_pool.h"
 
 namespace ankletune::app {
 namespace {
@@ -34,7 +35,8 @@ int main(int argc, char** argv) {
   using ankletune::app::Registry;
   CLI::App root{"ankletune: system identification and controller tuning for "
                 "powered ankle-foot prostheses on compliant ground"};
-  root.set_version_flag("--version", std::string("ankletune ") + ANKLETUNE_VERSION);
+  root.set_version_flag("--version", std::string("ankletune ") + ANKLETUNE_VERSION + " (" +
+                                         ankletune::tuning::MpiDescription() + ")");
   root.require_subcommand(1);
   auto commands = Registry();
   std::sort(commands.begin(), commands.end());

@@ -11,6 +11,19 @@ find_package(Qhull QUIET)                         # mujoco's config needs it
 find_package(mujoco 2.2 REQUIRED)                 # mujoco::mujoco
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)   # PkgConfig::IPOPT
+find_package(Boost 1.74 REQUIRED)                 # Boost::headers (Boost.Math)
+# MPI (OpenMPI from Debian) runs `ankletune tune` across ranks; without it the
+# build still works, on threads only, and `--version` says so.
+option(ANKLETUNE_WITH_MPI "Build MPI execution of tuning jobs if MPI is found" ON)
+set(ANKLETUNE_HAVE_MPI OFF)
+if(ANKLETUNE_WITH_MPI AND NOT ANKLETUNE_CONTROLLERS_ONLY)
+  find_package(MPI COMPONENTS C)                  # MPI::MPI_C
+  if(MPI_C_FOUND)
+    set(ANKLETUNE_HAVE_MPI ON)
+    find_program(ANKLETUNE_MPIEXEC NAMES mpirun mpiexec)
+  endif()
+endif()
+message(STATUS "ankletune: MPI execution ${ANKLETUNE_HAVE_MPI}")
 if(ANKLETUNE_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)

@@ -69,6 +69,8 @@ EvaluationStore::EvaluationStore(const fs::path& dir, bool resume) : dir_(dir / 
       if (entry.path().extension() != ".json") continue;  // temp files of a killed write
       any = true;
       if (!resume) break;
+      // The TC baselines the cost is relative to live beside the evaluations.
+      if (entry.path().filename().string().rfind("baseline_", 0) == 0) continue;
       const std::string text = datasets::ReadFile(entry.path());
       try {
         Evaluation e = FromJson(json::parse(text));

@@ -72,4 +72,10 @@ std::vector<Evaluation> EvaluateBatch(const std::vector<std::vector<double>>& xs
                                       const CostFunction& cost, EvaluationStore* store,
                                       int threads, int* reused = nullptr);
 
+// EvaluateBatch's contract with the work spread some other way (rollout by
+// rollout over a pool: rollout_evaluation.h).
+using BatchEvaluator = std::function<std::vector<Evaluation>(
+    const std::vector<std::vector<double>>& xs, const std::vector<uint64_t>& seeds,
+    EvaluationStore* store, int* reused)>;
+
 }  // namespace ankletune::tuning

@@ -242,7 +242,8 @@ TrustRegionResult MinimizeNoisyCost(const ParameterSpace& space, const CostFunct
     for (const Vec& u : unit_points) xs.push_back(space.FromUnit(u));
     int reused = 0;
     std::vector<Evaluation> batch =
-        EvaluateBatch(xs, seeds, cost, store, options.threads, &reused);
+        options.batch ? options.batch(xs, seeds, store, &reused)
+                      : EvaluateBatch(xs, seeds, cost, store, options.threads, &reused);
     result.reused_evaluations += reused;
     for (auto& e : batch) {
       e.index = static_cast<int>(result.evaluations.size());

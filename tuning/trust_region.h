@@ -56,6 +56,8 @@ struct TrustRegionOptions {
   int threads = 1;
   double wall_time_budget_s = std::numeric_limits<double>::infinity();
   uint64_t design_seed = 7;          // geometry points (not the cost's seeds)
+  // Evaluates each batch instead of EvaluateBatch(cost, threads) when set.
+  BatchEvaluator batch;
   bool IsValid(std::string* error) const;
 };
 

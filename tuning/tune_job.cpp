@@ -1,24 +1,25 @@
+// Running a tuning job (tune_job.h): per terrain or shared, rollouts over a
+// pool, re-measurement on fresh seeds, result.json. The job file's parser
+// is tune_job_file.cpp.
 #include "tuning/tune_job.h"
-
-#include <toml++/toml.h>
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <atomic>
-#include <set>
+#include <memory>
+#include <stdexcept>
 #include <thread>
-#include <sstream>
 
 #include "ankletune_version.h"
 #include "datasets/atomic_file.h"
-#include "datasets/content_hash.h"
-#include "datasets/number_rule.h"
-#include "gait/analysis.h"
 #include "datasets/input_error.h"
+#include "gait/analysis.h"
+#include "tuning/fresh_seed_stats.h"
 #include "tuning/logged_surrogate.h"
+#include "tuning/rollout_evaluation.h"
+#include "tuning/rollout_pool.h"
 #include "tuning/synthetic_cost.h"
 
 namespace ankletune::tuning {
@@ -28,80 +29,10 @@ using nlohmann::json;
 
 namespace {
 
-// The tuning variables, in the order a job's vector holds them.
-const std::vector<std::string> kVariableNames = {"K_d_nm_per_deg", "K", "B_d_nms_per_deg",
-                                                 "equilibrium_offset_deg"};
-
-std::string VariableList() {
-  std::string list;
-  for (const auto& n : kVariableNames) list += (list.empty() ? "" : ", ") + n;
-  return list;
-}
-
-// Device ranges (controllers/ safety limits speak N·m/rad; these are the
-// same limits in the file units).
-struct Range {
-  double lower, upper;
-};
-const std::map<std::string, Range> kDeviceRange = {
-    {"K_d_nm_per_deg", {2.0, 40.0}}, {"K", {0.0, 2.0}}, {"B_d_nms_per_deg", {0.0, 1.0}},
-    {"equilibrium_offset_deg", {-10.0, 10.0}}};
-
-std::string Where(const fs::path& origin, const std::string& key) {
-  return origin.string() + ": " + key;
-}
-
-void CheckKeys(const toml::table& t, const std::set<std::string>& allowed, const fs::path& origin,
-               const std::string& table) {
-  for (const auto& [k, v] : t) {
-    const std::string key(k.str());
-    if (!allowed.count(key)) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      throw InputError(Where(origin, (table.empty() ? "" : table + ".") + key) +
-                       ": unknown key (allowed: " + list + ")");
-    }
-  }
-}
-
-double Number(const toml::node& n, const fs::path& origin, const std::string& key) {
-  if (auto v = n.value<double>()) {
-    datasets::RequireNumber(*v, {},
-                            origin.string() + ":" + std::to_string(n.source().begin.line) + ":" +
-                                std::to_string(n.source().begin.column),
-                            key, datasets::PlausibleRangeOf(key));
-    return *v;
-  }
-  throw InputError(Where(origin, key) + ": expected a number");
-}
-
-template <typename T>
-void Get(const toml::table& t, const std::string& key, T* out, const fs::path& origin,
-         const std::string& prefix) {
-  const toml::node* n = t.get(key);
-  if (n == nullptr) return;
-  if constexpr (std::is_same_v<T, double>) {
-    *out = Number(*n, origin, prefix + key);
-  } else if constexpr (std::is_same_v<T, int>) {
-    auto v = n->value<int64_t>();
-    if (!v) throw InputError(Where(origin, prefix + key) + ": expected an integer");
-    *out = static_cast<int>(*v);
-  } else if constexpr (std::is_same_v<T, bool>) {
-    auto v = n->value<bool>();
-    if (!v) throw InputError(Where(origin, prefix + key) + ": expected true or false");
-    *out = *v;
-  } else {
-    auto v = n->value<std::string>();
-    if (!v) throw InputError(Where(origin, prefix + key) + ": expected a string");
-    *out = *v;
-  }
-}
-
-const toml::table* Table(const toml::table& t, const std::string& key, const fs::path& origin) {
-  const toml::node* n = t.get(key);
-  if (n == nullptr) return nullptr;
-  if (!n->is_table()) throw InputError(Where(origin, key) + ": expected a table");
-  return n->as_table();
+// The key the fresh seeds are drawn from: the job's, else its file's hash.
+uint64_t FreshSeedKey(const TuneJob& job) {
+  if (job.fresh_seed_key_given) return job.fresh_seed_key;
+  return job.job_hash.empty() ? 0 : std::stoull(job.job_hash, nullptr, 16);
 }
 
 std::vector<uint64_t> Seeds(uint64_t base, int count) {
@@ -110,9 +41,9 @@ std::vector<uint64_t> Seeds(uint64_t base, int count) {
   return s;
 }
 
-// Seeds used while tuning start at 1000; re-measurement uses fresh ones.
+// Seeds used while tuning start at 1000; re-measurement uses fresh ones
+// (DrawFreshSeeds).
 constexpr uint64_t kTuningSeedBase = 1000;
-constexpr uint64_t kFreshSeedBase = 900000;
 
 json MetricsJson(const GaitMetrics& m) {
   json j = json::object();
@@ -133,246 +64,6 @@ json SettingJson(const ControllerSetting& s) {
 }
 
 }  // namespace
-
-TuneJob ParseTuneJob(const std::string& text, const fs::path& origin) {
-  toml::table root;
-  try {
-    root = toml::parse(text, origin.string());
-  } catch (const toml::parse_error& e) {
-    std::ostringstream os;
-    os << origin.string() << ":" << e.source().begin.line << ":" << e.source().begin.column
-       << ": " << e.description();
-    throw InputError(os.str());
-  }
-  TuneJob job;
-  job.job_file = origin;
-  job.job_hash = datasets::Fnv1a64Hex(text);
-  CheckKeys(root,
-            {"source", "evaluations", "wall_time_s", "seeds_per_evaluation", "fresh_seeds",
-             "share_across_terrains", "terrains", "subject", "variables", "weights",
-             "constraints", "simulation", "logged", "synthetic", "search", "analysis"},
-            origin, "");
-  std::string source = "simulated";
-  Get(root, "source", &source, origin, "");
-  if (source == "simulated") {
-    job.source = GaitSourceKind::kSimulated;
-  } else if (source == "logged") {
-    job.source = GaitSourceKind::kLogged;
-  } else if (source == "synthetic") {
-    job.source = GaitSourceKind::kSynthetic;
-  } else {
-    throw InputError(Where(origin, "source") + ": '" + source +
-                     "' is not one of simulated, logged, synthetic");
-  }
-  Get(root, "evaluations", &job.evaluations, origin, "");
-  Get(root, "wall_time_s", &job.wall_time_s, origin, "");
-  Get(root, "seeds_per_evaluation", &job.seeds_per_evaluation, origin, "");
-  Get(root, "fresh_seeds", &job.fresh_seeds, origin, "");
-  Get(root, "share_across_terrains", &job.share_across_terrains, origin, "");
-  if (job.evaluations < 1 || job.evaluations > 100000) {
-    throw InputError(Where(origin, "evaluations") + ": must be in [1, 100000], got " +
-                     std::to_string(job.evaluations));
-  }
-  if (!(job.wall_time_s > 0)) throw InputError(Where(origin, "wall_time_s") + ": must be > 0");
-  if (job.seeds_per_evaluation < 1 || job.fresh_seeds < 1) {
-    throw InputError(Where(origin, "seeds_per_evaluation/fresh_seeds") + ": must be >= 1");
-  }
-  if (const toml::node* n = root.get("terrains")) {
-    const toml::array* arr = n->as_array();
-    if (arr == nullptr || arr->empty()) {
-      throw InputError(Where(origin, "terrains") + ": expected a non-empty array of \"rigid\" or kN/m");
-    }
-    job.terrains.clear();
-    for (const auto& e : *arr) {
-      if (auto s = e.value<std::string>()) {
-        job.terrains.push_back(*s);
-      } else if (auto d = e.value<double>()) {
-        datasets::RequireNumber(*d, {}, Where(origin, "terrains"), "terrain stiffness (kN/m)",
-                                datasets::PlausibleRange{0.0, 1e6, "kN/m"});
-        std::ostringstream os;
-        os << *d;
-        job.terrains.push_back(os.str());
-      } else {
-        throw InputError(Where(origin, "terrains") + ": entries must be \"rigid\" or numbers (kN/m)");
-      }
-      const std::string& t = job.terrains.back();
-      if (t != "rigid") {
-        char* end = nullptr;
-        const double k = std::strtod(t.c_str(), &end);
-        if (end == t.c_str() || *end != '\0' || !(k > 0)) {
-          throw InputError(Where(origin, "terrains") + ": '" + t +
-                           "' is not \"rigid\" or a positive stiffness in kN/m");
-        }
-      }
-    }
-  }
-  if (const toml::table* s = Table(root, "subject", origin)) {
-    CheckKeys(*s, {"id", "mass_kg", "leg_length_m"}, origin, "subject");
-    Get(*s, "id", &job.subject_id, origin, "subject.");
-    Get(*s, "mass_kg", &job.mass_kg, origin, "subject.");
-    Get(*s, "leg_length_m", &job.leg_length_m, origin, "subject.");
-    if (!(job.mass_kg > 20 && job.mass_kg < 200)) {
-      throw InputError(Where(origin, "subject.mass_kg") + ": must be in (20, 200) kg");
-    }
-    if (!(job.leg_length_m > 0.5 && job.leg_length_m < 1.3)) {
-      throw InputError(Where(origin, "subject.leg_length_m") + ": must be in (0.5, 1.3) m");
-    }
-  }
-  const toml::table* vars = Table(root, "variables", origin);
-  if (vars == nullptr || vars->empty()) {
-    throw InputError(Where(origin, "variables") +
-                     ": at least one of " + VariableList() + " is required");
-  }
-  for (const std::string& name : kVariableNames) {
-    const toml::table* v = Table(*vars, name, origin);
-    if (v == nullptr) continue;
-    const std::string prefix = "variables." + name + ".";
-    CheckKeys(*v, {"lower", "upper", "start"}, origin, "variables." + name);
-    TuningVariable tv;
-    tv.name = name;
-    if (!v->get("lower") || !v->get("upper")) {
-      throw InputError(Where(origin, prefix + "lower/upper") + ": both bounds are required");
-    }
-    Get(*v, "lower", &tv.lower, origin, prefix);
-    Get(*v, "upper", &tv.upper, origin, prefix);
-    tv.start = 0.5 * (tv.lower + tv.upper);
-    Get(*v, "start", &tv.start, origin, prefix);
-    const Range dev = kDeviceRange.at(name);
-    if (!(tv.lower < tv.upper)) {
-      throw InputError(Where(origin, prefix + "lower/upper") + ": empty bounds [" +
-                       std::to_string(tv.lower) + ", " + std::to_string(tv.upper) + "]");
-    }
-    if (tv.lower < dev.lower || tv.upper > dev.upper) {
-      throw InputError(Where(origin, prefix + "lower/upper") + ": [" + std::to_string(tv.lower) +
-                       ", " + std::to_string(tv.upper) + "] leaves the device range [" +
-                       std::to_string(dev.lower) + ", " + std::to_string(dev.upper) + "]");
-    }
-    if (!(tv.start >= tv.lower && tv.start <= tv.upper)) {
-      throw InputError(Where(origin, prefix + "start") + ": outside [lower, upper]");
-    }
-    job.variables.push_back(tv);
-  }
-  for (const auto& [k, v] : *vars) {
-    if (std::find(kVariableNames.begin(), kVariableNames.end(), std::string(k.str())) ==
-        kVariableNames.end()) {
-      throw InputError(Where(origin, "variables." + std::string(k.str())) +
-                       ": unknown variable (allowed: " + VariableList() + ")");
-    }
-  }
-  if (const toml::table* w = Table(root, "weights", origin)) {
-    CheckKeys(*w,
-              {"lambda_s_ml", "lambda_s_ap", "lambda_s_vt", "lambda_l_ml", "lambda_l_ap",
-               "lambda_l_vt", "mos_ml_deficit", "mos_ap_deficit", "quasi_stiffness_tracking",
-               "regularisation", "fall_penalty"},
-              origin, "weights");
-    const char* dirs[3] = {"ml", "ap", "vt"};
-    for (int d = 0; d < 3; ++d) {
-      Get(*w, std::string("lambda_s_") + dirs[d], &job.weights.lambda_s[d], origin, "weights.");
-      Get(*w, std::string("lambda_l_") + dirs[d], &job.weights.lambda_l[d], origin, "weights.");
-    }
-    Get(*w, "mos_ml_deficit", &job.weights.mos_ml_deficit, origin, "weights.");
-    Get(*w, "mos_ap_deficit", &job.weights.mos_ap_deficit, origin, "weights.");
-    Get(*w, "quasi_stiffness_tracking", &job.weights.quasi_stiffness_tracking, origin, "weights.");
-    Get(*w, "regularisation", &job.weights.regularisation, origin, "weights.");
-    Get(*w, "fall_penalty", &job.weights.fall_penalty, origin, "weights.");
-    for (const auto& [k, v] : *w) {
-      if (Number(v, origin, "weights." + std::string(k.str())) < 0) {
-        throw InputError(Where(origin, "weights." + std::string(k.str())) + ": must be >= 0");
-      }
-    }
-  }
-  if (job.source != GaitSourceKind::kSynthetic && job.weights.AllZero()) {
-    throw InputError(Where(origin, "weights") + ": all stability weights are zero; nothing to tune");
-  }
-  if (const toml::table* c = Table(root, "constraints", origin)) {
-    CheckKeys(*c,
-              {"mos_ml_at_least_tc", "peak_motor_power_w_max", "ankle_angle_min_deg",
-               "ankle_angle_max_deg"},
-              origin, "constraints");
-    Get(*c, "mos_ml_at_least_tc", &job.mos_ml_at_least_tc, origin, "constraints.");
-    Get(*c, "peak_motor_power_w_max", &job.peak_motor_power_w_max, origin, "constraints.");
-    Get(*c, "ankle_angle_min_deg", &job.ankle_angle_min_deg, origin, "constraints.");
-    Get(*c, "ankle_angle_max_deg", &job.ankle_angle_max_deg, origin, "constraints.");
-  }
-  if (const toml::table* a = Table(root, "analysis", origin)) {
-    CheckKeys(*a, {"lyapunov_normalisation"}, origin, "analysis");
-    std::string name = gait::TimeNormalisationName(job.lyapunov_normalisation);
-    Get(*a, "lyapunov_normalisation", &name, origin, "analysis.");
-    job.lyapunov_normalisation =
-        gait::ParseTimeNormalisation(name, Where(origin, "analysis.lyapunov_normalisation"));
-  }
-  if (const toml::table* s = Table(root, "search", origin)) {
-    CheckKeys(*s, {"initial_radius", "min_radius"}, origin, "search");
-    Get(*s, "initial_radius", &job.search_initial_radius, origin, "search.");
-    Get(*s, "min_radius", &job.search_min_radius, origin, "search.");
-    TrustRegionOptions tro;
-    tro.initial_radius = job.search_initial_radius;
-    tro.min_radius = job.search_min_radius;
-    std::string why;
-    if (!tro.IsValid(&why)) throw InputError(Where(origin, "search") + ": " + why);
-  }
-  if (const toml::table* s = Table(root, "simulation", origin)) {
-    CheckKeys(*s, {"strides", "speed_m_per_s"}, origin, "simulation");
-    Get(*s, "strides", &job.strides, origin, "simulation.");
-    Get(*s, "speed_m_per_s", &job.speed_m_per_s, origin, "simulation.");
-    if (job.strides < 10) throw InputError(Where(origin, "simulation.strides") + ": must be >= 10");
-  }
-  if (const toml::table* l = Table(root, "logged", origin)) {
-    CheckKeys(*l, {"sessions"}, origin, "logged");
-    if (const toml::node* n = l->get("sessions")) {
-      const toml::array* arr = n->as_array();
-      if (arr == nullptr) throw InputError(Where(origin, "logged.sessions") + ": expected an array");
-      for (const auto& e : *arr) {
-        auto s = e.value<std::string>();
-        if (!s) throw InputError(Where(origin, "logged.sessions") + ": entries must be paths");
-        fs::path p(*s);
-        if (p.is_relative()) p = origin.parent_path() / p;
-        job.logged_sessions.push_back(p);
-      }
-    }
-  }
-  if (job.source == GaitSourceKind::kLogged) {
-    for (const auto& v : job.variables) {
-      if (v.name == "equilibrium_offset_deg") {
-        throw InputError(Where(origin, "variables.equilibrium_offset_deg") +
-                         ": source = logged cannot tune it (the logged trials record K_d, K "
-                         "and B_d only); use source = simulated");
-      }
-    }
-    if (job.logged_sessions.empty()) {
-      throw InputError(Where(origin, "logged.sessions") + ": source = logged needs sessions");
-    }
-    for (const auto& p : job.logged_sessions) {
-      if (!fs::is_directory(p)) {
-        throw InputError(Where(origin, "logged.sessions") + ": '" + p.string() +
-                         "' is not a session directory");
-      }
-    }
-  }
-  if (const toml::table* s = Table(root, "synthetic", origin)) {
-    CheckKeys(*s, {"optimum", "noise_sd", "evaluation_delay_s"}, origin, "synthetic");
-    Get(*s, "noise_sd", &job.synthetic_noise_sd, origin, "synthetic.");
-    Get(*s, "evaluation_delay_s", &job.synthetic_delay_s, origin, "synthetic.");
-    if (!(job.synthetic_delay_s >= 0 && job.synthetic_delay_s <= 60)) {
-      throw InputError(Where(origin, "synthetic.evaluation_delay_s") + ": must be in [0, 60] s");
-    }
-    if (const toml::node* n = s->get("optimum")) {
-      const toml::array* arr = n->as_array();
-      if (arr == nullptr) throw InputError(Where(origin, "synthetic.optimum") + ": expected an array");
-      for (const auto& e : *arr) job.synthetic_optimum.push_back(Number(e, origin, "synthetic.optimum"));
-    }
-  }
-  if (job.source == GaitSourceKind::kSynthetic &&
-      job.synthetic_optimum.size() != job.variables.size()) {
-    throw InputError(Where(origin, "synthetic.optimum") + ": needs one value per variable (" +
-                     std::to_string(job.variables.size()) + ")");
-  }
-  return job;
-}
-
-TuneJob ReadTuneJob(const fs::path& path) {
-  return ParseTuneJob(datasets::ReadFile(path), path);
-}
 
 ControllerSetting SettingFromVector(const TuneJob& job, const std::vector<double>& x) {
   ControllerSetting s;
@@ -395,6 +86,7 @@ TrustRegionOptions SearchOptions(const TuneJob& job, const TuneRunOptions& opt) 
   tro.threads = opt.threads;
   tro.initial_radius = job.search_initial_radius;
   tro.min_radius = job.search_min_radius;
+  tro.extra_points_per_iteration = job.parallel_candidates - 1;
   return tro;
 }
 
@@ -420,23 +112,30 @@ std::vector<double> VectorOf(const TuneJob& job, const ControllerSetting& s) {
   return x;
 }
 
-// Mean metrics of a setting over seeds, in parallel.
-GaitMetrics Measure(const TuneRunOptions& opt, const ControllerSetting& s,
-                    const std::string& terrain, const std::vector<uint64_t>& seeds) {
-  std::vector<GaitMetrics> runs(seeds.size());
-  std::vector<std::thread> pool;
-  std::atomic<size_t> next{0};
-  auto worker = [&] {
-    for (size_t i = next++; i < seeds.size(); i = next++) runs[i] = opt.rollout(s, terrain, seeds[i]);
-  };
-  for (int t = 1; t < std::min<int>(opt.threads, static_cast<int>(seeds.size())); ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  return AverageMetrics(runs);
+// Per-seed metrics of settings on terrains, all in one pool run so every
+// worker is busy: out[k][i] for request k and seed i.
+struct MeasureRequest {
+  ControllerSetting setting;
+  std::string terrain;
+};
+std::vector<std::vector<GaitMetrics>> MeasurePerSeed(RolloutPool& pool,
+                                                     const std::vector<MeasureRequest>& requests,
+                                                     const std::vector<uint64_t>& seeds) {
+  std::vector<RolloutTask> tasks;
+  for (const auto& r : requests) {
+    for (uint64_t s : seeds) tasks.push_back({r.setting, r.terrain, s});
+  }
+  const std::vector<GaitMetrics> flat = RunRollouts(tasks, pool);
+  std::vector<std::vector<GaitMetrics>> out(requests.size());
+  for (size_t k = 0; k < requests.size(); ++k) {
+    out[k].assign(flat.begin() + static_cast<long>(k * seeds.size()),
+                  flat.begin() + static_cast<long>((k + 1) * seeds.size()));
+  }
+  return out;
 }
 
 // Baseline metrics (TC) per terrain, checkpointed like evaluations.
-GaitMetrics Baseline(const TuneRunOptions& opt, const std::string& terrain,
+GaitMetrics Baseline(RolloutPool& pool, const TuneRunOptions& opt, const std::string& terrain,
                      const std::vector<uint64_t>& seeds, const std::string& tag) {
   const fs::path file = opt.out_dir / "evaluations" / ("baseline_" + tag + "_" + terrain + ".json");
   if (opt.resume && fs::exists(file)) {
@@ -445,7 +144,7 @@ GaitMetrics Baseline(const TuneRunOptions& opt, const std::string& terrain,
   }
   ControllerSetting tc;
   tc.admittance = false;
-  const GaitMetrics m = Measure(opt, tc, terrain, seeds);
+  const GaitMetrics m = AverageMetrics(MeasurePerSeed(pool, {{tc, terrain}}, seeds).front());
   json j;
   j["terrain"] = terrain;
   j["seeds"] = seeds;
@@ -454,6 +153,84 @@ GaitMetrics Baseline(const TuneRunOptions& opt, const std::string& terrain,
   return m;
 }
 
+std::vector<uint64_t> FreshSeedsOf(const TuneJob& job) {
+  return DrawFreshSeeds(FreshSeedKey(job), job.fresh_seeds);
+}
+
+// One line per finished evaluation: the caller's callback and
+// DIR/progress.json.
+class ProgressReporter {
+ public:
+  using Clock = std::chrono::steady_clock;
+  ProgressReporter(const TuneRunOptions& opt, std::string tag, int budget, int workers,
+                   Clock::time_point t0)
+      : opt_(opt), tag_(std::move(tag)), budget_(budget), workers_(workers), t0_(t0) {}
+
+  void Computed(const Evaluation& e) {
+    ++done_;
+    ++computed_;
+    Consider(e);
+    Report();
+  }
+  void Reused(const std::vector<Evaluation>& batch, int reused) {
+    done_ += reused;
+    for (const auto& e : batch) Consider(e);
+  }
+
+ private:
+  void Consider(const Evaluation& e) {
+    if (e.ok && !e.infeasible && e.cost < best_) {
+      best_ = e.cost;
+      best_x_ = e.x;
+    }
+  }
+  void Report() {
+    TuneProgress p;
+    p.terrain = tag_;
+    p.workers = workers_;
+    p.search.evaluations_done = done_;
+    p.search.evaluations_total = budget_;
+    p.search.best_cost = best_;
+    p.search.current_x = best_x_;
+    p.search.elapsed_s = std::chrono::duration<double>(Clock::now() - t0_).count();
+    p.eta_s = p.search.elapsed_s / computed_ * std::max(0, budget_ - done_);
+    if (opt_.progress) opt_.progress(p);
+    json j;
+    j["run"] = tag_;
+    j["evaluations_done"] = done_;
+    j["evaluations_budget"] = budget_;
+    j["best_cost"] = std::isfinite(best_) ? json(best_) : json(nullptr);
+    j["elapsed_s"] = p.search.elapsed_s;
+    j["eta_s"] = p.eta_s;
+    j["workers"] = workers_;
+    datasets::WriteFileAtomic(opt_.out_dir / "progress.json", j.dump(1));
+  }
+
+  const TuneRunOptions& opt_;
+  std::string tag_;
+  int budget_, workers_;
+  Clock::time_point t0_;
+  int done_ = 0, computed_ = 0;
+  double best_ = std::numeric_limits<double>::infinity();
+  std::vector<double> best_x_;
+};
+
+// The trust region's batches, rollout by rollout over the pool.
+BatchEvaluator PoolBatches(const RolloutPlan& plan, RolloutPool& pool, ProgressReporter& progress) {
+  return [&plan, &pool, &progress](const std::vector<std::vector<double>>& xs,
+                                   const std::vector<uint64_t>& seeds, EvaluationStore* store,
+                                   int* reused) {
+    std::vector<Evaluation> out = EvaluateRolloutBatch(
+        xs, seeds, plan, pool, store, reused, [&](const Evaluation& e) { progress.Computed(e); });
+    progress.Reused(out, *reused);
+    return out;
+  };
+}
+
+// Never called: the search evaluates through TrustRegionOptions::batch.
+const CostFunction kPoolOnly = [](const std::vector<double>&, const std::vector<uint64_t>&) -> Evaluation {
+  throw std::logic_error("tune job: evaluations run on the rollout pool");
+};
 std::vector<MetricConstraint> ConstraintsOf(const TuneJob& job, const GaitMetrics& tc) {
   // Bounds apply to metrics the gait source reports (the TC baseline shows
   // which); a bound on a metric nobody measures would constrain nothing.
@@ -503,13 +280,11 @@ json OptimumJson(const ParameterSpace& space, const std::vector<double>& x) {
 
 // Simulated (or injected) rollouts: one optimisation per terrain, or one
 // shared across terrains, then re-measurement on fresh seeds.
-json RunRolloutJob(const TuneJob& job, const TuneRunOptions& opt) {
-  if (!opt.rollout) {
-    throw InputError("source = simulated needs the gait simulator (sim/), which is not available");
-  }
+json RunRolloutJob(const TuneJob& job, const TuneRunOptions& opt, RolloutPool& pool,
+                   std::chrono::steady_clock::time_point t0) {
   const ParameterSpace space = SpaceOf(job);
   const std::vector<uint64_t> seeds = Seeds(kTuningSeedBase, job.seeds_per_evaluation);
-  const std::vector<uint64_t> fresh = Seeds(kFreshSeedBase, job.fresh_seeds);
+  const std::vector<uint64_t> fresh = FreshSeedsOf(job);
   const std::vector<double> u_start = space.ToUnit(space.start);
 
   std::vector<std::vector<std::string>> groups;
@@ -524,18 +299,32 @@ json RunRolloutJob(const TuneJob& job, const TuneRunOptions& opt) {
     std::string tag;
     for (const auto& t : group) tag += (tag.empty() ? "" : "+") + t;
     std::map<std::string, GaitMetrics> tc;
-    for (const auto& t : group) tc[t] = Baseline(opt, t, seeds, "tuning");
+    for (const auto& t : group) tc[t] = Baseline(pool, opt, t, seeds, "tuning");
     std::vector<MetricConstraint> constraints = ConstraintsOf(job, tc[group.front()]);
 
-    // Cost: the sum over the group's terrains, metrics of the first terrain
-    // for the constraints (per-terrain runs have a single terrain).
-    CostFunction cost = [&, group](const std::vector<double>& x, const std::vector<uint64_t>& s) {
+    // One task per (terrain, seed); the cost is the sum over the group's
+    // terrains, metrics of the first terrain for the constraints
+    // (per-terrain runs have a single terrain). The store's seeds carry a
+    // salt of the group after the rollout seeds, so groups never collide.
+    const size_t n_seeds = seeds.size();
+    RolloutPlan plan;
+    plan.tasks = [&job, group, n_seeds](const std::vector<double>& x,
+                                        const std::vector<uint64_t>& s) {
+      std::vector<RolloutTask> tasks;
+      const ControllerSetting setting = SettingFromVector(job, x);
+      for (const auto& t : group) {
+        for (size_t k = 0; k < n_seeds; ++k) tasks.push_back({setting, t, s[k]});
+      }
+      return tasks;
+    };
+    plan.combine = [&, group, n_seeds](const std::vector<double>& x,
+                                       const std::vector<RolloutOutcome>& outcomes) {
       Evaluation e;
       const ControllerSetting setting = SettingFromVector(job, x);
       double total = 0.0;
       for (size_t ti = 0; ti < group.size(); ++ti) {
         std::vector<GaitMetrics> per_seed;
-        for (uint64_t seed : s) per_seed.push_back(opt.rollout(setting, group[ti], seed));
+        for (size_t k = 0; k < n_seeds; ++k) per_seed.push_back(outcomes[ti * n_seeds + k].metrics);
         for (const GaitMetrics& one : per_seed) {
           const auto fell = one.find("fell");
           if (fell != one.end() && fell->second > 0.0) e.infeasible = true;
@@ -548,25 +337,18 @@ json RunRolloutJob(const TuneJob& job, const TuneRunOptions& opt) {
       e.cost = total;
       return e;
     };
-    TrustRegionOptions tro = SearchOptions(job, opt);
-    // Per-group evaluations share one store; keys include the terrain via
-    // a seed offset so groups never collide.
     std::vector<uint64_t> group_seeds = seeds;
     uint64_t salt = 0;
     for (char ch : tag) salt = salt * 131 + static_cast<unsigned char>(ch);
     group_seeds.push_back(salt);
-    CostFunction salted = [&cost, n = seeds.size()](const std::vector<double>& x,
-                                                   const std::vector<uint64_t>& s) {
-      return cost(x, std::vector<uint64_t>(s.begin(), s.begin() + static_cast<long>(n)));
-    };
-    auto progress = [&](const TrustRegionProgress& p) {
-      if (opt.progress) opt.progress({tag, p});
-    };
+    ProgressReporter progress(opt, tag, job.evaluations, pool.width(), t0);
+    TrustRegionOptions tro = SearchOptions(job, opt);
+    tro.batch = PoolBatches(plan, pool, progress);
     const TrustRegionResult r =
-        MinimizeNoisyCost(space, salted, group_seeds, constraints, tro, &store, progress);
+        MinimizeNoisyCost(space, kPoolOnly, group_seeds, constraints, tro, &store);
 
-    // Re-measure on fresh seeds: tuned, TC and the paper's AC settings.
-    json costs, metrics;
+    // Re-measure on fresh seeds: tuned, TC and the paper's AC settings, all
+    // at once on the pool.
     std::vector<std::pair<std::string, ControllerSetting>> settings;
     settings.push_back({"tuned", SettingFromVector(job, r.x)});
     ControllerSetting tcs;
@@ -580,27 +362,46 @@ json RunRolloutJob(const TuneJob& job, const TuneRunOptions& opt) {
       ac.equilibrium_offset_deg = 0.0;
       settings.push_back({"ac" + std::to_string(static_cast<int>(kd)), ac});
     }
+    std::vector<MeasureRequest> requests;
+    for (const auto& setting : settings) {
+      for (const auto& t : group) requests.push_back({setting.second, t});
+    }
+    const std::vector<std::vector<GaitMetrics>> measured = MeasurePerSeed(pool, requests, fresh);
     std::map<std::string, GaitMetrics> tc_fresh;
-    for (const auto& t : group) tc_fresh[t] = Measure(opt, tcs, t, fresh);
+    for (size_t ti = 0; ti < group.size(); ++ti) tc_fresh[group[ti]] = AverageMetrics(measured[group.size() + ti]);
+    json costs, metrics, statistics;
+    std::map<std::string, std::vector<std::pair<std::string, std::vector<double>>>> per_seed_costs;
     int tuned_falls = 0;
-    for (const auto& [name, setting] : settings) {
+    for (size_t si = 0; si < settings.size(); ++si) {
+      const auto& [name, setting] = settings[si];
+      const std::vector<double> xs = setting.admittance ? VectorOf(job, setting) : space.start;
       double total = 0.0;
       json per_terrain;
-      for (const auto& t : group) {
-        const GaitMetrics m = (name == "tc") ? tc_fresh[t] : Measure(opt, setting, t, fresh);
+      for (size_t ti = 0; ti < group.size(); ++ti) {
+        const std::string& t = group[ti];
+        const std::vector<GaitMetrics>& seed_runs = measured[si * group.size() + ti];
+        const GaitMetrics m = AverageMetrics(seed_runs);
         const auto fell = m.find("fell");
         if (name == "tuned" && fell != m.end()) {
           tuned_falls += static_cast<int>(std::lround(fell->second * static_cast<double>(fresh.size())));
         }
-        const std::vector<double> xs = setting.admittance ? VectorOf(job, setting) : space.start;
         total += StabilityCost(m, tc_fresh[t], job.weights, setting.k_d_nm_per_deg,
                                space.ToUnit(xs), u_start);
         per_terrain[t] = MetricsJson(m);
+        // Seed by seed against the tuning seeds' TC baseline, so the TC is
+        // re-measured like every other setting.
+        std::vector<double> c;
+        for (const GaitMetrics& one : seed_runs) {
+          c.push_back(StabilityCost(one, tc.at(t), job.weights, setting.k_d_nm_per_deg,
+                                    space.ToUnit(xs), u_start));
+        }
+        per_seed_costs[t].push_back({name, c});
       }
       costs[name] = total;
       metrics[name] = per_terrain;
       metrics[name]["setting"] = SettingJson(setting);
     }
+    for (const auto& [t, c] : per_seed_costs) statistics[t] = FreshSeedStatisticsJson(c);
     json run;
     run["terrains"] = group;
     run["optimum"] = OptimumJson(space, r.x);
@@ -609,6 +410,7 @@ json RunRolloutJob(const TuneJob& job, const TuneRunOptions& opt) {
     run["cost"] = costs;
     run["metrics"] = metrics;
     run["fresh_seeds"] = fresh;
+    run["fresh_seed_statistics"] = statistics;
     // Falls of the tuned set on the fresh seeds (summed over the group's
     // terrains): a set that makes the walker fall is not exported.
     run["tuned_falls_on_fresh_seeds"] = tuned_falls;
@@ -627,37 +429,47 @@ json RunRolloutJob(const TuneJob& job, const TuneRunOptions& opt) {
   return result;
 }
 
-json RunSyntheticJob(const TuneJob& job, const TuneRunOptions& opt) {
+json RunSyntheticJob(const TuneJob& job, const TuneRunOptions& opt, RolloutPool& pool,
+                     std::chrono::steady_clock::time_point t0) {
   const ParameterSpace space = SpaceOf(job);
-  SyntheticCostOptions so;
-  so.optimum = job.synthetic_optimum;
-  for (const auto& v : job.variables) {
-    so.range.push_back(v.upper - v.lower);
-    so.curvature.push_back(3.0);
-  }
-  so.noise_sd = job.synthetic_noise_sd;
-  const CostFunction bowl = MakeSyntheticCost(so);
-  const double delay_s = job.synthetic_delay_s;
-  const CostFunction cost = [bowl, delay_s](const std::vector<double>& x,
-                                            const std::vector<uint64_t>& s) {
-    if (delay_s > 0) std::this_thread::sleep_for(std::chrono::duration<double>(delay_s));
-    return bowl(x, s);
+  // One task per seed; the evaluation is the mean of the per-seed costs.
+  RolloutPlan plan;
+  plan.tasks = [&job](const std::vector<double>& x, const std::vector<uint64_t>& s) {
+    std::vector<RolloutTask> tasks;
+    for (uint64_t seed : s) tasks.push_back({SettingFromVector(job, x), "synthetic", seed});
+    return tasks;
+  };
+  plan.combine = [](const std::vector<double>&, const std::vector<RolloutOutcome>& outcomes) {
+    Evaluation e;
+    std::vector<GaitMetrics> per_seed;
+    for (const auto& o : outcomes) per_seed.push_back(o.metrics);
+    e.metrics = AverageMetrics(per_seed);
+    e.cost = e.metrics.at("synthetic_cost");
+    return e;
   };
   EvaluationStore store(opt.out_dir, opt.resume);
-  const TrustRegionOptions tro = SearchOptions(job, opt);
+  ProgressReporter progress(opt, "synthetic", job.evaluations, pool.width(), t0);
+  TrustRegionOptions tro = SearchOptions(job, opt);
+  tro.batch = PoolBatches(plan, pool, progress);
   const std::vector<uint64_t> seeds = Seeds(kTuningSeedBase, job.seeds_per_evaluation);
-  auto progress = [&](const TrustRegionProgress& p) {
-    if (opt.progress) opt.progress({"synthetic", p});
-  };
-  const TrustRegionResult r = MinimizeNoisyCost(space, cost, seeds, {}, tro, &store, progress);
-  const std::vector<uint64_t> fresh = Seeds(kFreshSeedBase, job.fresh_seeds);
+  const TrustRegionResult r = MinimizeNoisyCost(space, kPoolOnly, seeds, {}, tro, &store);
+  const std::vector<uint64_t> fresh = FreshSeedsOf(job);
+  const std::vector<std::vector<GaitMetrics>> measured = MeasurePerSeed(
+      pool, {{SettingFromVector(job, r.x), "synthetic"}, {SettingFromVector(job, space.start), "synthetic"}},
+      fresh);
+  std::vector<std::pair<std::string, std::vector<double>>> per_seed = {{"tuned", {}}, {"start", {}}};
+  for (size_t k = 0; k < 2; ++k) {
+    for (const auto& m : measured[k]) per_seed[k].second.push_back(m.at("synthetic_cost"));
+  }
   json run;
   run["terrains"] = json::array({"synthetic"});
   run["optimum"] = OptimumJson(space, r.x);
   run["known_optimum"] = OptimumJson(space, job.synthetic_optimum);
   run["predicted_cost"] = r.predicted_cost;
-  run["cost"]["tuned"] = cost(r.x, fresh).cost;
-  run["cost"]["start"] = cost(space.start, fresh).cost;
+  run["cost"]["tuned"] = AverageMetrics(measured[0]).at("synthetic_cost");
+  run["cost"]["start"] = AverageMetrics(measured[1]).at("synthetic_cost");
+  run["fresh_seeds"] = fresh;
+  run["fresh_seed_statistics"]["synthetic"] = FreshSeedStatisticsJson(per_seed);
   run["ipopt_status"] = r.ipopt_status;
   run["ipopt_converged"] = r.ipopt_converged;
   run["converged"] = r.converged;
@@ -672,6 +484,26 @@ json RunSyntheticJob(const TuneJob& job, const TuneRunOptions& opt) {
 
 }  // namespace
 
+RolloutFunction JobRollout(const TuneJob& job, const RolloutFunction& simulated) {
+  if (job.source != GaitSourceKind::kSynthetic) return simulated;
+  SyntheticCostOptions so;
+  so.optimum = job.synthetic_optimum;
+  for (const auto& v : job.variables) {
+    so.range.push_back(v.upper - v.lower);
+    so.curvature.push_back(3.0);
+  }
+  so.noise_sd = job.synthetic_noise_sd;
+  const CostFunction bowl = MakeSyntheticCost(so);
+  return [bowl, job](const ControllerSetting& s, const std::string&, uint64_t seed) {
+    if (job.synthetic_delay_s > 0) {
+      std::this_thread::sleep_for(std::chrono::duration<double>(job.synthetic_delay_s));
+    }
+    const Evaluation e = bowl(VectorOf(job, s), {seed});
+    GaitMetrics m = e.metrics;
+    m["synthetic_cost"] = e.cost;
+    return m;
+  };
+}
 void ThrowIfTunedSetFell(const json& result) {
   std::string refused;
   for (const auto& run : result.at("runs")) {
@@ -721,7 +553,9 @@ void AddResultHeader(const TuneJob& job, json* out) {
   result["stride_rule"] = gait::StrideRuleJson(gait::AnalysisOptions{}.strides);
   result["lyapunov_normalisation"] = gait::TimeNormalisationName(job.lyapunov_normalisation);
   result["search"] = {{"initial_radius", job.search_initial_radius},
-                      {"min_radius", job.search_min_radius}};
+                      {"min_radius", job.search_min_radius},
+                      {"parallel_candidates", job.parallel_candidates}};
+  result["fresh_seed_key"] = FreshSeedKey(job);
   for (const char* k : {"optimum", "cost", "ipopt_status", "optima"}) result.erase(k);
   const json& runs = result["runs"];
   if (runs.is_array() && runs.size() == 1) {
@@ -743,10 +577,20 @@ json RunTuneJob(const TuneJob& job, const TuneRunOptions& opt) {
   fs::create_directories(opt.out_dir, ec);
   if (ec) throw InputError(opt.out_dir.string() + ": cannot create: " + ec.message());
 
+  const auto t0 = std::chrono::steady_clock::now();
+  std::unique_ptr<RolloutPool> own_pool;
+  RolloutPool* pool = opt.pool;
+  if (job.source != GaitSourceKind::kLogged && pool == nullptr) {
+    if (job.source == GaitSourceKind::kSimulated && !opt.rollout) {
+      throw InputError("source = simulated needs the gait simulator (sim/), which is not available");
+    }
+    own_pool = MakeThreadPool(JobRollout(job, opt.rollout), opt.threads);
+    pool = own_pool.get();
+  }
   json result;
   switch (job.source) {
-    case GaitSourceKind::kSynthetic: result = RunSyntheticJob(job, opt); break;
-    case GaitSourceKind::kSimulated: result = RunRolloutJob(job, opt); break;
+    case GaitSourceKind::kSynthetic: result = RunSyntheticJob(job, opt, *pool, t0); break;
+    case GaitSourceKind::kSimulated: result = RunRolloutJob(job, opt, *pool, t0); break;
     case GaitSourceKind::kLogged: result = RunLoggedJob(job, opt.out_dir); break;
   }
   AddResultHeader(job, &result);

@@ -7,6 +7,9 @@
 //   wall_time_s = 1200            # stop (with the best point) after this
 //   seeds_per_evaluation = 3      # common random numbers across candidates
 //   fresh_seeds = 3               # re-measurement of the result on new seeds
+//                                 # (a cluster job: >= 16; fresh_seed_stats.h)
+//   fresh_seed_key = 12345        # draws the fresh seeds (default: the hash
+//                                 # of the job file's text)
 //   share_across_terrains = false # one parameter set for all terrains
 //   terrains = ["63", "25"]       # kN/m, or "rigid"
 //   [subject]   id, mass_kg, leg_length_m
@@ -21,9 +24,13 @@
 //               default "run", as `ankletune analyze`)
 //   [search]    initial_radius, min_radius          (trust region, as fractions
 //               of each variable's range; defaults 0.25, 0.01)
+//               parallel_candidates (points evaluated per iteration: the
+//               model's candidate and geometry points; default 2, 1-256).
+//               The result depends on it, never on -j or the MPI ranks.
 //   [logged]    sessions = [dirs…]                  (source = logged)
 //   [synthetic] optimum = […], noise_sd, evaluation_delay_s  (source = synthetic:
-//               a noisy bowl with a known optimum, for checks and demos)
+//               a noisy bowl with a known optimum, for checks and demos; the
+//               delay is per rollout, i.e. per seed)
 //
 // Paths in the job are relative to the job file's directory.
 #pragma once
@@ -53,7 +60,8 @@ struct TuningVariable {
 struct TuneJob {
   std::filesystem::path job_file;
   // FNV-1a 64 (datasets/content_hash.h) of the job file's bytes as parsed:
-  // result.json `job_sha`, so a result names the exact job it ran.
+  // result.json `job_sha`, so a result names the exact job it ran; also the
+  // fresh seeds' default key.
   std::string job_hash;
   GaitSourceKind source = GaitSourceKind::kSimulated;
   int evaluations = 40;
@@ -84,6 +92,9 @@ struct TuneJob {
   // design spans ±initial_radius around the start (TrustRegionOptions).
   double search_initial_radius = TrustRegionOptions{}.initial_radius;
   double search_min_radius = TrustRegionOptions{}.min_radius;
+  int parallel_candidates = 1 + TrustRegionOptions{}.extra_points_per_iteration;
+  uint64_t fresh_seed_key = 0;
+  bool fresh_seed_key_given = false;
 };
 
 // Reads and validates a job file; throws datasets::InputError naming the
@@ -115,20 +126,32 @@ struct ControllerSetting {
 using RolloutFunction = std::function<GaitMetrics(const ControllerSetting&,
                                                   const std::string& terrain, uint64_t seed)>;
 
+// After each finished evaluation (rank 0 / the calling thread).
 struct TuneProgress {
   std::string terrain;
-  TrustRegionProgress search;
+  TrustRegionProgress search;   // evaluations_done counts evaluations taken from disk too
+  double eta_s = -1.0;          // from the rate of the evaluations computed by this run
+  int workers = 1;
 };
+
+class RolloutPool;
 
 struct TuneRunOptions {
   std::filesystem::path out_dir;
   int threads = 1;
   bool resume = false;
   std::function<void(const TuneProgress&)> progress;
-  // Overrides the simulated source (tests; a cluster later). Required when
-  // the job's source is simulated and no simulator is linked in.
+  // Overrides the simulated source (tests). Required when the job's source
+  // is simulated and no simulator is linked in.
   RolloutFunction rollout;
+  // Where rollouts run (MPI ranks: mpi_pool.h); default: `threads` threads
+  // running JobRollout(job, rollout).
+  RolloutPool* pool = nullptr;
 };
+
+// The rollout of one task for the job's source: `simulated` for source =
+// simulated, the synthetic bowl (per seed) for source = synthetic.
+RolloutFunction JobRollout(const TuneJob& job, const RolloutFunction& simulated);
 
 // Runs the job and writes out_dir/result.json and out_dir/evaluations/.
 // Returns result.json's content. Throws InputError for bad inputs.
