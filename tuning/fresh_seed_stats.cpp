@@ -55,10 +55,15 @@ PairedDifference PairedTTest(const std::vector<double>& a, const std::vector<dou
 }
 
 std::string DescribeDifference(const std::string& reference, const PairedDifference& d) {
-  char buf[160];
+  char p[32], buf[192];
+  if (!(d.p >= 0.01)) {
+    std::snprintf(p, sizeof p, "%.1e", d.p);
+  } else {
+    std::snprintf(p, sizeof p, "%.2f", d.p);
+  }
   const char* verb = d.mean < 0 ? "beats" : d.mean > 0 ? "loses to" : "ties";
-  std::snprintf(buf, sizeof buf, "%s %s by %.3f ± %.3f (p = %.2g, %d seeds)", verb,
-                reference.c_str(), std::fabs(d.mean), d.se, d.p, d.n);
+  std::snprintf(buf, sizeof buf, "%s %s by %.3f ± %.3f (p = %s, %d seeds)", verb,
+                reference.c_str(), std::fabs(d.mean), d.se, p, d.n);
   return buf;
 }
 
