@@ -17,15 +17,24 @@
 namespace ankletune::tuning {
 
 struct RolloutPlan {
-  // The tasks of one evaluation.
+  // The rollout seeds every evaluation starts with (the store's seeds, the
+  // evaluation's key, may carry more: a salt).
+  std::vector<uint64_t> seeds;
+  // The tasks of one evaluation at x over `seeds`, seed-major (all tasks of
+  // seeds[0] first), so more seeds append tasks.
   std::function<std::vector<RolloutTask>(const std::vector<double>& x,
                                          const std::vector<uint64_t>& seeds)>
       tasks;
   // Its Evaluation from the outcomes of those tasks (same order); called
   // only when no task failed.
-  std::function<Evaluation(const std::vector<double>& x,
+  std::function<Evaluation(const std::vector<double>& x, const std::vector<uint64_t>& seeds,
                            const std::vector<RolloutOutcome>& outcomes)>
       combine;
+  // Noise-adaptive seeds: given a combined evaluation, the seeds to add
+  // (none: it is final). A function of the evaluation only, so every pool
+  // adds the same seeds.
+  std::function<std::vector<uint64_t>(const Evaluation& e, const std::vector<uint64_t>& seeds)>
+      more_seeds;
 };
 
 using EvaluationDone = std::function<void(const Evaluation&)>;

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
@@ -227,6 +228,31 @@ BatchEvaluator PoolBatches(const RolloutPlan& plan, RolloutPool& pool, ProgressR
   };
 }
 
+// The evaluation's noise: the standard error of its per-seed costs, and how
+// many seeds it took (noise-adaptive seeds).
+void RecordSeedNoise(const std::vector<double>& per_seed_cost, Evaluation* e) {
+  e->metrics["seeds_used"] = static_cast<double>(per_seed_cost.size());
+  const double se = MeanAndStandardError(per_seed_cost).se;
+  if (std::isfinite(se)) e->metrics["cost_se"] = se;
+}
+
+// Noise-adaptive seeds: seeds_per_evaluation more, continuing the tuning
+// seeds, while the cost's standard error is above the job's target.
+std::function<std::vector<uint64_t>(const Evaluation&, const std::vector<uint64_t>&)> MoreSeeds(
+    const TuneJob& job) {
+  if (job.adaptive_seeds_max <= job.seeds_per_evaluation) return {};
+  const int step = job.seeds_per_evaluation, most = job.adaptive_seeds_max;
+  const double target = job.adaptive_cost_se;
+  return [step, most, target](const Evaluation& e, const std::vector<uint64_t>& s) {
+    const auto se = e.metrics.find("cost_se");
+    const int have = static_cast<int>(s.size());
+    if (e.infeasible || have >= most || se == e.metrics.end() || se->second <= target) {
+      return std::vector<uint64_t>{};
+    }
+    return Seeds(kTuningSeedBase + static_cast<uint64_t>(have), std::min(step, most - have));
+  };
+}
+
 // Never called: the search evaluates through TrustRegionOptions::batch.
 const CostFunction kPoolOnly = [](const std::vector<double>&, const std::vector<uint64_t>&) -> Evaluation {
   throw std::logic_error("tune job: evaluations run on the rollout pool");
@@ -306,37 +332,43 @@ json RunRolloutJob(const TuneJob& job, const TuneRunOptions& opt, RolloutPool& p
     // terrains, metrics of the first terrain for the constraints
     // (per-terrain runs have a single terrain). The store's seeds carry a
     // salt of the group after the rollout seeds, so groups never collide.
-    const size_t n_seeds = seeds.size();
     RolloutPlan plan;
-    plan.tasks = [&job, group, n_seeds](const std::vector<double>& x,
-                                        const std::vector<uint64_t>& s) {
+    plan.seeds = seeds;
+    plan.tasks = [&job, group](const std::vector<double>& x, const std::vector<uint64_t>& s) {
       std::vector<RolloutTask> tasks;
       const ControllerSetting setting = SettingFromVector(job, x);
-      for (const auto& t : group) {
-        for (size_t k = 0; k < n_seeds; ++k) tasks.push_back({setting, t, s[k]});
+      for (uint64_t seed : s) {
+        for (const auto& t : group) tasks.push_back({setting, t, seed});
       }
       return tasks;
     };
-    plan.combine = [&, group, n_seeds](const std::vector<double>& x,
-                                       const std::vector<RolloutOutcome>& outcomes) {
+    plan.combine = [&, group](const std::vector<double>& x, const std::vector<uint64_t>& s,
+                              const std::vector<RolloutOutcome>& outcomes) {
       Evaluation e;
       const ControllerSetting setting = SettingFromVector(job, x);
+      const std::vector<double> u = space.ToUnit(x);
       double total = 0.0;
+      std::vector<double> per_seed_cost(s.size(), 0.0);
       for (size_t ti = 0; ti < group.size(); ++ti) {
         std::vector<GaitMetrics> per_seed;
-        for (size_t k = 0; k < n_seeds; ++k) per_seed.push_back(outcomes[ti * n_seeds + k].metrics);
+        for (size_t k = 0; k < s.size(); ++k) {
+          per_seed.push_back(outcomes[k * group.size() + ti].metrics);
+          per_seed_cost[k] += StabilityCost(per_seed.back(), tc.at(group[ti]), job.weights,
+                                            setting.k_d_nm_per_deg, u, u_start);
+        }
         for (const GaitMetrics& one : per_seed) {
           const auto fell = one.find("fell");
           if (fell != one.end() && fell->second > 0.0) e.infeasible = true;
         }
         const GaitMetrics m = AverageMetrics(per_seed);
-        total += StabilityCost(m, tc.at(group[ti]), job.weights, setting.k_d_nm_per_deg,
-                               space.ToUnit(x), u_start);
+        total += StabilityCost(m, tc.at(group[ti]), job.weights, setting.k_d_nm_per_deg, u, u_start);
         if (ti == 0) e.metrics = m;
       }
       e.cost = total;
+      RecordSeedNoise(per_seed_cost, &e);
       return e;
     };
+    plan.more_seeds = MoreSeeds(job);
     std::vector<uint64_t> group_seeds = seeds;
     uint64_t salt = 0;
     for (char ch : tag) salt = salt * 131 + static_cast<unsigned char>(ch);
@@ -434,24 +466,32 @@ json RunSyntheticJob(const TuneJob& job, const TuneRunOptions& opt, RolloutPool&
   const ParameterSpace space = SpaceOf(job);
   // One task per seed; the evaluation is the mean of the per-seed costs.
   RolloutPlan plan;
+  const std::vector<uint64_t> seeds = Seeds(kTuningSeedBase, job.seeds_per_evaluation);
+  plan.seeds = seeds;
   plan.tasks = [&job](const std::vector<double>& x, const std::vector<uint64_t>& s) {
     std::vector<RolloutTask> tasks;
     for (uint64_t seed : s) tasks.push_back({SettingFromVector(job, x), "synthetic", seed});
     return tasks;
   };
-  plan.combine = [](const std::vector<double>&, const std::vector<RolloutOutcome>& outcomes) {
+  plan.combine = [](const std::vector<double>&, const std::vector<uint64_t>&,
+                    const std::vector<RolloutOutcome>& outcomes) {
     Evaluation e;
     std::vector<GaitMetrics> per_seed;
-    for (const auto& o : outcomes) per_seed.push_back(o.metrics);
+    std::vector<double> per_seed_cost;
+    for (const auto& o : outcomes) {
+      per_seed.push_back(o.metrics);
+      per_seed_cost.push_back(o.metrics.at("synthetic_cost"));
+    }
     e.metrics = AverageMetrics(per_seed);
     e.cost = e.metrics.at("synthetic_cost");
+    RecordSeedNoise(per_seed_cost, &e);
     return e;
   };
+  plan.more_seeds = MoreSeeds(job);
   EvaluationStore store(opt.out_dir, opt.resume);
   ProgressReporter progress(opt, "synthetic", job.evaluations, pool.width(), t0);
   TrustRegionOptions tro = SearchOptions(job, opt);
   tro.batch = PoolBatches(plan, pool, progress);
-  const std::vector<uint64_t> seeds = Seeds(kTuningSeedBase, job.seeds_per_evaluation);
   const TrustRegionResult r = MinimizeNoisyCost(space, kPoolOnly, seeds, {}, tro, &store);
   const std::vector<uint64_t> fresh = FreshSeedsOf(job);
   const std::vector<std::vector<GaitMetrics>> measured = MeasurePerSeed(
@@ -555,6 +595,9 @@ void AddResultHeader(const TuneJob& job, json* out) {
   result["search"] = {{"initial_radius", job.search_initial_radius},
                       {"min_radius", job.search_min_radius},
                       {"parallel_candidates", job.parallel_candidates}};
+  if (job.adaptive_seeds_max > job.seeds_per_evaluation) {
+    result["adaptive_seeds"] = {{"max", job.adaptive_seeds_max}, {"cost_se", job.adaptive_cost_se}};
+  }
   result["fresh_seed_key"] = FreshSeedKey(job);
   for (const char* k : {"optimum", "cost", "ipopt_status", "optima"}) result.erase(k);
   const json& runs = result["runs"];

@@ -27,6 +27,11 @@
 //               parallel_candidates (points evaluated per iteration: the
 //               model's candidate and geometry points; default 2, 1-256).
 //               The result depends on it, never on -j or the MPI ranks.
+//               adaptive_seeds_max, adaptive_cost_se (noise-adaptive seeds:
+//               an evaluation whose per-seed costs give a standard error of
+//               its mean above adaptive_cost_se gets seeds_per_evaluation more
+//               seeds, up to adaptive_seeds_max; history[].metrics records
+//               seeds_used and cost_se). Off unless both are given.
 //   [logged]    sessions = [dirs…]                  (source = logged)
 //   [synthetic] optimum = […], noise_sd, evaluation_delay_s  (source = synthetic:
 //               a noisy bowl with a known optimum, for checks and demos; the
@@ -93,6 +98,8 @@ struct TuneJob {
   double search_initial_radius = TrustRegionOptions{}.initial_radius;
   double search_min_radius = TrustRegionOptions{}.min_radius;
   int parallel_candidates = 1 + TrustRegionOptions{}.extra_points_per_iteration;
+  int adaptive_seeds_max = 0;       // 0: off
+  double adaptive_cost_se = 0.0;
   uint64_t fresh_seed_key = 0;
   bool fresh_seed_key_given = false;
 };

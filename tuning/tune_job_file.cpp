@@ -276,7 +276,26 @@ TuneJob ParseTuneJob(const std::string& text, const fs::path& origin) {
         gait::ParseTimeNormalisation(name, Where(origin, "analysis.lyapunov_normalisation"));
   }
   if (const toml::table* s = Table(root, "search", origin)) {
-    CheckKeys(*s, {"initial_radius", "min_radius", "parallel_candidates"}, origin, "search");
+    CheckKeys(*s,
+              {"initial_radius", "min_radius", "parallel_candidates", "adaptive_seeds_max",
+               "adaptive_cost_se"},
+              origin, "search");
+    Get(*s, "adaptive_seeds_max", &job.adaptive_seeds_max, origin, "search.");
+    Get(*s, "adaptive_cost_se", &job.adaptive_cost_se, origin, "search.");
+    if (s->get("adaptive_seeds_max") || s->get("adaptive_cost_se")) {
+      if (!s->get("adaptive_seeds_max") || !s->get("adaptive_cost_se")) {
+        throw InputError(Where(origin, "search.adaptive_seeds_max/adaptive_cost_se") +
+                         ": noise-adaptive seeds need both keys");
+      }
+      if (job.adaptive_seeds_max < job.seeds_per_evaluation || job.adaptive_seeds_max > 10000) {
+        throw InputError(Where(origin, "search.adaptive_seeds_max") +
+                         ": must be in [seeds_per_evaluation, 10000], got " +
+                         std::to_string(job.adaptive_seeds_max));
+      }
+      if (!(job.adaptive_cost_se > 0) || !std::isfinite(job.adaptive_cost_se)) {
+        throw InputError(Where(origin, "search.adaptive_cost_se") + ": must be a number > 0");
+      }
+    }
     Get(*s, "initial_radius", &job.search_initial_radius, origin, "search.");
     Get(*s, "min_radius", &job.search_min_radius, origin, "search.");
     Get(*s, "parallel_candidates", &job.parallel_candidates, origin, "search.");

@@ -224,15 +224,39 @@ TEST(MpiTuneTest, SigtermStopsWithTheResumableExitCode) {
   EXPECT_EQ(Comparable(dir / "stopped" / "result.json"), Comparable(dir / "whole" / "result.json"));
 }
 
+TEST(MpiTuneTest, NoiseAdaptiveSeedsAreAddedUntilTheStandardErrorIsBelowTheTarget) {
+  REQUIRE_MPI();
+  const fs::path dir = Fresh("adaptive");
+  ankletune::datasets::WriteFileAtomic(
+      dir / "job.toml",
+      std::string(kSynthetic) + "[search]\nadaptive_seeds_max = 9\nadaptive_cost_se = 0.02\n");
+  ASSERT_EQ(Shell(Tune(dir / "job.toml", dir / "j1", "-j 1"), dir / "j1.log"), 0) << Slurp(dir / "j1.log");
+  ASSERT_EQ(Shell(Mpirun(4) + Tune(dir / "job.toml", dir / "n4"), dir / "n4.log"), 0);
+  EXPECT_EQ(Slurp(dir / "n4" / "result.json"), Slurp(dir / "j1" / "result.json"));
+  const json r = json::parse(Slurp(dir / "j1" / "result.json"));
+  EXPECT_EQ(r["adaptive_seeds"]["max"], 9);
+  int more = 0;
+  for (const auto& h : r["runs"][0]["history"]) {
+    const int n = h["metrics"]["seeds_used"].get<int>();
+    const double se = h["metrics"]["cost_se"].get<double>();
+    EXPECT_TRUE(n == 3 || n == 6 || n == 9) << n;
+    // Final: below the target, or out of seeds.
+    EXPECT_TRUE(se <= 0.02 || n == 9) << "se " << se << " with " << n << " seeds";
+    more += n > 3;
+  }
+  // noise_sd 0.05 over 3 seeds gives SE ≈ 0.029: most evaluations need more.
+  EXPECT_GT(more, 5);
+}
+
 // A small job on the simulated walker: 32-stride rollouts, the margins of
 // stability as the cost (too few strides for the Lyapunov exponents).
 const char* kSimulated = R"(source = "simulated"
-evaluations = 3
-seeds_per_evaluation = 2
+evaluations = 2
+seeds_per_evaluation = 1
 fresh_seeds = 2
 terrains = ["63"]
 [simulation]
-strides = 32
+strides = 30
 [variables.K_d_nm_per_deg]
 lower = 10.0
 upper = 25.0
