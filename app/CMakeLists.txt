@@ -9,10 +9,3 @@ foreach(folder controllers datasets gait ident sim tuning deploy reports)
   endif()
 endforeach()
 target_link_libraries(ankletune PRIVATE ${libs})
-if(ANKLETUNE_HAVE_MPI)
-  # libmpi first among the shared libraries: Ipopt's sequential MUMPS
-  # (libdmumps_seq) exports stub MPI_Init/MPI_Comm_rank/MPI_Finalize, which
-  # would otherwise shadow OpenMPI's.
-  get_target_property(ankletune_mpi_libs MPI::MPI_C INTERFACE_LINK_LIBRARIES)
-  target_link_options(ankletune PRIVATE -Wl,--no-as-needed ${ankletune_mpi_libs})
-endif()

@@ -14,3 +14,10 @@ if(ANKLETUNE_HAVE_MPI)
   target_compile_definitions(ankletune_tuning PRIVATE ANKLETUNE_HAVE_MPI=1 OMPI_SKIP_MPICXX=1
                              MPICH_SKIP_MPICXX=1)
 endif()
+if(ANKLETUNE_HAVE_MPI)
+  # libmpi first among the shared libraries of every program linking this
+  # one: Ipopt's sequential MUMPS (libdmumps_seq) exports stub MPI_Init,
+  # MPI_Comm_rank and MPI_Finalize that would otherwise shadow OpenMPI's.
+  get_target_property(ankletune_mpi_libs MPI::MPI_C INTERFACE_LINK_LIBRARIES)
+  target_link_options(ankletune_tuning INTERFACE -Wl,--no-as-needed ${ankletune_mpi_libs})
+endif()

@@ -248,7 +248,8 @@ TEST(MpiTuneTest, NoiseAdaptiveSeedsAreAddedUntilTheStandardErrorIsBelowTheTarge
   EXPECT_GT(more, 5);
 }
 
-// A small job on the simulated walker: 32-stride rollouts, the margins of
+// A small job on the simulated walker: 32-stride rollouts (the analysis drops
+// the first 25 strides and needs 5), the margins of
 // stability as the cost (too few strides for the Lyapunov exponents).
 const char* kSimulated = R"(source = "simulated"
 evaluations = 2
@@ -256,7 +257,7 @@ seeds_per_evaluation = 1
 fresh_seeds = 2
 terrains = ["63"]
 [simulation]
-strides = 30
+strides = 32
 [variables.K_d_nm_per_deg]
 lower = 10.0
 upper = 25.0
