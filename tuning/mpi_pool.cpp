@@ -6,7 +6,6 @@
 #include <cstring>
 #include <deque>
 #include <map>
-#include <set>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -81,6 +80,7 @@ class MpiPool final : public RolloutPool {
     MPI_Comm_size(MPI_COMM_WORLD, &size);
     workers_ = size - 1;
     if (workers_ < 1) throw std::runtime_error("MPI pool: needs at least 2 ranks");
+    load_.assign(static_cast<size_t>(size), 0);
   }
 
   void Run(const std::vector<RolloutTask>& tasks, const OutcomeCallback& done) override {
@@ -88,19 +88,19 @@ class MpiPool final : public RolloutPool {
     std::deque<size_t> queue;
     for (size_t i = 0; i < tasks.size(); ++i) queue.push_back(i);
     std::map<uint64_t, size_t> in_flight;   // task id -> index in `tasks`
-    std::vector<int> idle;
-    for (int w = workers_; w >= 1; --w) {
-      if (!busy_.count(w)) idle.push_back(w);
-    }
+    // Every worker gets a first task, then a second one queued behind it,
+    // so it never waits for rank 0 between two tasks; no worker holds more
+    // than kDepth.
     auto dispatch = [&] {
-      while (!queue.empty() && !idle.empty()) {
-        const int w = idle.back();
-        idle.pop_back();
-        const uint64_t id = next_id_++;
-        in_flight[id] = queue.front();
-        busy_.insert(w);
-        Send(std::to_string(id) + " " + EncodeTask(tasks[queue.front()]), w, kTask);
-        queue.pop_front();
+      for (int level = 1; level <= kDepth; ++level) {
+        for (int w = 1; w <= workers_ && !queue.empty(); ++w) {
+          if (load_[w] >= level) continue;
+          const uint64_t id = next_id_++;
+          in_flight[id] = queue.front();
+          ++load_[w];
+          Send(std::to_string(id) + " " + EncodeTask(tasks[queue.front()]), w, kTask);
+          queue.pop_front();
+        }
       }
     };
     dispatch();
@@ -112,8 +112,6 @@ class MpiPool final : public RolloutPool {
       MPI_Iprobe(MPI_ANY_SOURCE, kResult, MPI_COMM_WORLD, &flag, &status);
       if (!flag) {
         ThrowIfStopRequested();
-        // No worker idles while work is queued: a worker whose task was
-        // abandoned by an earlier, stopped Run still answers here.
         backoff.Wait();
         continue;
       }
@@ -121,16 +119,15 @@ class MpiPool final : public RolloutPool {
       const std::string text = Receive(status);
       const size_t space = text.find(' ');
       const uint64_t id = std::stoull(text.substr(0, space));
-      busy_.erase(status.MPI_SOURCE);
-      idle.push_back(status.MPI_SOURCE);
+      --load_[status.MPI_SOURCE];
       const auto it = in_flight.find(id);
-      if (it == in_flight.end()) {   // an abandoned task's late answer
+      if (it == in_flight.end()) {   // a task of an earlier, stopped Run
         dispatch();
         continue;
       }
       const size_t index = it->second;
       in_flight.erase(it);
-      dispatch();   // keep the worker busy before the caller's bookkeeping
+      dispatch();   // keep the worker fed before the caller's bookkeeping
       done(index, DecodeOutcome(text.substr(space + 1)));
       ++received;
     }
@@ -142,9 +139,10 @@ class MpiPool final : public RolloutPool {
   }
 
  private:
+  static constexpr int kDepth = 2;
   int workers_ = 0;
   uint64_t next_id_ = 0;
-  std::set<int> busy_;
+  std::vector<int> load_;   // tasks sent to each worker and not answered
 };
 
 }  // namespace

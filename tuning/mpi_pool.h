@@ -1,10 +1,11 @@
 // MPI execution of a tuning job: rank 0 runs the search and is the only
 // writer of the checkpoint store; ranks 1..N-1 run rollouts.
 //
-// Protocol (MPI_COMM_WORLD, point to point): rank 0 sends a worker one
-// task at a time (tag kTask: "<id> <EncodeTask>"), the worker answers
-// (tag kResult: "<id> <EncodeOutcome>") and gets the next queued task, so
-// no worker idles while work is queued and one evaluation's seeds run on
+// Protocol (MPI_COMM_WORLD, point to point): rank 0 sends each worker a
+// task and a second one queued behind it (tag kTask: "<id> <EncodeTask>");
+// the worker answers each (tag kResult: "<id> <EncodeOutcome>") and rank 0
+// refills it from the queue, so no worker idles while work is queued (nor
+// waits for rank 0 between two tasks) and one evaluation's seeds run on
 // different workers at once. Tag kStop ends a worker. Waiting is an
 // MPI_Iprobe poll with a sleep that backs off from 20 µs to 0.5 ms (rank 0)
 // or 1 ms (workers): OpenMPI's blocking receive spins a core, which on an

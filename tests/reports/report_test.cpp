@@ -73,6 +73,7 @@ fs::path WriteTuningDir() {
     }
   run["optimum"] = {{"K_d_nm_per_deg", 15.0}, {"K", 1.5}};
   run["cost"] = {{"start", 0.5}, {"tuned", 0.001}};
+  run["fresh_seed_statistics"]["63"]["summary"] = {"beats AC20 by 0.050 ± 0.025 (p = 0.10, 6 seeds)"};
   nlohmann::json r;
   r["runs"] = nlohmann::json::array({run});
   datasets::WriteFileAtomic(d / "result.json", r.dump());
@@ -174,6 +175,14 @@ TEST_F(Reports, WritesHtmlMarkdownAndFigures) {
   }
   EXPECT_THROW(WriteReport(All(), Root() / "bad", ReportOptions{2.0}), datasets::InputError);
   EXPECT_FALSE(fs::exists(Root() / "bad"));
+}
+
+TEST_F(Reports, TuningSaysByHowMuchTheTunedSetBeatsEachReference) {
+  const ReportContent c = BuildReport({DetectResults(*tune_)});
+  EXPECT_NE(c.markdown.find("- 63: tuned beats AC20 by 0.050 ± 0.025 (p = 0.10, 6 seeds)"),
+            std::string::npos)
+      << c.markdown;
+  EXPECT_NE(c.tables_html.find("<li>63: tuned beats AC20 by 0.050"), std::string::npos);
 }
 
 TEST_F(Reports, LutInversionErrorMapFromTheGrid) {
