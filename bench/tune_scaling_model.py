@@ -13,9 +13,9 @@ ceil((E - 15) / P) iterations of P x S, the fresh-seed stage (5 settings x F).
 Measured inputs (BENCHMARKS.md "tuning on MPI"): t_rollout from the paper-
 scale job (704 s for 2 x (2 + 30 x 2 + 5 x 3) = 154 rollouts on 2 threads:
 9.1 s each), t_task
-from bench/tuning_mpi_pool_bench, t_search from BM_TrustRegion40Evaluations.
+from bench/tuning_mpi_pool_bench, t_search from BM_TrustRegion40Evaluations (212 ms for 40 evaluations, ~25 iterations).
 
-  bench/tune_scaling_model.py [--t-rollout 9.1] [--t-task 0.001] [--t-search 0.006]
+  bench/tune_scaling_model.py [--t-rollout 9.1] [--t-task 0.001] [--t-search 0.008]
 """
 import argparse
 import math
@@ -32,7 +32,7 @@ def main():
     a = argparse.ArgumentParser()
     a.add_argument("--t-rollout", type=float, default=9.1)
     a.add_argument("--t-task", type=float, default=0.001)
-    a.add_argument("--t-search", type=float, default=0.006)
+    a.add_argument("--t-search", type=float, default=0.008)
     o = a.parse_args()
     jobs = {
         "paper-scale (E=30, P=2, S=2, F=3)": dict(terrains=2, evaluations=30, p=2, seeds=2, fresh=3),
