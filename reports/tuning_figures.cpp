@@ -78,6 +78,11 @@ TuningData ReadTuning(const ResultDir& r) {
     if (const json* c = Path(run, {"cost"}); c && c->is_object())
       for (auto it = c->begin(); it != c->end(); ++it)
         if (it.value().is_number()) x.costs.emplace_back(it.key(), it.value().get<double>());
+    if (const json* f = Path(run, {"fresh_seed_statistics"}); f && f->is_object())
+      for (auto it = f->begin(); it != f->end(); ++it)
+        if (const json* lines = Path(it.value(), {"summary"}); lines && lines->is_array())
+          for (const json& line : *lines)
+            if (line.is_string()) x.fresh_seed_summary.emplace_back(it.key(), line.get<std::string>());
     d.runs.push_back(x);
   }
   return d;
@@ -205,6 +210,13 @@ std::vector<Table> TuningTables(const TuningData& d, double alpha) {
     }
     out.push_back(o);
     out.push_back(t);
+    if (!r.fresh_seed_summary.empty()) {
+      // The tuned set against each reference with its uncertainty
+      // (tuning/fresh_seed_stats.h wrote the sentences).
+      Table f{"Tuned set on fresh seeds, " + Where(d, r) + " (paired t-test)", {"terrain", "tuned"}, {}};
+      for (const auto& [terrain, line] : r.fresh_seed_summary) f.rows.push_back({terrain, line});
+      out.push_back(f);
+    }
   }
   return out;
 }

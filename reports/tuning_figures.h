@@ -26,6 +26,8 @@ struct TuningRunData {
   std::vector<double> index, cost;     // finite-cost evaluations
   std::vector<std::vector<double>> x;  // [variable][evaluation], NaN when absent
   std::vector<std::pair<std::string, double>> costs;  // run.cost {tuned, tc, ...}
+  // run.fresh_seed_statistics: (terrain, "beats AC20 by 0.050 ± 0.025 (p = 0.10, 6 seeds)")
+  std::vector<std::pair<std::string, std::string>> fresh_seed_summary;
 };
 
 struct TuningData {

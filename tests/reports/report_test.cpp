@@ -179,10 +179,10 @@ TEST_F(Reports, WritesHtmlMarkdownAndFigures) {
 
 TEST_F(Reports, TuningSaysByHowMuchTheTunedSetBeatsEachReference) {
   const ReportContent c = BuildReport({DetectResults(*tune_)});
-  EXPECT_NE(c.markdown.find("- 63: tuned beats AC20 by 0.050 ± 0.025 (p = 0.10, 6 seeds)"),
+  EXPECT_NE(c.markdown.find("| 63 | beats AC20 by 0.050 ± 0.025 (p = 0.10, 6 seeds) |"),
             std::string::npos)
       << c.markdown;
-  EXPECT_NE(c.tables_html.find("<li>63: tuned beats AC20 by 0.050"), std::string::npos);
+  EXPECT_NE(c.tables_html.find("beats AC20 by 0.050 ± 0.025 (p = 0.10, 6 seeds)"), std::string::npos);
 }
 
 TEST_F(Reports, LutInversionErrorMapFromTheGrid) {
