@@ -57,8 +57,6 @@ std::string FormatDuration(double seconds) {
 }
 
 extern "C" void OnStopSignal(int) { tuning::RequestStop(); }
-// A worker rank holds no state worth saving: rank 0 has every result.
-extern "C" void OnWorkerStopSignal(int) { std::_Exit(tuning::kExitResumable); }
 
 void PrintProgress(const tuning::TuneProgress& p) {
   const auto& s = p.search;
@@ -116,8 +114,10 @@ void EmitSlurm(const TuneArgs& args) {
 void Run(const TuneArgs& args) {
   tuning::MpiSession mpi(tuning::LaunchedByMpiLauncher());
   if (mpi.active() && mpi.rank() > 0) {
-    std::signal(SIGTERM, OnWorkerStopSignal);
-    std::signal(SIGINT, OnWorkerStopSignal);
+    // A worker finishes its rollout and leaves when rank 0 says so (rank 0
+    // stops on the same signal); if rank 0 is gone, the launcher ends it.
+    std::signal(SIGTERM, SIG_IGN);
+    std::signal(SIGINT, SIG_IGN);
     // Rank 0 reads the same job and reports its errors; a worker only serves.
     tuning::TuneJob job;
     try {
@@ -162,13 +162,13 @@ void Run(const TuneArgs& args) {
   nlohmann::json result;
   try {
     result = tuning::RunTuneJob(job, options);
-  } catch (const tuning::StopRequestedError& e) {
-    mpi.StopWorkers();
-    mpi.Abandon();
+  } catch (const tuning::StopRequestedError&) {
     std::fprintf(stderr,
                  "ankletune tune: stopped by a signal; every finished evaluation is in %s/evaluations. "
                  "Continue with: ankletune tune %s --out %s --resume (exit %d: resumable)\n",
                  args.out.c_str(), args.job.c_str(), args.out.c_str(), tuning::kExitResumable);
+    std::fflush(stderr);
+    mpi.StopWorkers();
     ExitCode() = tuning::kExitResumable;
     return;
   }

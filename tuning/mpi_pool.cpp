@@ -165,11 +165,14 @@ MpiSession::MpiSession(bool activate) {
 }
 
 MpiSession::~MpiSession() {
-  if (active_ && !abandoned_) MPI_Finalize();
+  if (!active_) return;
+  StopWorkers();
+  MPI_Finalize();
 }
 
 void MpiSession::StopWorkers() {
-  if (!active_ || rank_ != 0) return;
+  if (!active_ || rank_ != 0 || workers_stopped_) return;
+  workers_stopped_ = true;
   for (int w = 1; w < size_; ++w) Send("", w, kStop);
 }
 

@@ -33,7 +33,8 @@ class MpiSession {
  public:
   // Calls MPI_Init when `activate` and the build has MPI.
   explicit MpiSession(bool activate);
-  // MPI_Finalize (if active and not Abandon()ed).
+  // StopWorkers(), then MPI_Finalize (if active): an error on rank 0
+  // still lets every rank leave.
   ~MpiSession();
   MpiSession(const MpiSession&) = delete;
   MpiSession& operator=(const MpiSession&) = delete;
@@ -41,15 +42,11 @@ class MpiSession {
   bool active() const { return active_; }
   int rank() const { return rank_; }
   int size() const { return size_; }
-  // Rank 0: tells every worker to return from ServeRollouts.
+  // Rank 0: tells every worker to return from ServeRollouts (once).
   void StopWorkers();
-  // Skip MPI_Finalize (a peer died or a stop signal arrived: finalize
-  // could wait for it forever).
-  void Abandon() { abandoned_ = true; }
-
  private:
   bool active_ = false;
-  bool abandoned_ = false;
+  bool workers_stopped_ = false;
   int rank_ = 0;
   int size_ = 1;
 };
