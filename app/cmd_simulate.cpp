@@ -47,7 +47,21 @@ std::string SummaryJson(const sim::SimulationSummary& s, const std::string& conf
      << "  \"max_deflection_left_mm\": " << s.max_deflection_left_m * 1e3 << ",\n"
      << "  \"max_deflection_right_mm\": " << s.max_deflection_right_m * 1e3 << ",\n"
      << "  \"peak_motor_power_w\": " << s.peak_motor_power_w << ",\n"
-     << "  \"device_faults\": " << s.device_faults << "\n}\n";
+     << "  \"device_faults\": " << s.device_faults << ",\n"
+     << "  \"stances\": " << s.checks.stances.size() << ",\n"
+     << "  \"unloaded_stances\": " << s.checks.unloaded_stances << ",\n"
+     << "  \"crossing_stances\": " << s.checks.crossing_stances << ",\n"
+     << "  \"crossing_stance_strikes_s\": [";
+  const char* sep = "";
+  for (const sim::StanceRecord& r : s.checks.stances) {
+    if (!r.crossed_lane) continue;
+    os << sep << "{\"side\": \"" << (r.side == 0 ? "left" : "right") << "\", \"strike_s\": " << r.strike_s << "}";
+    sep = ", ";
+  }
+  os << "],\n"
+     << "  \"mean_net_prosthetic_ankle_work_j\": " << s.checks.mean_net_ankle_work_j << ",\n"
+     << "  \"mean_peak_prosthetic_ankle_power_w\": " << s.checks.mean_peak_ankle_power_w << ",\n"
+     << "  \"mean_com_vertical_excursion_mm\": " << s.checks.mean_com_excursion_m * 1e3 << "\n}\n";
   return os.str();
 }
 
@@ -96,6 +110,11 @@ void Setup(CLI::App& root) {
                 s.mean_stride_time_s, s.peak_deflection_left_m * 1e3,
                 s.peak_deflection_right_m * 1e3, s.max_deflection_left_m * 1e3,
                 s.max_deflection_right_m * 1e3, s.peak_motor_power_w);
+    if (s.checks.crossing_stances > 0 || s.checks.unloaded_stances > 0)
+      std::printf("%d of %zu stances loaded the other belt, %d left the belt between strike and "
+                  "toe-off (listed in %s.summary.json)\n",
+                  s.checks.crossing_stances, s.checks.stances.size(), s.checks.unloaded_stances,
+                  args->out.c_str());
     if (s.fell) {
       std::printf("fell at %.2f s: %s\n", s.fall_time_s, s.fall_reason.c_str());
       ExitCode() = 2;

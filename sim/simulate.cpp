@@ -11,6 +11,8 @@
 
 #include "ankletune_version.h"
 #include "datasets/units.h"
+#include "sim/butterworth_lowpass.h"
+#include "sim/gait_monitor.h"
 #include "sim/prosthesis_device.h"
 #include "sim/walker_model.h"
 #include "sim/walking_controller.h"
@@ -30,32 +32,12 @@ constexpr std::uint64_t kDeviceSeedSalt = 0x9E3779B97F4A7C15ull;
 
 // The belt deflection as the lab reads it: low-passed at the gait
 // pipeline's 5 Hz cut-off (gait/pipeline.h), so the peak is the load's, not
-// a heel-strike transient's. Second-order Butterworth (bilinear transform).
-class DeflectionFilter {
- public:
-  DeflectionFilter(double cutoff_hz, double rate_hz) {
-    const double k = std::tan(3.14159265358979323846 * cutoff_hz / rate_hz);
-    const double norm = 1.0 / (1.0 + std::sqrt(2.0) * k + k * k);
-    b0_ = k * k * norm;
-    a1_ = 2.0 * (k * k - 1.0) * norm;
-    a2_ = (1.0 - std::sqrt(2.0) * k + k * k) * norm;
-  }
-  void Reset(double x) { x1_ = x2_ = y1_ = y2_ = x; }
-  double Step(double x) {
-    const double y = b0_ * (x + 2.0 * x1_ + x2_) - a1_ * y1_ - a2_ * y2_;
-    x2_ = x1_; x1_ = x;
-    y2_ = y1_; y1_ = y;
-    return y;
-  }
-
- private:
-  double b0_ = 0.0, a1_ = 0.0, a2_ = 0.0;
-  double x1_ = 0.0, x2_ = 0.0, y1_ = 0.0, y2_ = 0.0;
-};
+// a heel-strike transient's.
 constexpr double kDeflectionCutoffHz = 5.0;
 
 struct FootContactSum {
   double fz_n = 0.0, moment_x = 0.0, moment_y = 0.0;
+  double other_belt_fz_n = 0.0;  // on the other side's belt
 };
 
 int Id(const mjModel* m, mjtObj type, const char* name) {
@@ -97,6 +79,15 @@ SimulationResult Simulate(const SimulationConfig& config, const ProgressCallback
   const int root_vadr = m->jnt_dofadr[Id(m, mjOBJ_JOINT, "root")];
   const int l_ankle_jnt = Id(m, mjOBJ_JOINT, "l_ankle");
   const int l_ankle_q = m->jnt_qposadr[l_ankle_jnt];
+  const int l_ankle_v = m->jnt_dofadr[l_ankle_jnt];
+  int hip_q[2], knee_q[2], ankle_q[2];
+  for (int side = 0; side < 2; ++side) {
+    const std::string p = side == 0 ? "l_" : "r_";
+    hip_q[side] = m->jnt_qposadr[Id(m, mjOBJ_JOINT, (p + "hip_flex").c_str())];
+    knee_q[side] = m->jnt_qposadr[Id(m, mjOBJ_JOINT, (p + "knee").c_str())];
+    ankle_q[side] = m->jnt_qposadr[Id(m, mjOBJ_JOINT, (p + "ankle").c_str())];
+  }
+  const int r_ankle_act = Id(m, mjOBJ_ACTUATOR, "r_ankle");
   const int l_ankle_act = Id(m, mjOBJ_ACTUATOR, "l_ankle");
   const int belt_body[2] = {Id(m, mjOBJ_BODY, "belt_left"), Id(m, mjOBJ_BODY, "belt_right")};
   const int belt_geom[2] = {Id(m, mjOBJ_GEOM, "belt_left"), Id(m, mjOBJ_GEOM, "belt_right")};
@@ -167,8 +158,8 @@ SimulationResult Simulate(const SimulationConfig& config, const ProgressCallback
   double last_left_strike_s = 0.0;
   std::vector<double> left_strike_times;
   double stride_peak_m[2] = {0.0, 0.0};
-  DeflectionFilter deflection_filter[2] = {DeflectionFilter(kDeflectionCutoffHz, 1.0 / dt),
-                                           DeflectionFilter(kDeflectionCutoffHz, 1.0 / dt)};
+  ButterworthLowPass deflection_filter[2] = {ButterworthLowPass(kDeflectionCutoffHz, 1.0 / dt),
+                                             ButterworthLowPass(kDeflectionCutoffHz, 1.0 / dt)};
   // Deflection is read from the unloaded belt's rest (its own weight's sink
   // tared away, as the lab zeroes the VST before the subject steps on).
   double belt_tare_m[2] = {0.0, 0.0};
@@ -178,6 +169,7 @@ SimulationResult Simulate(const SimulationConfig& config, const ProgressCallback
     deflection_filter[b].Reset(-d->xpos[3 * belt_body[b] + 2] - belt_tare_m[b]);
   }
   std::vector<double> stride_peaks_m[2];
+  GaitMonitor monitor(weight_n, dt);
   const double max_time_s =
       (config.warmup_strides + config.strides + 2) * 2.0 * kStallTimeS;
 
@@ -262,6 +254,7 @@ SimulationResult Simulate(const SimulationConfig& config, const ProgressCallback
       const double sign = m->geom_bodyid[c.geom1] == feet_body[foot] ? -1.0 : 1.0;
       const double fz = sign * (fc[0] * c.frame[2] + fc[1] * c.frame[5] + fc[2] * c.frame[8]);
       sum[foot].fz_n += fz;
+      if (c.geom1 != belt_geom[foot] && c.geom2 != belt_geom[foot]) sum[foot].other_belt_fz_n += fz;
       sum[foot].moment_x += fz * c.pos[0];
       sum[foot].moment_y += fz * c.pos[1];
     }
@@ -353,6 +346,21 @@ SimulationResult Simulate(const SimulationConfig& config, const ProgressCallback
       stride_peak_m[s] = std::max(stride_peak_m[s], deflection_filter[s].Step(deflection));
     }
     summary.peak_motor_power_w = std::max(summary.peak_motor_power_w, device.last().motor_power_w);
+    {
+      const double own_n[2] = {sum[0].fz_n - sum[0].other_belt_fz_n, sum[1].fz_n - sum[1].other_belt_fz_n};
+      const double other_n[2] = {sum[0].other_belt_fz_n, sum[1].other_belt_fz_n};
+      monitor.Add(t, own_n, other_n, device.last().spring_moment_nm, d->qvel[l_ankle_v],
+                  device.last().gait_percent, com[2]);
+      JointSample joints;
+      for (int side = 0; side < 2; ++side) {
+        joints.hip_rad[side] = d->qpos[hip_q[side]];
+        joints.knee_rad[side] = d->qpos[knee_q[side]];
+        joints.ankle_rad[side] = d->qpos[ankle_q[side]];
+      }
+      joints.ankle_moment_nm[0] = device.last().spring_moment_nm;
+      joints.ankle_moment_nm[1] = -d->ctrl[r_ankle_act];
+      monitor.AddJoints(joints);
+    }
     if (k % 10 == 0) {  // 100 Hz
       const DeviceSample& ds = device.last();
       session.prosthesis.time_s.push_back(t);
@@ -392,6 +400,7 @@ SimulationResult Simulate(const SimulationConfig& config, const ProgressCallback
     summary.mean_stride_time_s =
         (left_strike_times.back() - left_strike_times.front()) / summary.strides;
   summary.device_faults = device.faults();
+  summary.checks = monitor.Evaluate(session.recorded_events);
   for (int b = 0; b < 2; ++b) {
     if (stride_peaks_m[b].empty()) continue;
     double sum_m = 0.0;

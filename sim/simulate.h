@@ -28,6 +28,7 @@
 #include <string>
 
 #include "datasets/session.h"
+#include "sim/gait_monitor.h"
 #include "sim/simulation_config.h"
 
 namespace ankletune::sim {
@@ -54,6 +55,10 @@ struct SimulationSummary {
   double max_deflection_right_m = 0.0;
   double peak_motor_power_w = 0.0;
   std::uint32_t device_faults = 0;       // latched controller faults at the end
+  // Loading, GRF shape, lanes (checks.crossing_stances: stances that loaded
+  // the other belt, each flagged in checks.stances), prosthetic ankle work
+  // and power, CoM excursion (gait_monitor.h).
+  GaitChecks checks;
 };
 
 struct SimulationResult {

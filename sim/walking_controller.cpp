@@ -36,6 +36,15 @@ constexpr double kSwingHipKp = 320.0, kSwingHipKd = 22.0;
 constexpr double kSwingKneeKp = 220.0, kSwingKneeKd = 12.0;
 constexpr double kStanceKneeKp = 350.0, kStanceKneeKd = 35.0;
 constexpr double kStanceKneeRad = 0.12;
+// The new stance knee and intact ankle yield at the strike (loading
+// response): their targets move from the angles they landed with to the
+// stance targets over kStrikeYieldS. Switching the targets at once extended
+// the landing knee with 350 N·m/rad and snapped the intact ankle to its
+// neutral angle: the heel was driven into the belt (single samples 2.7
+// body weights) and bounced off it for 30-50 ms, the prosthetic foot under
+// the AC in 2 of 3 strides on rigid ground, the intact foot under AC10 in
+// 1 of 3.
+constexpr double kStrikeYieldS = 0.15;
 constexpr double kTrailHipKp = 120.0, kTrailHipKd = 10.0;
 constexpr double kTrailKneeKp = 120.0, kTrailKneeKd = 8.0;
 constexpr double kTrailKneeRad = 0.35;
@@ -169,6 +178,8 @@ void WalkingController::BeginStep(const mjData* d) {
     step_d0_y_m_ = std::clamp(step_d0_y_m_, 0.0, 0.35);
   }
   stride_distance_start_y_ = com[1];
+  strike_knee_rad_ = d->qpos[leg_[stance_].qadr[2]];
+  strike_ankle_rad_ = d->qpos[leg_[stance_].qadr[3]];
   step_start_time_s_ = d->time;
   ++steps_;
   const double n = opt_.noise_scale;
@@ -325,7 +336,12 @@ void WalkingController::Step(const mjModel* m, mjData* d, const FootLoad feet[2]
   double tau_s[2];
   Solve2(d->xaxis + 3 * sl.jnt[0], d->xaxis + 3 * sl.jnt[1], rhs, tau_s);
   for (int j = 0; j < 2; ++j) d->ctrl[sl.act[j]] = tau_s[j];
-  pd(sl, 2, kStanceKneeRad, kStanceKneeKp, kStanceKneeKd);
+  {
+    const double since_strike_s = t - step_start_time_s_;
+    const double yield = 1.0 - Smooth(since_strike_s / kStrikeYieldS);
+    const double knee_target = kStanceKneeRad + (strike_knee_rad_ - kStanceKneeRad) * yield;
+    pd(sl, 2, knee_target, kStanceKneeKp, kStanceKneeKd);
+  }
 
   // Biological ankle model: applied on the right; the left value is what an
   // intact left ankle would do (used while the prosthesis is switched on).
@@ -337,7 +353,12 @@ void WalkingController::Step(const mjModel* m, mjData* d, const FootLoad feet[2]
       // Push-off ramps in over double support so weight shifts smoothly.
       const double ramp =
           push_off ? Smooth((t - phase_start_s_) / std::max(opt_.double_support_s, 1e-3)) : 0.0;
-      const double neutral = kBioNeutralRad + (kBioPushOffRad - kBioNeutralRad) * ramp;
+      double neutral = kBioNeutralRad + (kBioPushOffRad - kBioNeutralRad) * ramp;
+      if (side == stance_) {
+        // Yields at the strike as the knee does (kStrikeYieldS).
+        const double yield = 1.0 - Smooth((t - step_start_time_s_) / kStrikeYieldS);
+        neutral += (strike_ankle_rad_ - kBioNeutralRad) * yield;
+      }
       tau = kBioAnkleK * (neutral - q(a, 3)) - kBioAnkleB * qd(a, 3);
     } else {
       const double* fm = d->xmat + 9 * a.foot_body;

@@ -20,6 +20,9 @@
 // - Right ankle: a biological ankle model, a stance spring-damper about a
 //   neutral angle that shifts to plantarflexion in push-off, and a swing PD
 //   that keeps the foot level with the toes slightly up for heel strike.
+// - Loading response: at each strike the new stance knee's and intact
+//   ankle's targets start at the angles they landed with and move to the
+//   stance targets over 0.15 s (an abrupt switch bounced the heel).
 // The left (prosthetic) ankle is left to the caller. Seeded Gaussian noise on
 // the per-step targets (step length, width, swing time, trunk lean) gives
 // stride-to-stride variability.
@@ -118,6 +121,8 @@ class WalkingController {
   double noisy_lean_rad_ = 0.05;
   double stride_distance_start_y_ = 0.0;
   double step_start_time_s_ = 0.0;
+  double strike_knee_rad_ = 0.0;  // the new stance knee's angle at its strike
+  double strike_ankle_rad_ = 0.0;  // and its ankle's
   double filtered_speed_m_per_s_ = 0.0;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};

@@ -254,6 +254,30 @@ INSTANTIATE_TEST_SUITE_P(
                       AcceptanceCase{"AC20_25", 25000.0, 20.0}),
     CaseName);
 
+// No heel bounce: from strike to toe-off each foot carries more than 5 % of
+// body weight (30 ms debounce) in at least 99 % of stances, and no stance's
+// 5 Hz-filtered force exceeds 1.5 body weights. The AC on rigid belts is the
+// hard case: its stiff ankle bounced the prosthetic foot off the belt after
+// 2 of 3 strikes at K_d = 15, and at K_d = 10 the intact foot after 1 of 3.
+TEST(Simulate, FeetStayLoadedFromStrikeToToeOffUnderTheAdmittanceController) {
+  constexpr double kLoadedShare = 0.99;
+  constexpr double kImpactMaxBw = 1.5;
+  for (double k_d_deg : {10.0, 15.0}) {
+    SimulationConfig c =
+        CaseConfig(AcceptanceCase{"AC_rigid", std::numeric_limits<double>::infinity(), k_d_deg}, 1);
+    c.strides = 60;
+    const SimulationResult r = Simulate(c);
+    SCOPED_TRACE("K_d " + std::to_string(k_d_deg));
+    ASSERT_FALSE(r.summary.fell) << r.summary.fall_reason;
+    const GaitChecks& g = r.summary.checks;
+    ASSERT_GE(g.stances.size(), 110u);
+    EXPECT_LE(g.unloaded_stances, (1.0 - kLoadedShare) * static_cast<double>(g.stances.size()));
+    for (const StanceRecord& st : g.stances) {
+      EXPECT_LE(st.max_bw, kImpactMaxBw) << "side " << st.side << " at " << st.strike_s << " s";
+    }
+  }
+}
+
 // Mean prosthetic ankle angle over the middle 60 % of each swing (left toe-off
 // to the next strike): the AC's equilibrium, since the unloaded foot carries
 // no moment there.
