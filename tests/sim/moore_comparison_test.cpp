@@ -19,6 +19,7 @@
 #include <gtest/gtest.h>
 
 #include "sim/simulate.h"
+#include "tests/realdata.h"
 
 namespace ankletune::sim {
 namespace {
@@ -26,6 +27,8 @@ namespace {
 constexpr double kMooreMassKg = 79.4;
 constexpr double kGravity = 9.81;
 constexpr int kN = StrideCurves::kSamples;
+constexpr const char* kDataFile = "moore2013_UnpertPre_data.csv";
+constexpr const char* kEventFile = "moore2013_UnpertPre_event.csv";
 
 // The comma-separated cells of a line (the recording has no quoting).
 std::vector<std::string> SplitCsv(const std::string& line) {
@@ -68,9 +71,8 @@ std::vector<double> Mean(const std::vector<double>& t, const std::vector<double>
 
 PersonCurves ReadMoore() {
   PersonCurves p;
-  const std::string dir = ANKLETUNE_REALDATA_DIR;
-  std::ifstream data(dir + "/moore2013_UnpertPre_data.csv");
-  std::ifstream events(dir + "/moore2013_UnpertPre_event.csv");
+  std::ifstream data(test::RealDataFile(kDataFile));
+  std::ifstream events(test::RealDataFile(kEventFile));
   if (!data || !events) return p;
   std::string line;
   std::getline(data, line);
@@ -190,8 +192,10 @@ SimulationConfig Trial(bool admittance) {
 // angle (r about -0.2: the biological ankle model has no push-off
 // plantarflexion) and the goals it misses are in the disabled test below.
 TEST(MooreComparison, WalkerCurvesFollowARealPersonsWhereTheyDo) {
+  ANKLETUNE_REQUIRE_REALDATA(test::RealDataFile(kDataFile));
+  ANKLETUNE_REQUIRE_REALDATA(test::RealDataFile(kEventFile));
   const PersonCurves p = ReadMoore();
-  if (!p.ok) GTEST_SKIP() << "real data not found in " << ANKLETUNE_REALDATA_DIR;
+  ASSERT_TRUE(p.ok) << "the recording has no strides";
   for (bool ac : {false, true}) {
     SCOPED_TRACE(ac ? "AC15" : "TC");
     std::printf("== %s, rigid\n", ac ? "AC15" : "TC");
@@ -208,8 +212,10 @@ TEST(MooreComparison, WalkerCurvesFollowARealPersonsWhereTheyDo) {
 // The goals: r >= 0.9 for hip, knee, vertical GRF and ankle moment,
 // >= 0.8 for the ankle angle, CoM excursion within 1 cm of the person's.
 TEST(MooreComparison, DISABLED_WalkerCurvesMeetTheGoals) {
+  ANKLETUNE_REQUIRE_REALDATA(test::RealDataFile(kDataFile));
+  ANKLETUNE_REQUIRE_REALDATA(test::RealDataFile(kEventFile));
   const PersonCurves p = ReadMoore();
-  if (!p.ok) GTEST_SKIP() << "real data not found";
+  ASSERT_TRUE(p.ok) << "the recording has no strides";
   for (bool ac : {false, true}) {
     double com_diff_m = 0.0;
     for (const Row& row : CompareTrial(Trial(ac), p, &com_diff_m))
