@@ -10,3 +10,5 @@ foreach(src ${benches})
   endif()
   ankletune_add_bench(NAME ${name} SOURCES ${src} LIBS ankletune::${folder})
 endforeach()
+# The optimiser comparison runs NLopt's methods as the search's peers.
+target_link_libraries(tuning_optimiser_comparison_bench PRIVATE NLopt::nlopt_cxx)

@@ -18,3 +18,10 @@ endif()
 if(ANKLETUNE_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
+if(ANKLETUNE_BUILD_TESTS OR ANKLETUNE_BUILD_BENCH)
+  # Peers of the tuning search in bench/ and tests/ only; never the tool's.
+  # Debian ships the C and the C++ library under one package name; the C++
+  # one's configuration defines NLopt::nlopt_cxx.
+  find_package(NLopt 2.7 REQUIRED CONFIG
+    HINTS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/nlopt_cxx)   # NLopt::nlopt_cxx
+endif()
