@@ -8,7 +8,8 @@ start, common random numbers and rollout budget. Prints the table and, with
 --write, replaces the block between the optimiser-comparison markers in
 BENCHMARKS.md.
 
-  bench/optimiser_comparison.py --build build [--streams 20] [--jobs 2] [--write BENCHMARKS.md]
+  bench/optimiser_comparison.py --build build [--streams 20] [--jobs 2] [--rows R.jsonl]
+      [--peers-from R.jsonl] [--write BENCHMARKS.md]
 """
 import argparse
 import concurrent.futures
@@ -56,6 +57,11 @@ def run_cmaes(exe, problem, noise, stream, budget, extra):
 
 
 def collect(args):
+    if args.peers_from:
+        # The peers' runs do not depend on the search: reuse them, run the search only.
+        with open(args.peers_from) as f:
+            peers = [json.loads(line) for line in f]
+        return [r for r in peers if r["optimiser"] != "trust_region"] + run_search(args)
     exe = f"{args.build}/bench/tuning_optimiser_comparison_bench"
     extra = ["--sd", str(args.sd), "--correlation", str(args.correlation)]
     common = ["--streams", str(args.streams), "--budgets", args.budgets, "--noise", args.noise] + extra
@@ -71,6 +77,20 @@ def collect(args):
             if p.wait() != 0:
                 sys.exit(f"{exe} failed")
         rows += [f.result() for f in futures]
+    return rows
+
+
+def run_search(args):
+    exe = f"{args.build}/bench/tuning_optimiser_comparison_bench"
+    common = ["--streams", str(args.streams), "--budgets", args.budgets, "--noise", args.noise,
+              "--sd", str(args.sd), "--correlation", str(args.correlation), "--optimisers", "trust_region"]
+    procs = [subprocess.Popen([exe, "run", "--shard", f"{i}/{args.jobs}"] + common,
+                              stdout=subprocess.PIPE, text=True) for i in range(args.jobs)]
+    rows = []
+    for p in procs:
+        rows += [json.loads(line) for line in p.stdout]
+        if p.wait() != 0:
+            sys.exit(f"{exe} failed")
     return rows
 
 
@@ -125,6 +145,8 @@ def main():
     ap.add_argument("--correlation", type=float, default=0.2)
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--rows", help="also write every run as JSON lines here")
+    ap.add_argument("--peers-from", help="take the peers' runs from these JSON lines (an earlier --rows) "
+                    "and run only the search")
     ap.add_argument("--write", help="BENCHMARKS.md to update between the markers")
     args = ap.parse_args()
     rows = collect(args)

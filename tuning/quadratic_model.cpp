@@ -8,15 +8,19 @@
 namespace ankletune::tuning {
 namespace {
 
-// Basis of the quadratic in d = u − u0: [1, d_i, ½ d_i², d_i d_j (i<j)].
-Eigen::VectorXd Basis(const std::vector<double>& u, const std::vector<double>& u0) {
+// Basis of the quadratic in d = u − u0: [1, d_i, ½ d_i², d_i d_j (i<j)];
+// without the cross terms d_i d_j when `diagonal`.
+Eigen::VectorXd Basis(const std::vector<double>& u, const std::vector<double>& u0,
+                      bool diagonal) {
   const int n = static_cast<int>(u.size());
-  Eigen::VectorXd phi(QuadraticModel::CoefficientCount(n));
+  Eigen::VectorXd phi(diagonal ? QuadraticModel::DiagonalCoefficientCount(n)
+                               : QuadraticModel::CoefficientCount(n));
   int k = 0;
   phi[k++] = 1.0;
   for (int i = 0; i < n; ++i) phi[k++] = u[i] - u0[i];
   for (int i = 0; i < n; ++i) {
     for (int j = i; j < n; ++j) {
+      if (diagonal && i != j) continue;
       const double di = u[i] - u0[i], dj = u[j] - u0[j];
       phi[k++] = (i == j) ? 0.5 * di * di : di * dj;
     }
@@ -31,7 +35,10 @@ bool QuadraticModel::Fit(const std::vector<std::vector<double>>& points,
                          double radius, double ridge) {
   n_ = static_cast<int>(center.size());
   center_ = center;
-  const int p = CoefficientCount(n_);
+  // Too few points for the cross terms: the Hessian is modelled diagonal
+  // until there are (the first design holds 1 + 2n points).
+  const bool diagonal = static_cast<int>(points.size()) < CoefficientCount(n_);
+  const int p = diagonal ? DiagonalCoefficientCount(n_) : CoefficientCount(n_);
   if (static_cast<int>(points.size()) < p || points.size() != values.size() || !(radius > 0)) {
     return false;
   }
@@ -46,7 +53,7 @@ bool QuadraticModel::Fit(const std::vector<std::vector<double>>& points,
     double dist2 = 0.0;
     for (int j = 0; j < n_; ++j) dist2 += std::pow(points[i][j] - center[j], 2);
     w[i] = std::exp(-0.5 * dist2 / std::pow(bandwidth, 2));
-    a.row(i) = Basis(points[i], center).transpose();
+    a.row(i) = Basis(points[i], center, diagonal).transpose();
     b[i] = values[i];
   }
   // Scale the columns so the ridge term treats every coefficient alike.
@@ -74,6 +81,7 @@ bool QuadraticModel::Fit(const std::vector<std::vector<double>>& points,
   h_.assign(static_cast<size_t>(n_) * n_, 0.0);
   for (int i = 0; i < n_; ++i) {
     for (int j = i; j < n_; ++j) {
+      if (diagonal && i != j) continue;
       h_[i * n_ + j] = coef[k];
       h_[j * n_ + i] = coef[k];
       ++k;

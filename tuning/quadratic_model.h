@@ -19,9 +19,12 @@ class QuadraticModel {
  public:
   // Number of coefficients of a full quadratic in n variables.
   static int CoefficientCount(int n) { return 1 + n + n * (n + 1) / 2; }
+  // ... and of one whose Hessian is diagonal.
+  static int DiagonalCoefficientCount(int n) { return 1 + 2 * n; }
 
+  // With fewer points than CoefficientCount the Hessian is fitted diagonal.
   // Returns false (model unusable) if there are fewer points than
-  // coefficients or the weighted system is singular.
+  // DiagonalCoefficientCount or the weighted system is singular.
   bool Fit(const std::vector<std::vector<double>>& points, const std::vector<double>& values,
            const std::vector<double>& center, double radius, double ridge = 1e-8);
 

@@ -25,8 +25,11 @@ void TrustBox(const Vec& center, double radius, Vec* lo, Vec* hi) {
   }
 }
 
-// Centre, axial and corner points of the trust box (pairs of axes for n > 3):
-// at least as many points as a full quadratic has coefficients.
+// Centre and axial points of the trust box: 1 + 2n points, as many as a
+// quadratic with a diagonal Hessian has coefficients (QuadraticModel fits the
+// cross terms once the search has added enough points). Corner points
+// would cost 2^n more evaluations before the first step: 15 of a budget of
+// 20 with three variables.
 std::vector<Vec> InitialDesign(const Vec& center, double radius) {
   Vec lo, hi;
   TrustBox(center, radius, &lo, &hi);
@@ -38,27 +41,12 @@ std::vector<Vec> InitialDesign(const Vec& center, double radius) {
     Vec a = mid, b = mid;
     a[i] = lo[i];
     b[i] = hi[i];
+    // A centre on a bound would coincide with one axial point: the second
+    // goes halfway, so that every axis still holds three levels.
+    if (a[i] == mid[i]) a[i] = 0.5 * (mid[i] + hi[i]);
+    if (b[i] == mid[i]) b[i] = 0.5 * (lo[i] + mid[i]);
     design.push_back(a);
     design.push_back(b);
-  }
-  if (n <= 3) {
-    for (size_t mask = 0; mask < (1u << n); ++mask) {
-      Vec c(n);
-      for (size_t i = 0; i < n; ++i) c[i] = (mask >> i) & 1u ? hi[i] : lo[i];
-      design.push_back(c);
-    }
-  } else {
-    for (size_t i = 0; i < n; ++i) {
-      for (size_t j = i + 1; j < n; ++j) {
-        Vec c = mid;
-        c[i] = hi[i];
-        c[j] = hi[j];
-        design.push_back(c);
-        c[i] = lo[i];
-        c[j] = lo[j];
-        design.push_back(c);
-      }
-    }
   }
   // Remove duplicates that clamping can create.
   std::vector<Vec> unique;
@@ -113,14 +101,38 @@ SubProblem FitModels(const ParameterSpace& space, const std::vector<Evaluation>&
   return sp;
 }
 
+// The models know nothing of a fall cliff: every infeasible evaluation q
+// seen from the (feasible) centre c bounds the sub-problem by the plane
+// halfway to it, (u − c)·(q − c) ≤ ½ ‖q − c‖², a linear estimate of where the
+// cliff begins that holds across the whole box, not only near q.
+std::vector<SmoothFunction> HalfwayPlanes(const std::vector<Vec>& infeasible, const Vec& center) {
+  std::vector<SmoothFunction> g;
+  for (const Vec& q : infeasible) {
+    Vec d(q.size());
+    double half = 0.0;
+    for (size_t i = 0; i < q.size(); ++i) {
+      d[i] = q[i] - center[i];
+      half += 0.5 * d[i] * d[i];
+    }
+    if (!(half > 0)) continue;
+    g.push_back({[d, center, half](const Vec& u) {
+                   double v = -half;
+                   for (size_t i = 0; i < u.size(); ++i) v += (u[i] - center[i]) * d[i];
+                   return v;
+                 },
+                 [d](const Vec&) { return d; }});
+  }
+  return g;
+}
+
+// Minimises the models over the box [lo, hi] (which holds the centre).
 SmoothNlpResult SolveSubProblem(const SubProblem& sp,
                                 const std::vector<MetricConstraint>& constraints,
-                                const Vec& center, double radius) {
-  Vec lo, hi;
-  TrustBox(center, radius, &lo, &hi);
+                                const Vec& center, const Vec& lo, const Vec& hi,
+                                const std::vector<Vec>& infeasible) {
   SmoothFunction f{[&](const Vec& u) { return sp.objective.Value(u); },
                    [&](const Vec& u) { return sp.objective.Gradient(u); }};
-  std::vector<SmoothFunction> g;
+  std::vector<SmoothFunction> g = HalfwayPlanes(infeasible, center);
   for (size_t j = 0; j < constraints.size(); ++j) {
     if (!sp.active[j]) continue;
     const QuadraticModel& m = sp.metric_models[j];
@@ -144,8 +156,15 @@ SmoothNlpResult SolveSubProblem(const SubProblem& sp,
   return MinimizeSmooth(f, g, lo, hi, start);
 }
 
-// Unit-box distance below which two parameter vectors are the same setting.
-constexpr double kSamePointTolerance = 1e-9;
+// Unit-box distance below which a new point would tell the model nothing an
+// earlier one did not (with common random numbers its noise is nearly the
+// same): Ipopt often returns points just inside a box corner already asked.
+constexpr double kNearPointTolerance = 1e-3;
+// Smallest offset of the geometry points from the candidate: half the
+// model's narrowest kernel (QuadraticModel). Points closer than that to a
+// resting centre differ by less than the noise and teach the model nothing;
+// spread out, they keep averaging the noise as the budget grows.
+constexpr double kMinGeometryOffset = 0.1;
 
 double InfNorm(const Vec& a, const Vec& b) {
   double d = 0.0;
@@ -259,6 +278,14 @@ TrustRegionResult MinimizeNoisyCost(const ParameterSpace& space, const CostFunct
 
   std::mt19937_64 rng(options.design_seed);
   int iteration = 0;
+  int converged_at = -1;  // evaluations done when the radius reached min_radius
+  auto infeasible_points = [&] {
+    std::vector<Vec> q;
+    for (const auto& e : result.evaluations) {
+      if (e.infeasible) q.push_back(space.ToUnit(e.x));
+    }
+    return q;
+  };
   result.stop_reason = "evaluation budget reached";
   while (static_cast<int>(result.evaluations.size()) < options.max_evaluations) {
     if (elapsed() > options.wall_time_budget_s) {
@@ -266,11 +293,11 @@ TrustRegionResult MinimizeNoisyCost(const ParameterSpace& space, const CostFunct
       break;
     }
     if (radius < options.min_radius) {
-      // Converged in the trust-region sense; spend what is left of the
-      // budget sampling at the smallest radius, which only sharpens the
-      // noise-averaging model around the optimum.
+      // Converged in the trust-region sense; the rest of the budget samples
+      // around the optimum (no nearer than kMinGeometryOffset), which
+      // sharpens the noise-averaging model.
+      if (!result.converged) converged_at = static_cast<int>(result.evaluations.size());
       result.converged = true;
-      result.stop_reason = "converged: trust radius reached min_radius";
       radius = options.min_radius;
     }
     ++iteration;
@@ -299,7 +326,8 @@ TrustRegionResult MinimizeNoisyCost(const ParameterSpace& space, const CostFunct
     }
     it.model_value = sp.objective.Value(center);
     it.model_noise = sp.objective.residual_rms();
-    const SmoothNlpResult nlp = SolveSubProblem(sp, constraints, center, radius);
+    const SmoothNlpResult nlp =
+        SolveSubProblem(sp, constraints, center, lo, hi, infeasible_points());
     it.ipopt_status = nlp.status_text;
     result.ipopt_status = nlp.status_text;
     result.ipopt_converged = nlp.converged;
@@ -307,27 +335,36 @@ TrustRegionResult MinimizeNoisyCost(const ParameterSpace& space, const CostFunct
     const double step = InfNorm(candidate, center);
 
     // With common random numbers a point already evaluated would return the
-    // very same cost: asking for it again spends budget on no information
-    // (a search resting at its centre re-asked it every iteration). Such
-    // points are skipped; the geometry points around the candidate, or one
-    // point drawn in the trust box, are asked instead.
+    // very same cost, and one within kNearPointTolerance nearly the same:
+    // asking for it spends budget on no information (a search resting at its
+    // centre re-asked it every iteration). Such points are skipped; the
+    // geometry points around the candidate, or one point drawn in the trust
+    // box, are asked instead.
     auto evaluated = [&](const Vec& u) {
       for (const auto& e : result.evaluations) {
-        if (InfNorm(space.ToUnit(e.x), u) < kSamePointTolerance) return true;
+        if (InfNorm(space.ToUnit(e.x), u) < kNearPointTolerance) return true;
       }
       for (const Vec& q : batch) {
-        if (InfNorm(q, u) < kSamePointTolerance) return true;
+        if (InfNorm(q, u) < kNearPointTolerance) return true;
       }
       return false;
     };
     if (!evaluated(candidate)) batch.push_back(candidate);
+    // Geometry points ±offset per axis (random signs) around the candidate,
+    // each with its mirror image once the radius is at its minimum, so that
+    // the points resting around the optimum balance each other.
+    const double offset = std::max(0.5 * radius, kMinGeometryOffset);
+    const bool mirrored = radius <= options.min_radius;
     std::bernoulli_distribution coin(0.5);
     for (int k = 0; k < options.extra_points_per_iteration; ++k) {
-      Vec p = candidate;
+      Vec p = candidate, m = candidate;
       for (size_t i = 0; i < p.size(); ++i) {
-        p[i] = std::clamp(p[i] + (coin(rng) ? 0.5 : -0.5) * radius, 0.0, 1.0);
+        const double d = (coin(rng) ? 1.0 : -1.0) * offset;
+        p[i] = std::clamp(candidate[i] + d, 0.0, 1.0);
+        m[i] = std::clamp(candidate[i] - d, 0.0, 1.0);
       }
       if (!evaluated(p)) batch.push_back(p);
+      if (mirrored && !evaluated(m)) batch.push_back(m);
     }
     if (batch.empty()) {
       std::uniform_real_distribution<double> uni(0.0, 1.0);
@@ -340,10 +377,12 @@ TrustRegionResult MinimizeNoisyCost(const ParameterSpace& space, const CostFunct
     const SubProblem refit = FitModels(space, result.evaluations, constraints, candidate, radius);
     const bool better = refit.ok && refit.objective.Value(candidate) < refit.objective.Value(center);
     // The models never see an infeasible point, so they would accept a step
-    // onto one: the evaluation itself refuses it, and the radius shrinks.
+    // onto one: the evaluation itself refuses it, and the radius shrinks. A
+    // candidate not asked because an earlier point lies within
+    // kNearPointTolerance is judged by that point.
     bool candidate_infeasible = false;
     for (const auto& e : result.evaluations) {
-      if (e.infeasible && InfNorm(space.ToUnit(e.x), candidate) < kSamePointTolerance) {
+      if (e.infeasible && InfNorm(space.ToUnit(e.x), candidate) < kNearPointTolerance) {
         candidate_infeasible = true;
       }
     }
@@ -362,18 +401,41 @@ TrustRegionResult MinimizeNoisyCost(const ParameterSpace& space, const CostFunct
     result.iterations.push_back(it);
   }
 
+  if (result.stop_reason == "evaluation budget reached" && result.converged) {
+    result.stop_reason += "; trust radius at min_radius since evaluation " +
+                          std::to_string(converged_at);
+  }
   // The answer is the final model's minimiser, not the luckiest noisy sample,
-  // searched no farther than halfway from the (feasible) centre to the
-  // nearest infeasible evaluation: the models know nothing of the cliff, and
-  // a minimiser extrapolated past the last feasible point would step off it.
-  double final_radius = std::max(radius, options.min_radius);
+  // searched no farther than halfway from the (feasible) centre to any
+  // infeasible evaluation (HalfwayPlanes) and to the nearest one: the models
+  // know nothing of the cliff, and a minimiser extrapolated past the last
+  // feasible point would step off it.
+  // The final box is no smaller than the geometry points' spread, over
+  // which the model has averaged the noise, and no larger than the box the
+  // feasible evaluations in it span: the answer is never extrapolated past
+  // what was measured (a cliff nobody stepped on yet may lie beyond).
+  const std::vector<Vec> infeasible = infeasible_points();
+  double final_radius = std::max(radius, kMinGeometryOffset);
+  for (const Vec& q : infeasible) final_radius = std::min(final_radius, 0.5 * InfNorm(q, center));
+  Vec final_lo, final_hi;
+  TrustBox(center, final_radius, &final_lo, &final_hi);
+  Vec seen_lo = center, seen_hi = center;
   for (const auto& e : result.evaluations) {
-    if (e.infeasible) final_radius = std::min(final_radius, 0.5 * InfNorm(space.ToUnit(e.x), center));
+    if (!e.ok || e.infeasible) continue;
+    const Vec u = space.ToUnit(e.x);
+    bool inside = true;
+    for (size_t i = 0; i < u.size(); ++i) inside = inside && u[i] >= final_lo[i] && u[i] <= final_hi[i];
+    if (!inside) continue;
+    for (size_t i = 0; i < u.size(); ++i) {
+      seen_lo[i] = std::min(seen_lo[i], u[i]);
+      seen_hi[i] = std::max(seen_hi[i], u[i]);
+    }
   }
   const SubProblem final_sp = FitModels(space, result.evaluations, constraints, center,
                                         std::max(radius, options.min_radius));
   if (final_sp.ok) {
-    const SmoothNlpResult nlp = SolveSubProblem(final_sp, constraints, center, final_radius);
+    const SmoothNlpResult nlp =
+        SolveSubProblem(final_sp, constraints, center, seen_lo, seen_hi, infeasible);
     result.x = space.FromUnit(nlp.u);
     result.predicted_cost = nlp.objective;
     result.model_noise = final_sp.objective.residual_rms();

@@ -350,8 +350,14 @@ TuneJob ParseTuneJob(const std::string& text, const fs::path& origin) {
     }
   }
   if (const toml::table* s = Table(root, "synthetic", origin)) {
-    CheckKeys(*s, {"optimum", "noise_sd", "evaluation_delay_s"}, origin, "synthetic");
+    CheckKeys(*s, {"optimum", "noise_sd", "noise_correlation", "evaluation_delay_s"}, origin,
+              "synthetic");
     Get(*s, "noise_sd", &job.synthetic_noise_sd, origin, "synthetic.");
+    Get(*s, "noise_correlation", &job.synthetic_noise_correlation, origin, "synthetic.");
+    if (!(job.synthetic_noise_correlation >= 0 && job.synthetic_noise_correlation <= 10)) {
+      throw InputError(Where(origin, "synthetic.noise_correlation") +
+                       ": must be in [0, 10] (fraction of each range; 0: independent noise)");
+    }
     Get(*s, "evaluation_delay_s", &job.synthetic_delay_s, origin, "synthetic.");
     if (!(job.synthetic_delay_s >= 0 && job.synthetic_delay_s <= 60)) {
       throw InputError(Where(origin, "synthetic.evaluation_delay_s") + ": must be in [0, 60] s");
@@ -636,6 +642,7 @@ json RunSyntheticJob(const TuneJob& job, const TuneRunOptions& opt) {
     so.curvature.push_back(3.0);
   }
   so.noise_sd = job.synthetic_noise_sd;
+  so.noise_correlation = job.synthetic_noise_correlation;
   const CostFunction bowl = MakeSyntheticCost(so);
   const double delay_s = job.synthetic_delay_s;
   const CostFunction cost = [bowl, delay_s](const std::vector<double>& x,

@@ -22,8 +22,9 @@
 //   [search]    initial_radius, min_radius          (trust region, as fractions
 //               of each variable's range; defaults 0.25, 0.01)
 //   [logged]    sessions = [dirs…]                  (source = logged)
-//   [synthetic] optimum = […], noise_sd, evaluation_delay_s  (source = synthetic:
-//               a noisy bowl with a known optimum, for checks and demos)
+//   [synthetic] optimum = […], noise_sd, noise_correlation, evaluation_delay_s
+//               (source = synthetic: a noisy bowl with a known optimum, for checks
+//               and demos; noise_correlation > 0: smooth noise, synthetic_cost.h)
 //
 // Paths in the job are relative to the job file's directory.
 #pragma once
@@ -76,6 +77,7 @@ struct TuneJob {
   std::vector<std::filesystem::path> logged_sessions;
   std::vector<double> synthetic_optimum;
   double synthetic_noise_sd = 0.0;
+  double synthetic_noise_correlation = 0.0;  // fraction of the range; 0: independent
   double synthetic_delay_s = 0.0;   // makes each evaluation take this long
   // How each rollout's (or logged trial's) CoM velocity is time-normalised
   // before its Lyapunov exponents.

@@ -68,6 +68,64 @@ TEST(TrustRegionTest, NeverAsksAPointTwice) {
   EXPECT_LE(RangeError(space, r.x, space.upper), kRangeTolerance);
 }
 
+// A point within 1e-3 (scaled) of an earlier one costs a rollout and, with
+// common random numbers, tells nothing new; Ipopt often returns points just
+// inside a box corner already asked. At the walker's noise (σ 0.05 on a bowl
+// that rises ~1 over the range) the search used to spend 5-13 of 40
+// evaluations so.
+TEST(TrustRegionTest, NeverAsksAPointNearAnEarlierOne) {
+  const ParameterSpace space = AdmittanceSpace();
+  const CostFunction cost = MakeSyntheticCost(NoisyBowl(space, 0.05));
+  TrustRegionOptions options;
+  options.max_evaluations = kEvaluationBudget;
+  for (uint64_t seed : {11u, 21u, 31u}) {
+    EvaluationStore store;
+    const TrustRegionResult r = MinimizeNoisyCost(space, cost, {seed}, {}, options, &store);
+    for (size_t i = 0; i < r.evaluations.size(); ++i) {
+      for (size_t j = i + 1; j < r.evaluations.size(); ++j) {
+        EXPECT_GE(RangeError(space, r.evaluations[i].x, r.evaluations[j].x), 1e-3)
+            << "seed " << seed << ": evaluations " << i << " and " << j;
+      }
+    }
+  }
+}
+
+// The first design is the centre and the 2n axial points; corner points
+// (2^n more) took 15 of a budget of 20 with three variables, leaving the
+// search two iterations.
+TEST(TrustRegionTest, FirstDesignLeavesMostOfASmallBudgetToTheSearch) {
+  const ParameterSpace space = AdmittanceSpace();
+  const CostFunction cost = MakeSyntheticCost(NoisyBowl(space, kNoiseSd));
+  TrustRegionOptions options;
+  options.max_evaluations = 20;
+  EvaluationStore store;
+  const TrustRegionResult r = MinimizeNoisyCost(space, cost, {11}, {}, options, &store);
+  ASSERT_EQ(r.evaluations.size(), 20u);
+  EXPECT_GE(r.iterations.size(), 5u);
+  // The 1 + 2n design differs from the start in one variable at a time.
+  for (size_t k = 1; k < 7; ++k) {
+    int moved = 0;
+    for (size_t i = 0; i < 3; ++i) moved += r.evaluations[k].x[i] != r.evaluations[0].x[i];
+    EXPECT_EQ(moved, 1) << "design point " << k;
+  }
+}
+
+// A noise-free bowl: the radius reaches min_radius well inside the budget,
+// and the stop reason says that the budget, not convergence, ended the run.
+TEST(TrustRegionTest, StopReasonNamesTheBudgetWhenTheBudgetIsSpent) {
+  const ParameterSpace space = AdmittanceSpace();
+  TrustRegionOptions options;
+  options.max_evaluations = 60;
+  const TrustRegionResult r = MinimizeNoisyCost(
+      space, MakeSyntheticCost(NoisyBowl(space, 0.0)), {1}, {}, options, nullptr);
+  ASSERT_EQ(r.evaluations.size(), 60u);
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.stop_reason.rfind("evaluation budget reached; trust radius at min_radius since "
+                                "evaluation ", 0),
+            0u)
+      << r.stop_reason;
+}
+
 // A walker that falls returns the fall penalty, a cliff rather than a high
 // point of a smooth cost. Here every K_d above 19.5 N·m/deg (1.2 above the
 // optimum) "falls": cost 100 and marked infeasible. Fitted through, the

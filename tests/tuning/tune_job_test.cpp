@@ -152,7 +152,8 @@ TEST(TuneJobTest, SyntheticJobFindsTheKnownOptimum) {
 TEST(TuneJobTest, InitialRadiusSetsTheFirstDesignsSpan) {
   for (const double radius : {0.25, 0.5}) {
     std::string text = kSyntheticJob;
-    text.replace(text.find("evaluations = 40"), 16, "evaluations = 15");
+    // The first design: the start and the 2n axial points.
+    text.replace(text.find("evaluations = 40"), 16, "evaluations = 7");
     text += "\n[search]\ninitial_radius = " + std::to_string(radius) + "\n";
     const TuneJob job = ParseTuneJob(text, "job.toml");
     const fs::path out = fs::temp_directory_path() / "ankletune_tune_radius";
@@ -277,7 +278,7 @@ TEST(TuneJobTest, SearchStaysOffTheSettingsThatFall) {
   const nlohmann::json r = RunFallingJob("ankletune_tune_falling", false);
   const auto& run = r["runs"][0];
   const double k_d = run["optimum"]["K_d_nm_per_deg"].get<double>();
-  EXPECT_LE(k_d, 21.0);
+  EXPECT_LE(k_d, 21.0) << run["history"].dump() << run["stop_reason"];
   EXPECT_GT(k_d, 19.0);  // the cost falls all the way to the cliff
   EXPECT_EQ(run["tuned_falls_on_fresh_seeds"].get<int>(), 0);
   EXPECT_NO_THROW(ThrowIfTunedSetFell(r));
@@ -412,6 +413,19 @@ TEST(StabilityCostTest, LambdaTermsAreRelativeToTheBaselineWithAFloor) {
   GaitMetrics mos_ref{{"mos_ml_left_mm", 20.0}, {"mos_ml_right_mm", 20.0}};
   GaitMetrics mos{{"mos_ml_left_mm", 15.0}, {"mos_ml_right_mm", 30.0}};
   EXPECT_DOUBLE_EQ(StabilityCost(mos, mos_ref, w, 15.0, {}, {}), 0.25);
+}
+
+// Smooth synthetic noise: the key is read, and a negative correlation is
+// refused naming the key and the allowed range.
+TEST(TuneJobTest, SyntheticNoiseCorrelationIsReadAndChecked) {
+  std::string text = kSyntheticJob;
+  text += "noise_correlation = 0.2\n";
+  EXPECT_EQ(ParseTuneJob(text, "job.toml").synthetic_noise_correlation, 0.2);
+  text = kSyntheticJob;
+  text += "noise_correlation = -0.1\n";
+  const std::string error = ErrorOf(text);
+  EXPECT_NE(error.find("synthetic.noise_correlation"), std::string::npos) << error;
+  EXPECT_NE(error.find("[0, 10]"), std::string::npos) << error;
 }
 
 }  // namespace
