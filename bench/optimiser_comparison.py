@@ -61,7 +61,14 @@ def collect(args):
         # The peers' runs do not depend on the search: reuse them, run the search only.
         with open(args.peers_from) as f:
             peers = [json.loads(line) for line in f]
-        return [r for r in peers if r["optimiser"] != "trust_region"] + run_search(args)
+        budgets = {int(b) for b in args.budgets.split(",")}
+        noises = set(args.noise.split(","))
+        peers = [r for r in peers if r["optimiser"] != "trust_region" and r["stream"] < args.streams
+                 and r["budget"] in budgets and r["noise"] in noises]
+        if args.search_from:
+            with open(args.search_from) as f:
+                return peers + [json.loads(line) for line in f]
+        return peers + run_search(args)
     exe = f"{args.build}/bench/tuning_optimiser_comparison_bench"
     extra = ["--sd", str(args.sd), "--correlation", str(args.correlation)]
     common = ["--streams", str(args.streams), "--budgets", args.budgets, "--noise", args.noise] + extra
@@ -106,6 +113,8 @@ def table(rows, args):
     summary = []
     for pr in PROBLEMS:
         for nz in args.noise.split(","):
+            if not any(k[0] == pr and k[1] == nz for k in by):
+                continue
             for b in budgets:
                 cells, med = [], {}
                 for o in opts:
@@ -147,6 +156,8 @@ def main():
     ap.add_argument("--rows", help="also write every run as JSON lines here")
     ap.add_argument("--peers-from", help="take the peers' runs from these JSON lines (an earlier --rows) "
                     "and run only the search")
+    ap.add_argument("--search-from", help="with --peers-from: the search's runs too, from these JSON "
+                    "lines (the bench program's `run --optimisers trust_region` output)")
     ap.add_argument("--write", help="BENCHMARKS.md to update between the markers")
     args = ap.parse_args()
     rows = collect(args)

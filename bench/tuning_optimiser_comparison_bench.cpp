@@ -9,7 +9,7 @@
 //
 //   tuning_optimiser_comparison_bench run [--streams 20] [--budgets 20,40,80]
 //       [--optimisers trust_region,bobyqa,cobyla,sbplx,crs2] [--noise hash,smooth]
-//       [--sd 0.05] [--correlation 0.2] [--shard i/m]          → JSON lines on stdout
+//       [--sd 0.05] [--correlation 0.2] [--problems valley2,…] [--shard i/m]  → JSON lines
 //   tuning_optimiser_comparison_bench serve PROBLEM NOISE STREAM BUDGET [--sd] [--correlation]
 //       a line protocol for an optimiser in another process (bench/optimiser_comparison.py):
 //       first line out: {"n", "start", "budget"} (unit box [0, 1]^n); then per line in
@@ -47,6 +47,7 @@ struct Setup {
   std::vector<int> budgets{20, 40, 80};
   std::vector<std::string> optimisers{"trust_region", "bobyqa", "cobyla", "sbplx", "crs2"};
   std::vector<std::string> noises{"hash", "smooth"};
+  std::vector<std::string> problems;  // empty: all
   double sd = 0.05;
   double correlation = 0.2;
   // Ipopt's linear solver (MUMPS) is not thread-safe: parallel runs are
@@ -200,6 +201,10 @@ int Run(const Setup& s) {
   };
   std::vector<Job> jobs;
   for (const auto& p : problems) {
+    if (!s.problems.empty() &&
+        std::find(s.problems.begin(), s.problems.end(), p.name) == s.problems.end()) {
+      continue;
+    }
     for (const auto& noise : s.noises) {
       for (int budget : s.budgets) {
         for (const auto& o : s.optimisers) {
@@ -273,6 +278,7 @@ int main(int argc, char** argv) {
       else if (a == "--budgets") { s.budgets.clear(); for (auto& b : Split(value())) s.budgets.push_back(std::stoi(b)); }
       else if (a == "--optimisers") s.optimisers = Split(value());
       else if (a == "--noise") s.noises = Split(value());
+      else if (a == "--problems") s.problems = Split(value());
       else if (a == "--sd") s.sd = std::stod(value());
       else if (a == "--correlation") s.correlation = std::stod(value());
       else if (a == "--shard") {
