@@ -533,6 +533,7 @@ RolloutFunction JobRollout(const TuneJob& job, const RolloutFunction& simulated)
     so.curvature.push_back(3.0);
   }
   so.noise_sd = job.synthetic_noise_sd;
+  so.noise_correlation = job.synthetic_noise_correlation;
   const CostFunction bowl = MakeSyntheticCost(so);
   return [bowl, job](const ControllerSetting& s, const std::string&, uint64_t seed) {
     if (job.synthetic_delay_s > 0) {

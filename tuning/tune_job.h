@@ -33,9 +33,10 @@
 //               seeds, up to adaptive_seeds_max; history[].metrics records
 //               seeds_used and cost_se). Off unless both are given.
 //   [logged]    sessions = [dirs…]                  (source = logged)
-//   [synthetic] optimum = […], noise_sd, evaluation_delay_s  (source = synthetic:
-//               a noisy bowl with a known optimum, for checks and demos; the
-//               delay is per rollout, i.e. per seed)
+//   [synthetic] optimum = […], noise_sd, noise_correlation, evaluation_delay_s
+//               (source = synthetic: a noisy bowl with a known optimum, for checks
+//               and demos; noise_correlation > 0: smooth noise, synthetic_cost.h;
+//               the delay is per rollout, i.e. per seed)
 //
 // Paths in the job are relative to the job file's directory.
 #pragma once
@@ -89,6 +90,7 @@ struct TuneJob {
   std::vector<std::filesystem::path> logged_sessions;
   std::vector<double> synthetic_optimum;
   double synthetic_noise_sd = 0.0;
+  double synthetic_noise_correlation = 0.0;  // fraction of the range; 0: independent
   double synthetic_delay_s = 0.0;   // makes each evaluation take this long
   // How each rollout's (or logged trial's) CoM velocity is time-normalised
   // before its Lyapunov exponents.
