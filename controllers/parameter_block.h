@@ -77,6 +77,13 @@ static_assert(offsetof(ParameterBlock, crc32) == 116 + 3 * sizeof(Lut2d) + sizeo
 static_assert(sizeof(ParameterBlock) == offsetof(ParameterBlock, crc32) + 4,
               "no tail padding");
 inline constexpr size_t kParameterBlockSize = sizeof(ParameterBlock);
+// A parameter image file (`ankletune export --format bin`) is the block
+// followed by a 16-byte firmware-compatibility trailer: "ATFC", the lowest
+// and highest firmware version the set is meant for, and the CRC-32 of every
+// byte before it (deploy/parameter_set.h). A loader that needs only the
+// block reads the first kParameterBlockSize bytes.
+inline constexpr size_t kParameterImageTrailerSize = 16;
+inline constexpr uint32_t kParameterImageTrailerMagic = 0x43465441u;  // "ATFC"
 #if defined(__BYTE_ORDER__) && defined(__ORDER_LITTLE_ENDIAN__)
 static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
               "the parameter block is defined little-endian");

@@ -104,6 +104,7 @@ bool CanHostOptions::IsValid(std::string* error) const {
                 " outside 1..block_segments");
   }
   if (response_timeout_us <= 0 || commit_timeout_us <= 0) return fail("timeouts must be > 0");
+  if (silence_tolerance_us < 0) return fail("silence tolerance must be >= 0");
   if (command_retries < 1 || max_transfers < 1) return fail("retries must be >= 1");
   if (firmware_min > firmware_max) return fail("firmware_min > firmware_max");
   return true;
@@ -141,7 +142,12 @@ std::optional<CanFrame> CanHost::ReceiveResponse(int64_t timeout_us) {
 
 std::optional<CanFrame> CanHost::Exchange(const CanFrame& request,
                                           const std::function<bool(const CanFrame&)>& accept) {
-  for (int attempt = 0; attempt < options_.command_retries; ++attempt) {
+  const int64_t start = transport_->NowUs();
+  for (int attempt = 0;; ++attempt) {
+    if (attempt >= options_.command_retries &&
+        transport_->NowUs() - start >= options_.silence_tolerance_us) {
+      break;
+    }
     Send(request);
     const int64_t deadline = transport_->NowUs() + options_.response_timeout_us;
     for (;;) {
@@ -163,9 +169,10 @@ uint32_t CanHost::ReadValue(uint8_t selector, uint8_t* flags, uint8_t* slot) {
                                                 r.data[1] == selector;
                                        });
   if (!f) {
-    throw NoAnswerError("no answer from " + NodeName() + " (READ, " +
+    throw NoAnswerError("no answer from " + NodeName() + " (READ, at least " +
                         std::to_string(options_.command_retries) + " attempts of " +
-                        std::to_string(options_.response_timeout_us / 1000) + " ms)");
+                        std::to_string(options_.response_timeout_us / 1000) + " ms over " +
+                        std::to_string(options_.silence_tolerance_us / 1000) + " ms)");
   }
   if (flags) *flags = f->data[2];
   if (slot) *slot = f->data[3];
@@ -361,6 +368,8 @@ CanHost::Outcome CanHost::CommitAndWait(bool rollback, uint32_t crc, uint32_t ge
   auto send_commit = [&]() -> Outcome {
     for (int i = 0; i < 4; ++i) {
       const CanFrame req = rollback ? c::MakeRollback(node, fd, crc) : c::MakeCommit(node, fd, crc);
+      commit_sent_ = true;
+      result->commit_sent = true;
       std::optional<CanFrame> r = Exchange(req, [&](const CanFrame& f) {
         return (IsCommand(f, c::CanCommand::kCommitAck) && c::GetU32(f.data + 4) == crc) ||
                IsAbortWith(f, rollback ? c::CanCommand::kRollback : c::CanCommand::kCommit, 0,
@@ -384,13 +393,20 @@ CanHost::Outcome CanHost::CommitAndWait(bool rollback, uint32_t crc, uint32_t ge
   for (;;) {
     // Cheap poll (one READ); the full, agreed status only once it looks done.
     uint8_t flags = 0;
-    const uint32_t active =
-        ReadValue(static_cast<uint8_t>(c::CanReadSelector::kActiveCrc), &flags, nullptr);
     DeviceStatus s;
-    s.flags = flags;
-    if (active == crc) {
-      s = ReadStatus();
-      if (s.active_crc32 == crc && s.active_generation == generation) return Outcome::kOk;
+    try {
+      const uint32_t active =
+          ReadValue(static_cast<uint8_t>(c::CanReadSelector::kActiveCrc), &flags, nullptr);
+      s.flags = flags;
+      if (active == crc) {
+        s = ReadStatus();
+        if (s.active_crc32 == crc && s.active_generation == generation) return Outcome::kOk;
+      }
+    } catch (const NoAnswerError& e) {
+      // The device has the COMMIT and may apply it at its next safe instant:
+      // only a read-back can tell.
+      result->message = std::string("after COMMIT, ") + e.what();
+      return Outcome::kNoAnswer;
     }
     if (transport_->NowUs() > deadline) {
       result->message = "no safe instant within " +
@@ -422,6 +438,7 @@ void CanHost::FinishWithReadBack(uint32_t crc, uint32_t generation, PushResult* 
       s = ReadStatus();
     }
     result->after = s;
+    result->after_known = true;
     if (s.commit_pending()) {
       result->verdict = PushVerdict::kUnknown;
       result->message += "; a commit is still pending on the device";
@@ -430,8 +447,9 @@ void CanHost::FinishWithReadBack(uint32_t crc, uint32_t generation, PushResult* 
                             ? PushVerdict::kApplied
                             : PushVerdict::kNotApplied;
     }
-  } catch (const NoAnswerError& e) {
-    result->verdict = PushVerdict::kUnknown;
+  } catch (const std::exception& e) {  // NoAnswerError, TransportError (bus off, link down)
+    // Without COMMIT the device cannot have changed its active set.
+    result->verdict = commit_sent_ ? PushVerdict::kUnknown : PushVerdict::kNotApplied;
     result->message += std::string(result->message.empty() ? "" : "; ") +
                        "read-back failed: " + e.what();
   }
@@ -450,9 +468,12 @@ PushResult CanHost::Push(const std::vector<uint8_t>& image, uint16_t schema_id,
     throw std::invalid_argument("CanHost::Push: the image does not end with its own CRC-32 seal");
   }
   const uint32_t crc = c::CanImageId(image.data(), static_cast<uint32_t>(image.size()));
+  result.pushed_crc32 = crc;
+  result.pushed_generation = generation;
+  commit_sent_ = false;
   try {
     result.before = ReadStatus();
-  } catch (const NoAnswerError& e) {
+  } catch (const std::exception& e) {  // NoAnswerError, TransportError
     result.verdict = PushVerdict::kNotApplied;
     result.message = e.what();
     result.frames_sent = frames_sent_;
@@ -465,6 +486,7 @@ PushResult CanHost::Push(const std::vector<uint8_t>& image, uint16_t schema_id,
   if (result.before.active_crc32 == crc && result.before.active_generation == generation) {
     result.verdict = PushVerdict::kApplied;
     result.after = result.before;
+    result.after_known = true;
     result.message = "already active on " + NodeName();
     return result;
   }
@@ -475,19 +497,27 @@ PushResult CanHost::Push(const std::vector<uint8_t>& image, uint16_t schema_id,
   std::copy(image.begin(), image.end(), stream.begin() + c::kCanEnvelopeBytes);
 
   Outcome o = Outcome::kRetry;
-  for (int t = 1; t <= options_.max_transfers && o == Outcome::kRetry; ++t) {
-    result.transfers = t;
-    o = Transfer(stream, crc, t, &result);
-  }
-  if (o == Outcome::kOk) {
-    o = CommitAndWait(false, crc, generation, &result);
-  } else if (o == Outcome::kRetry) {
-    result.message = "transfer failed after " + std::to_string(result.transfers) +
-                     " attempts; last: " + result.message;
+  try {
+    for (int t = 1; t <= options_.max_transfers && o == Outcome::kRetry; ++t) {
+      result.transfers = t;
+      o = Transfer(stream, crc, t, &result);
+    }
+    if (o == Outcome::kOk) {
+      o = CommitAndWait(false, crc, generation, &result);
+    } else if (o == Outcome::kRetry) {
+      result.message = "transfer failed after " + std::to_string(result.transfers) +
+                       " attempts; last: " + result.message;
+    }
+  } catch (const TransportError& e) {
+    o = Outcome::kNoAnswer;
+    result.message = std::string("bus failed: ") + e.what();
   }
   if (o == Outcome::kOk) result.message.clear();
   FinishWithReadBack(crc, generation, &result);
-  if (result.verdict == PushVerdict::kApplied && result.message.empty()) {
+  if (result.verdict == PushVerdict::kApplied) {
+    // The read-back is the verdict: a trouble on the way (a lost
+    // COMMIT_ACK) stays a note beside the applied line.
+    result.note = result.message;
     result.message = "applied on " + NodeName() + ": CRC " + Hex32(crc) + ", generation " +
                      std::to_string(generation);
   }
@@ -496,9 +526,10 @@ PushResult CanHost::Push(const std::vector<uint8_t>& image, uint16_t schema_id,
 
 PushResult CanHost::Rollback() {
   PushResult result;
+  commit_sent_ = false;
   try {
     result.before = ReadStatus();
-  } catch (const NoAnswerError& e) {
+  } catch (const std::exception& e) {  // NoAnswerError, TransportError
     result.verdict = PushVerdict::kNotApplied;
     result.message = e.what();
     return result;
@@ -520,10 +551,18 @@ PushResult CanHost::Rollback() {
   }
   const uint32_t crc = result.before.previous_crc32;
   const uint32_t generation = result.before.previous_generation;
-  const Outcome o = CommitAndWait(true, crc, generation, &result);
+  result.pushed_crc32 = crc;
+  result.pushed_generation = generation;
+  Outcome o = Outcome::kNoAnswer;
+  try {
+    o = CommitAndWait(true, crc, generation, &result);
+  } catch (const TransportError& e) {
+    result.message = std::string("bus failed: ") + e.what();
+  }
   if (o == Outcome::kOk) result.message.clear();
   FinishWithReadBack(crc, generation, &result);
-  if (result.verdict == PushVerdict::kApplied && result.message.empty()) {
+  if (result.verdict == PushVerdict::kApplied) {
+    result.note = result.message;
     result.message = "restored previous set on " + NodeName() + ": CRC " + Hex32(crc) +
                      ", generation " + std::to_string(generation);
   }

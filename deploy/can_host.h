@@ -9,7 +9,12 @@
 // device applies it at a safe instant, the host polls until it has, or
 // cancels after commit_timeout_us); finally read the active set back. The
 // verdict comes only from that read-back (every value read twice and agreed
-// on, no commit left pending), so it describes what the device holds.
+// on, no commit left pending), so it describes what the device holds. When
+// the read-back fails, the verdict is "not applied" if COMMIT was never
+// sent (a device applies nothing without it) and "unknown" once it was.
+// A command is repeated every response_timeout_us until it is answered, at
+// least command_retries times and for at least silence_tolerance_us: a
+// bus outage shorter than that is ridden out.
 // Transient failures (timeouts, CRC errors, a device reset) restart the
 // transfer up to max_transfers times; refusals (schema, firmware range,
 // validator, size) end the push at once with the device's reason.
@@ -45,6 +50,7 @@ struct CanHostOptions {
   int first_block_segments = 32;            // start length; adapts within [4, block_segments]
   int64_t response_timeout_us = 20'000;     // per command attempt
   int command_retries = 12;                 // attempts per command before giving up
+  int64_t silence_tolerance_us = 2'000'000; // ... and silence ridden out before that
   int max_transfers = 6;                    // complete restarts of a push
   int64_t commit_timeout_us = 10'000'000;   // waiting for a safe instant
   uint32_t firmware_min = 0;                // envelope compatibility range
@@ -68,16 +74,21 @@ struct DeviceStatus {
 enum class PushVerdict {
   kApplied,     // the device's active set is the one pushed
   kNotApplied,  // the device kept the set it had
-  kUnknown,     // the device could not be read back
+  kUnknown,     // the device could not be read back after COMMIT
 };
 
 struct PushResult {
   PushVerdict verdict = PushVerdict::kUnknown;
   std::string message;          // what happened, for people
+  std::string note;             // a trouble the verdict survived (e.g. a lost COMMIT_ACK)
+  bool commit_sent = false;     // COMMIT (or ROLLBACK) went out at least once
   uint32_t abort_code = 0;      // last device abort code (0 if none)
   bool refused = false;         // the device refused the set (not retried)
+  uint32_t pushed_crc32 = 0;    // the set this push (or rollback) makes active
+  uint32_t pushed_generation = 0;
   DeviceStatus before;
   DeviceStatus after;
+  bool after_known = false;     // `after` was read back (twice, agreed)
   int transfers = 0;
   uint64_t frames_sent = 0;
   uint64_t frames_received = 0;
@@ -117,6 +128,7 @@ class CanHost {
   CanTransport* transport_;
   CanHostOptions options_;
   uint8_t token_ = 0;
+  bool commit_sent_ = false;
   uint32_t unconfirmed_refusal_ = 0;  // INITIATE-stage refusal seen once
   uint64_t frames_sent_ = 0;
   uint64_t frames_received_ = 0;

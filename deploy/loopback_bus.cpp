@@ -2,8 +2,13 @@
 #include "deploy/loopback_bus.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdlib>
 #include <limits>
 #include <stdexcept>
+
+#include "controllers/can_protocol.h"
+#include "datasets/input_error.h"
 
 namespace ankletune::deploy {
 namespace {
@@ -24,7 +29,77 @@ bool LoopbackFaults::IsValid(std::string* error) const {
     if (error) *error = "fault delays must be >= 0 us";
     return false;
   }
+  if (outage_start_us < 0 || (outage_duration_us < 0 && outage_duration_us != kForever)) {
+    if (error) *error = "outage start must be >= 0 us and its duration >= 0 us or for ever";
+    return false;
+  }
   return true;
+}
+
+FaultSpec ParseFaultSpec(const std::string& text) {
+  FaultSpec spec;
+  const std::string allowed =
+      "drop, duplicate, corrupt, reorder, delay, reset (probabilities in [0, 1]), seed "
+      "(integer >= 0), outage=START+DURATION (START ms or 'commit', DURATION ms or 'forever')";
+  auto fail = [&](const std::string& pair, const std::string& why) -> void {
+    throw datasets::InputError("--faults '" + text + "': '" + pair + "': " + why +
+                               "; expected comma-separated key=value pairs: " + allowed);
+  };
+  auto number = [&](const std::string& pair, const std::string& v, double lo, double hi) {
+    char* end = nullptr;
+    errno = 0;
+    const double d = std::strtod(v.c_str(), &end);
+    if (v.empty() || end != v.c_str() + v.size() || errno != 0 || !(d >= lo && d <= hi)) {
+      fail(pair, "'" + v + "' is not a number in [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "]");
+    }
+    return d;
+  };
+  if (text.empty()) fail("", "empty");
+  size_t at = 0;
+  while (at <= text.size()) {
+    const size_t comma = std::min(text.find(',', at), text.size());
+    const std::string pair = text.substr(at, comma - at);
+    at = comma + 1;
+    const size_t eq = pair.find('=');
+    if (eq == std::string::npos) fail(pair, "no '='");
+    const std::string key = pair.substr(0, eq);
+    const std::string value = pair.substr(eq + 1);
+    LoopbackFaults& f = spec.faults;
+    if (key == "drop") {
+      f.drop = number(pair, value, 0, 1);
+    } else if (key == "duplicate") {
+      f.duplicate = number(pair, value, 0, 1);
+    } else if (key == "corrupt") {
+      f.corrupt = number(pair, value, 0, 1);
+    } else if (key == "reorder") {
+      f.reorder = number(pair, value, 0, 1);
+    } else if (key == "delay") {
+      f.delay = number(pair, value, 0, 1);
+    } else if (key == "reset") {
+      f.device_reset = number(pair, value, 0, 1);
+    } else if (key == "seed") {
+      const double d = number(pair, value, 0, 9007199254740992.0);
+      if (d != static_cast<double>(static_cast<uint64_t>(d))) fail(pair, "not an integer");
+      spec.seed = static_cast<uint64_t>(d);
+    } else if (key == "outage") {
+      const size_t plus = value.find('+');
+      if (plus == std::string::npos) fail(pair, "expected START+DURATION");
+      const std::string start = value.substr(0, plus);
+      const std::string duration = value.substr(plus + 1);
+      if (start == "commit") {
+        f.outage_after_commit = true;
+      } else {
+        f.outage_start_us = static_cast<int64_t>(number(pair, start, 0, 1e9) * 1000.0);
+      }
+      f.outage_duration_us = duration == "forever"
+                                 ? LoopbackFaults::kForever
+                                 : static_cast<int64_t>(number(pair, duration, 0, 1e9) * 1000.0);
+    } else {
+      fail(pair, "unknown key '" + key + "'");
+    }
+  }
+  return spec;
 }
 
 bool LoopbackOptions::IsValid(std::string* error) const {
@@ -49,6 +124,15 @@ LoopbackBus::LoopbackBus(controllers::CanReceiver* device, const LoopbackOptions
 
 bool LoopbackBus::Chance(double p) { return p > 0.0 && uniform_(rng_) < p; }
 
+bool LoopbackBus::InOutage(int64_t at_ns) const {
+  const LoopbackFaults& f = options_.faults;
+  if (f.outage_duration_us == 0) return false;
+  const int64_t start_ns = f.outage_after_commit ? outage_start_ns_ : f.outage_start_us * 1000;
+  if (start_ns < 0 || at_ns < start_ns) return false;
+  return f.outage_duration_us == LoopbackFaults::kForever ||
+         at_ns < start_ns + f.outage_duration_us * 1000;
+}
+
 void LoopbackBus::DrainDevice() {
   CanFrame f;
   while (device_->PopTx(&f)) {
@@ -66,6 +150,12 @@ void LoopbackBus::Deliver(const Delivery& d) {
     ++stats_.device_resets;
   }
   device_->HandleFrame(d.frame, static_cast<uint32_t>(now_ns_ / 1'000'000));
+  const bool command = d.frame.id > controllers::kCanCommandIdBase &&
+                       d.frame.id <= controllers::kCanCommandIdBase + controllers::kCanMaxNode;
+  if (options_.faults.outage_after_commit && outage_start_ns_ < 0 && command && d.frame.len > 0 &&
+      d.frame.data[0] == static_cast<uint8_t>(controllers::CanCommand::kCommit)) {
+    outage_start_ns_ = now_ns_;
+  }
   DrainDevice();
 }
 
@@ -84,6 +174,10 @@ void LoopbackBus::Transmit(size_t index, int64_t start_ns) {
   if (!p.from_device && p.faults_allowed) ++host_sent_;
   const LoopbackFaults& f = options_.faults;
   int64_t at_ns = end_ns;
+  if (InOutage(start_ns)) {
+    ++stats_.lost_in_outage;
+    return;
+  }
   if (p.faults_allowed) {
     if (Chance(f.drop)) {
       ++stats_.dropped;

@@ -16,7 +16,10 @@
 // corrupt (one data bit flipped and still delivered, i.e. an error the
 // bus CRC-15 would normally catch: the protocol's CRC-32 must), reorder
 // (delivered after the next few frames), delay (delivered delay_us late),
-// device_reset (the device power-cycles just before handling a frame).
+// device_reset (the device power-cycles just before handling a frame);
+// and one outage: from a simulated instant (or from the moment the first
+// COMMIT has reached the device) for a while (or for ever) the bus carries
+// nothing, in either direction.
 #pragma once
 
 #include <cstdint>
@@ -42,9 +45,28 @@ struct LoopbackFaults {
   double device_reset = 0.0;  // per frame delivered to the device
   int64_t reorder_us = 400;   // late by this much (a few frame times)
   int64_t delay_us = 5000;
+  // Outage: none when outage_duration_us == 0; kForever never ends.
+  static constexpr int64_t kForever = -1;
+  int64_t outage_start_us = 0;
+  bool outage_after_commit = false;  // start when the first COMMIT has arrived
+  int64_t outage_duration_us = 0;
 
   bool IsValid(std::string* error) const;
 };
+
+// Loopback faults and seed as the command line gives them (`push --iface
+// sim --faults ...`): comma-separated key=value pairs,
+//   drop, duplicate, corrupt, reorder, delay, reset   probabilities in [0, 1]
+//   seed                                              integer >= 0
+//   outage=START+DURATION  START in ms of simulated time or "commit",
+//                          DURATION in ms or "forever"
+// e.g. "drop=0.1,corrupt=0.01,seed=7" or "outage=commit+forever".
+// Throws datasets::InputError naming the pair, the value and what is allowed.
+struct FaultSpec {
+  LoopbackFaults faults;
+  uint64_t seed = 1;
+};
+FaultSpec ParseFaultSpec(const std::string& text);
 
 struct LoopbackOptions {
   CanBitTiming timing;
@@ -66,6 +88,7 @@ struct LoopbackStats {
   uint64_t reordered = 0;
   uint64_t delayed = 0;
   uint64_t device_resets = 0;
+  uint64_t lost_in_outage = 0;
   int64_t busy_ns = 0;  // time the bus carried a frame
 };
 
@@ -105,6 +128,7 @@ class LoopbackBus final : public CanTransport {
   void Deliver(const Delivery& d);
   void DrainDevice();
   bool Chance(double p);
+  bool InOutage(int64_t at_ns) const;
 
   controllers::CanReceiver* device_;
   LoopbackOptions options_;
@@ -117,6 +141,7 @@ class LoopbackBus final : public CanTransport {
   std::multimap<int64_t, Delivery> in_flight_;  // by delivery time
   std::deque<CanFrame> host_rx_;
   uint64_t host_sent_ = 0;  // host frames that have left the bus
+  int64_t outage_start_ns_ = -1;  // once known
   std::function<void(int64_t)> on_poll_;
   LoopbackStats stats_;
 };

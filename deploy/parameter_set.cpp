@@ -14,6 +14,7 @@
 #include "datasets/input_error.h"
 #include "datasets/json_text.h"
 #include "datasets/units.h"
+#include "deploy/header_constants.h"
 #include "deploy/parameter_fields.h"
 
 namespace ankletune::deploy {
@@ -103,21 +104,6 @@ std::string FaultDetail(const c::ParameterBlock& b, c::ParameterFault fault) {
   }
 }
 
-// Line and column of a 1-based byte position.
-std::string Where(const std::string& text, size_t byte) {
-  size_t line = 1;
-  size_t col = 1;
-  for (size_t i = 0; i + 1 < byte && i < text.size(); ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      col = 1;
-    } else {
-      ++col;
-    }
-  }
-  return std::to_string(line) + ":" + std::to_string(col);
-}
-
 class Reader {
  public:
   explicit Reader(std::string where) : where_(std::move(where)) {}
@@ -192,26 +178,6 @@ c::LutAxis ReadAxis(const Reader& rd, const json& table, const char* key, const 
   if (axis.count < 2) rd.Fail(p + "count", std::to_string(axis.count) + ", expected 2.." +
                                                 std::to_string(c::kLutMaxNodes));
   return axis;
-}
-
-std::string CppFloat(float v) {
-  std::string s = FormatNumber(static_cast<double>(v));
-  if (s.find_first_of(".e") == std::string::npos) s += ".0";
-  return s + "f";
-}
-
-std::string Identifier(const std::string& name) {
-  std::string out;
-  bool upper = true;
-  for (char ch : name) {
-    if (ch == '_') {
-      upper = true;
-      continue;
-    }
-    out += upper ? static_cast<char>(std::toupper(static_cast<unsigned char>(ch))) : ch;
-    upper = false;
-  }
-  return out;
 }
 
 json ProvenanceJson(const ParameterSet& set) {
@@ -444,21 +410,68 @@ ParameterSet ParseParameterJson(const std::string& text, const std::string& wher
   return set;
 }
 
+namespace {
+
+// The trailer after the block in a binary image (controllers/parameter_block.h).
+void PutU32(std::string* out, uint32_t v) {
+  for (int i = 0; i < 4; ++i) out->push_back(static_cast<char>((v >> (8 * i)) & 0xFFu));
+}
+uint32_t GetU32(const std::string& bytes, size_t at) {
+  uint32_t v = 0;
+  for (int i = 0; i < 4; ++i) {
+    v |= static_cast<uint32_t>(static_cast<uint8_t>(bytes[at + static_cast<size_t>(i)])) << (8 * i);
+  }
+  return v;
+}
+
+// Exactly one ParameterBlock's bytes, validated.
+ParameterSet ParseBlockBytes(const std::string& bytes, const std::string& where) {
+  ParameterSet set;
+  std::memcpy(&set.block, bytes.data(), sizeof set.block);
+  ValidateParameterSet(set, where);
+  return set;
+}
+
+}  // namespace
+
 std::string FormatParameterBinary(const ParameterSet& set) {
   const c::ParameterBlock b = CanonicalBlock(set.block);
-  return std::string(reinterpret_cast<const char*>(&b), sizeof b);
+  std::string out(reinterpret_cast<const char*>(&b), sizeof b);
+  PutU32(&out, c::kParameterImageTrailerMagic);
+  PutU32(&out, set.firmware_min);
+  PutU32(&out, set.firmware_max);
+  PutU32(&out, c::Crc32(out.data(), out.size()));
+  return out;
 }
 
 ParameterSet ParseParameterBinary(const std::string& bytes, const std::string& where) {
-  if (bytes.size() != sizeof(c::ParameterBlock)) {
-    throw InputError(where + ": " + std::to_string(bytes.size()) + " bytes, a schema-" +
-                     std::to_string(c::kParameterSchemaVersion) + " parameter block is " +
-                     std::to_string(sizeof(c::ParameterBlock)) + " bytes (" +
-                     (bytes.size() < sizeof(c::ParameterBlock) ? "truncated" : "trailing data") +
-                     ")");
+  constexpr size_t kBlock = sizeof(c::ParameterBlock);
+  constexpr size_t kImage = kBlock + c::kParameterImageTrailerSize;
+  if (bytes.size() == kBlock) {
+    throw InputError(where + ": a bare parameter block of " + std::to_string(kBlock) +
+                     " bytes without its firmware-compatibility trailer (written by an "
+                     "ankletune before the trailer existed): its firmware range is unknown; "
+                     "export it again from its JSON");
   }
-  ParameterSet set;
-  std::memcpy(&set.block, bytes.data(), sizeof set.block);
+  if (bytes.size() != kImage) {
+    throw InputError(where + ": " + std::to_string(bytes.size()) + " bytes, a schema-" +
+                     std::to_string(c::kParameterSchemaVersion) + " parameter image is " +
+                     std::to_string(kImage) + " bytes (block " + std::to_string(kBlock) +
+                     " + trailer " + std::to_string(c::kParameterImageTrailerSize) + "; " +
+                     (bytes.size() < kImage ? "truncated" : "trailing data") + ")");
+  }
+  ParameterSet set = ParseBlockBytes(bytes.substr(0, kBlock), where);
+  const uint32_t magic = GetU32(bytes, kBlock);
+  const uint32_t stored = GetU32(bytes, kImage - 4);
+  const uint32_t computed = c::Crc32(bytes.data(), kImage - 4);
+  if (magic != c::kParameterImageTrailerMagic || stored != computed) {
+    throw InputError(where + ": firmware-compatibility trailer damaged (magic " +
+                     Hex32(magic) + ", expected " + Hex32(c::kParameterImageTrailerMagic) +
+                     " 'ATFC'; crc32 " + Hex32(stored) + " stored, " + Hex32(computed) +
+                     " computed)");
+  }
+  set.firmware_min = GetU32(bytes, kBlock + 4);
+  set.firmware_max = GetU32(bytes, kBlock + 8);
   ValidateParameterSet(set, where);
   return set;
 }
@@ -489,75 +502,58 @@ std::string FormatParameterHeader(const ParameterSet& set) {
   h += "static_assert(sizeof(ankletune::controllers::ParameterBlock) == " +
        std::to_string(sizeof b) + ",\n              \"parameter block layout differs\");\n\n";
   h += "namespace ankletune_parameter_set {\n\n";
-  h += "inline constexpr uint16_t kSchemaVersion = " + std::to_string(b.schema_version) + ";\n";
-  h += "inline constexpr uint32_t kParameterSetId = " + std::to_string(b.parameter_set_id) + "u;\n";
-  h += "inline constexpr uint32_t kGeneration = " + std::to_string(b.generation) + "u;\n";
-  h += "inline constexpr uint32_t kCrc32 = " + Hex32(b.crc32) + "u;\n\n";
-  c::ParameterBlock copy = b;
-  for (const TableSpec& spec : TableSpecs()) {
-    TableRef t = GetTable(&copy, spec);
-    const std::string id = Identifier(spec.name);
-    h += "// " + std::string(spec.name) + " (SI): x min/step/count, ";
-    h += spec.two_d ? "y min/step/count, values[ix * y_count + iy]\n" : "values[ix]\n";
-    h += "inline constexpr float k" + id + "XMin = " + CppFloat(t.x->min) + ";\n";
-    h += "inline constexpr float k" + id + "XStep = " + CppFloat(t.x->step) + ";\n";
-    h += "inline constexpr int k" + id + "XCount = " + std::to_string(t.x->count) + ";\n";
-    if (spec.two_d) {
-      h += "inline constexpr float k" + id + "YMin = " + CppFloat(t.y->min) + ";\n";
-      h += "inline constexpr float k" + id + "YStep = " + CppFloat(t.y->step) + ";\n";
-      h += "inline constexpr int k" + id + "YCount = " + std::to_string(t.y->count) + ";\n";
-    }
-    const int n = TableValueCount(b, spec);
-    h += "inline constexpr float k" + id + "Values[" + std::to_string(n) + "] = {";
-    for (int i = 0; i < n; ++i) {
-      h += (i % 8 == 0 ? "\n    " : " ") + CppFloat(t.values[i]) + ",";
-    }
-    h += "\n};\n\n";
+  for (const HeaderConstant& k : HeaderConstants(set)) {
+    if (!k.comment.empty() || k.array) h += "\n";
+    h += FormatCppConstant(k);
   }
-  h += "// The parameter block byte for byte (little-endian): memcpy into a\n"
-       "// ankletune::controllers::ParameterBlock and run ValidateParameterBlock().\n";
-  h += "alignas(4) inline constexpr uint8_t kImage[" + std::to_string(sizeof b) + "] = {";
-  const auto* p = reinterpret_cast<const uint8_t*>(&b);
-  char buf[8];
-  for (size_t i = 0; i < sizeof b; ++i) {
-    std::snprintf(buf, sizeof buf, "0x%02x,", p[i]);
-    h += (i % 16 == 0 ? "\n    " : " ") + std::string(buf);
-  }
-  h += "\n};\n\n}  // namespace ankletune_parameter_set\n";
+  h += "\n}  // namespace ankletune_parameter_set\n";
   return h;
 }
 
 ParameterSet ParseParameterHeader(const std::string& text, const std::string& where) {
-  const std::string marker = "kImage[";
-  const size_t at = text.find(marker);
-  if (at == std::string::npos) {
-    throw InputError(where + ": no 'kImage[' array: not a header written by ankletune export");
-  }
-  const size_t open = text.find('{', at);
-  const size_t close = text.find('}', open == std::string::npos ? at : open);
-  if (open == std::string::npos || close == std::string::npos) {
-    throw InputError(where + ": kImage array is not closed (truncated file?)");
+  const std::optional<FoundConstant> image = FindHeaderConstant(text, "kImage", where);
+  if (!image) {
+    throw InputError(where + ": no 'kImage' array: not a header written by ankletune export");
   }
   std::string bytes;
-  size_t i = open + 1;
-  while (i < close) {
-    while (i < close && (std::isspace(static_cast<unsigned char>(text[i])) || text[i] == ',')) ++i;
-    if (i >= close) break;
-    size_t end = i;
-    while (end < close && !std::isspace(static_cast<unsigned char>(text[end])) && text[end] != ',') {
-      ++end;
-    }
-    const std::string token = text.substr(i, end - i);
+  for (const std::string& token : image->tokens) {
     char* stop = nullptr;
     const unsigned long v = std::strtoul(token.c_str(), &stop, 0);
     if (stop == token.c_str() || *stop != '\0' || v > 255) {
-      throw InputError(where + ":" + Where(text, i + 1) + ": kImage entry '" + token +
-                       "' is not a byte");
+      throw InputError(where + ":" + TextPosition(text, image->offset + 1) + ": kImage entry '" +
+                       token + "' is not a byte");
     }
     bytes.push_back(static_cast<char>(v));
-    i = end;
   }
-  ParameterSet set = ParseParameterBinary(bytes, where + " (kImage)");
+  if (bytes.size() != sizeof(c::ParameterBlock)) {
+    throw InputError(where + ": kImage holds " + std::to_string(bytes.size()) + " bytes, a "
+                     "schema-" + std::to_string(c::kParameterSchemaVersion) + " block is " +
+                     std::to_string(sizeof(c::ParameterBlock)));
+  }
+  ParameterSet set = ParseBlockBytes(bytes, where + " (kImage)");
+  // The firmware range: its constants, which the provenance line repeats.
+  uint32_t* range[2] = {&set.firmware_min, &set.firmware_max};
+  const char* names[2] = {"kFirmwareMin", "kFirmwareMax"};
+  for (int i = 0; i < 2; ++i) {
+    const std::optional<FoundConstant> f = FindHeaderConstant(text, names[i], where);
+    unsigned long long v = 0;
+    bool ok = f && f->tokens.size() == 1;
+    if (ok) {
+      char* stop = nullptr;
+      std::string t = f->tokens[0];
+      while (!t.empty() && (t.back() == 'u' || t.back() == 'U')) t.pop_back();
+      v = std::strtoull(t.c_str(), &stop, 0);
+      ok = stop != t.c_str() && *stop == '\0' && v <= 0xFFFFFFFFull && t[0] != '-';
+    }
+    if (!ok) {
+      throw InputError(where + ": " + (f ? "constant " + std::string(names[i]) + " is not a "
+                                              "32-bit unsigned integer"
+                                         : "no constant " + std::string(names[i]) +
+                                               " (a header from an ankletune that did not "
+                                               "write the firmware range): export it again"));
+    }
+    *range[i] = static_cast<uint32_t>(v);
+  }
   const std::string tag = "// ankletune-provenance: ";
   const size_t pv = text.find(tag);
   if (pv != std::string::npos) {
@@ -570,11 +566,20 @@ ParameterSet ParseParameterHeader(const std::string& text, const std::string& wh
       throw InputError(where + ": provenance line is not valid JSON (" + e.what() + ")");
     }
     Reader rd(where + " (provenance line)");
-    ReadFirmwareCompat(rd, j, &set);
+    ParameterSet stated;
+    ReadFirmwareCompat(rd, j, &stated);
+    if (stated.firmware_min != set.firmware_min || stated.firmware_max != set.firmware_max) {
+      rd.Fail("firmware_compat", "[" + Hex32(stated.firmware_min) + ", " +
+                                     Hex32(stated.firmware_max) + "] but kFirmwareMin/Max say [" +
+                                     Hex32(set.firmware_min) + ", " + Hex32(set.firmware_max) +
+                                     "]: export the header again");
+    }
     json rest = j;
     rest.erase("firmware_compat");
     ReadProvenance(rd, rest, &set);
   }
+  ValidateParameterSet(set, where);
+  CheckHeaderConstants(text, set, where);
   return set;
 }
 

@@ -6,10 +6,17 @@
 //           and the block's CRC-32 (remove "crc32" after a hand edit; it is
 //           then recomputed, otherwise a mismatch means a damaged file);
 //   bin     the ParameterBlock byte for byte, little-endian, sealed with its
-//           CRC-32: what a firmware loads without parsing (no provenance);
+//           CRC-32: what a firmware loads without parsing (no provenance),
+//           then a 16-byte trailer with the firmware range and its own CRC-32
+//           (controllers/parameter_block.h, kParameterImageTrailerSize);
 //   header  a C++ header for firmware builds: constant arrays of the tables,
-//           the scalar parameters, the image bytes, and a static_assert that
-//           the firmware's kParameterSchemaVersion is the one it was made for.
+//           the scalar parameters, the firmware range, the image bytes, and a
+//           static_assert that the firmware's kParameterSchemaVersion is the
+//           one it was made for (deploy/header_constants.h: constants that
+//           disagree with the image are refused on reading).
+// Every field the device checks (the whole block, the firmware range) is
+// carried by all three forms: json -> bin -> header -> json is the identity
+// on them; the provenance lives in json and header only.
 // Every reader and writer runs the device's own ValidateParameterBlock()
 // (controllers/parameter_block.h): nothing invalid is read without an error
 // naming file, field, value and range, and nothing invalid is written.

@@ -4,7 +4,9 @@
 //   iface <name>     SocketCAN interface, e.g. can0 or vcan0
 //   replay <file>    a recorded candump log instead of a bus
 // and, with log <file>, records every frame to a candump log that Finish()
-// writes (atomically) when the session ends, also after a failure.
+// writes (atomically) when the session ends, also after a failure. Whether
+// that log can be written is checked when the session opens, before a frame
+// is sent; faults (ParseFaultSpec text) go to the simulated device's bus.
 #pragma once
 
 #include <memory>
@@ -21,6 +23,7 @@ struct TransportRequest {
   std::string iface;        // "sim" or a SocketCAN interface
   std::string replay_path;  // non-empty: replay instead of iface
   std::string log_path;     // non-empty: record the session
+  std::string faults;       // non-empty: loopback faults (iface "sim" only)
   uint8_t node = 1;
   bool fd = false;
 };
@@ -28,7 +31,7 @@ struct TransportRequest {
 class TransportSession {
  public:
   // Throws TransportError (no such interface, no PF_CAN) or InputError
-  // (unreadable replay log).
+  // (unreadable replay log, a log path that cannot be written, bad faults).
   explicit TransportSession(const TransportRequest& request);
   ~TransportSession();
   CanTransport* transport() { return top_; }

@@ -98,11 +98,17 @@ controllers::ParameterBlock ReadParameterImage(const std::filesystem::path& path
   if (!std::filesystem::exists(path))
     throw InputError(path.string() + ": parameter image (LUTs) not found");
   const std::string bytes = datasets::ReadFile(path);
-  if (bytes.size() != controllers::kParameterBlockSize)
+  // The block alone, or as `export --format bin` writes it: with its
+  // firmware-compatibility trailer, which a simulation has no use for.
+  if (bytes.size() != controllers::kParameterBlockSize &&
+      bytes.size() != controllers::kParameterBlockSize + controllers::kParameterImageTrailerSize)
     throw InputError(path.string() + ": parameter image has " + std::to_string(bytes.size()) +
                      " bytes, expected " + std::to_string(controllers::kParameterBlockSize) +
                      " (a sealed parameter block, schema " +
-                     std::to_string(controllers::kParameterSchemaVersion) + ")");
+                     std::to_string(controllers::kParameterSchemaVersion) + ") or " +
+                     std::to_string(controllers::kParameterBlockSize +
+                                    controllers::kParameterImageTrailerSize) +
+                     " (with its firmware-compatibility trailer)");
   controllers::ParameterBlock block;
   std::memcpy(&block, bytes.data(), sizeof block);
   const controllers::ParameterFault fault = controllers::ValidateParameterBlock(block);

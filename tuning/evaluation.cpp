@@ -20,8 +20,13 @@ using nlohmann::json;
 
 namespace {
 
+constexpr const char* kEvaluationKind = "evaluation";
+constexpr const char* kBaselineKind = "baseline";
+constexpr const char* kBaselinePrefix = "baseline_";
+
 json ToJson(const Evaluation& e) {
   json j;
+  j["kind"] = kEvaluationKind;
   j["x"] = e.x;
   j["seeds"] = e.seeds;
   j["cost"] = e.ok ? json(e.cost) : json(nullptr);
@@ -44,6 +49,14 @@ Evaluation FromJson(const json& j) {
   e.error = j.at("error").get<std::string>();
   e.index = j.at("index").get<int>();
   return e;
+}
+
+// The kind a record file states; records of earlier versions state none
+// and are told apart by their file name.
+std::string RecordKind(const json& j, const fs::path& file) {
+  if (j.contains("kind")) return j.at("kind").get<std::string>();
+  return file.filename().string().rfind(kBaselinePrefix, 0) == 0 ? kBaselineKind
+                                                                 : kEvaluationKind;
 }
 
 }  // namespace
@@ -70,13 +83,30 @@ EvaluationStore::EvaluationStore(const fs::path& dir, bool resume) : dir_(dir / 
       any = true;
       if (!resume) break;
       const std::string text = datasets::ReadFile(entry.path());
+      std::string kind = "checkpoint";
       try {
-        Evaluation e = FromJson(json::parse(text));
-        records_[EvaluationKey(e.x, e.seeds)] = std::move(e);
-        ++loaded_;
+        const json j = json::parse(text);
+        kind = RecordKind(j, entry.path());
+        if (kind == kEvaluationKind) {
+          Evaluation e = FromJson(j);
+          records_[EvaluationKey(e.x, e.seeds)] = std::move(e);
+          ++loaded_;
+        } else if (kind == kBaselineKind) {
+          const std::string stem = entry.path().stem().string();
+          const std::string name = stem.rfind(kBaselinePrefix, 0) == 0
+                                       ? stem.substr(std::string(kBaselinePrefix).size())
+                                       : stem;
+          baselines_[name] = {j.at("seeds").get<std::vector<uint64_t>>(),
+                              j.at("metrics").get<std::map<std::string, double>>()};
+        } else {
+          kind = "checkpoint";
+          throw std::runtime_error("unknown record kind '" + j.at("kind").get<std::string>() +
+                                   "' (expected evaluation or baseline)");
+        }
       } catch (const std::exception& ex) {
-        throw datasets::InputError(entry.path().string() + ": corrupt evaluation record (" +
-                                   ex.what() + "); delete it to re-run that evaluation");
+        throw datasets::InputError(entry.path().string() + ": corrupt " + kind + " record (" +
+                                   ex.what() + "); delete it to re-run that " +
+                                   (kind == "checkpoint" ? std::string("step") : kind));
       }
     }
     if (any && !resume) {
@@ -102,6 +132,28 @@ void EvaluationStore::Record(const Evaluation& e) {
   if (!dir_.empty()) datasets::WriteFileAtomic(dir_ / (key + ".json"), ToJson(e).dump(1));
   std::lock_guard<std::mutex> lock(mutex_);
   records_[key] = e;
+}
+
+std::optional<std::map<std::string, double>> EvaluationStore::FindBaseline(
+    const std::string& name, const std::vector<uint64_t>& seeds) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = baselines_.find(name);
+  if (it == baselines_.end() || it->second.seeds != seeds) return std::nullopt;
+  return it->second.metrics;
+}
+
+void EvaluationStore::RecordBaseline(const std::string& name, const std::vector<uint64_t>& seeds,
+                                     const std::map<std::string, double>& metrics) {
+  if (!dir_.empty()) {
+    json j;
+    j["kind"] = kBaselineKind;
+    j["name"] = name;
+    j["seeds"] = seeds;
+    j["metrics"] = metrics;
+    datasets::WriteFileAtomic(dir_ / (kBaselinePrefix + name + ".json"), j.dump(1));
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  baselines_[name] = {seeds, metrics};
 }
 
 size_t EvaluationStore::size() const {

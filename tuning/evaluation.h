@@ -4,8 +4,14 @@
 //
 // An evaluation is identified by its key: a hash of the parameter vector
 // (printed with 17 significant digits) and the seeds it used. The store
-// writes one JSON file per evaluation (DIR/evaluations/<key>.json) through
-// WriteFileAtomic, so kill -9 at any instant leaves only whole records.
+// writes one JSON file per record through WriteFileAtomic, so kill -9 at
+// any instant leaves only whole records. It holds two kinds of record, each
+// file saying its kind ("kind": "evaluation" | "baseline"):
+//   DIR/evaluations/<key>.json            one evaluation of the cost;
+//   DIR/evaluations/baseline_<name>.json  the metrics of a reference
+//                                         setting (the TC baseline of a
+//                                         terrain) the cost is relative to.
+// Records written before kinds existed carry none; their file name tells.
 // The optimiser asks for points in a deterministic order, so a resumed job
 // asks for the same points, finds the finished ones in the store, and
 // reaches the same result as an uninterrupted run.
@@ -53,13 +59,27 @@ class EvaluationStore {
   std::optional<Evaluation> Find(const std::vector<double>& x,
                                  const std::vector<uint64_t>& seeds) const;
   void Record(const Evaluation& e);
+  // Number of evaluation records (baselines not counted).
   size_t size() const;
+
+  // Baseline records, by name (e.g. "tuning_63"): metrics of a reference
+  // setting measured on `seeds`. Find returns nothing when the record is
+  // absent or was measured on other seeds.
+  std::optional<std::map<std::string, double>> FindBaseline(
+      const std::string& name, const std::vector<uint64_t>& seeds) const;
+  void RecordBaseline(const std::string& name, const std::vector<uint64_t>& seeds,
+                      const std::map<std::string, double>& metrics);
   size_t loaded_from_disk() const { return loaded_; }
 
  private:
   std::filesystem::path dir_;
   mutable std::mutex mutex_;
+  struct BaselineRecord {
+    std::vector<uint64_t> seeds;
+    std::map<std::string, double> metrics;
+  };
   std::map<std::string, Evaluation> records_;
+  std::map<std::string, BaselineRecord> baselines_;
   size_t loaded_ = 0;
 };
 

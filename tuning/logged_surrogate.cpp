@@ -348,6 +348,16 @@ json RunLoggedJob(const TuneJob& job, const fs::path& out_dir) {
       if (v.name == "B_d_nms_per_deg") l.trial.x.push_back(s.b_d_nms_per_deg);
     }
     l.trial.samples = SamplesFromAnalysis(analysis);
+    GaitMetrics present;
+    for (const auto& [name, values] : l.trial.samples) {
+      if (!values.empty()) present[name] = values.front();
+    }
+    const std::string missing = MissingWeightedMetrics(present, job.weights);
+    if (!missing.empty()) {
+      throw datasets::InputError(dir.string() + ": weighted metrics not computed from this "
+                                 "session (" + missing + "); the cost would read them as 0: "
+                                 "give them weight 0 in [weights] or record a longer trial");
+    }
     loaded.push_back(std::move(l));
   }
 

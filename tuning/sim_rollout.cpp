@@ -9,10 +9,22 @@
 
 #include "datasets/units.h"
 #include "gait/analysis.h"
+#include "gait/lyapunov.h"
 #include "ident/quasi_stiffness.h"
 #include "sim/simulate.h"
 
 namespace ankletune::tuning {
+
+int MinRolloutStrides(const StabilityWeights& weights) {
+  const gait::AnalysisOptions analysis;
+  size_t needed = 0;
+  for (const std::string& name : WeightedMetricNames(weights)) {
+    const bool lyapunov = name.rfind("lambda_", 0) == 0;
+    needed = std::max(needed, lyapunov ? gait::WindowOptions{}.min_window_strides
+                                       : analysis.min_kept_strides);
+  }
+  return static_cast<int>(analysis.strides.drop_first + needed + 1);
+}
 
 RolloutFunction MakeSimulatedRollout(const TuneJob& job) {
   const double mass_kg = job.mass_kg;

@@ -9,6 +9,13 @@
 
 namespace ankletune::tuning {
 
+// The fewest recorded strides whose analysis gives every metric `weights`
+// reads: the analysis drops the first StrideOptions::drop_first strides as
+// transients, the Lyapunov exponents need WindowOptions::min_window_strides
+// consecutive kept strides after them and the margins min_kept_strides; one
+// more for the last stride, which the recording may end inside.
+int MinRolloutStrides(const StabilityWeights& weights);
+
 // Subject, speed and strides come from the job; terrain "rigid" or kN/m.
 RolloutFunction MakeSimulatedRollout(const TuneJob& job);
 

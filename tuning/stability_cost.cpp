@@ -80,6 +80,28 @@ bool StabilityWeights::AllZero() const {
   return !(s > 0.0);
 }
 
+std::vector<std::string> WeightedMetricNames(const StabilityWeights& w) {
+  std::vector<std::string> names;
+  for (int d = 0; d < 3; ++d) {
+    if (w.lambda_s[d] > 0) names.push_back(std::string("lambda_s_") + kDirections[d]);
+    if (w.lambda_l[d] > 0) names.push_back(std::string("lambda_l_") + kDirections[d]);
+  }
+  for (const char* s : kSides) {
+    if (w.mos_ml_deficit > 0) names.push_back(std::string("mos_ml_") + s + "_mm");
+    if (w.mos_ap_deficit > 0) names.push_back(std::string("mos_ap_") + s + "_mm");
+  }
+  if (w.quasi_stiffness_tracking > 0) names.push_back("quasi_stiffness_nm_per_deg");
+  return names;
+}
+
+std::string MissingWeightedMetrics(const GaitMetrics& metrics, const StabilityWeights& w) {
+  std::string missing;
+  for (const std::string& name : WeightedMetricNames(w)) {
+    if (metrics.count(name) == 0) missing += (missing.empty() ? "" : ", ") + name;
+  }
+  return missing;
+}
+
 double StabilityCost(const GaitMetrics& metrics, const GaitMetrics& reference,
                      const StabilityWeights& w, double k_d_nm_per_deg,
                      const std::vector<double>& u, const std::vector<double>& u_start) {

@@ -47,6 +47,13 @@ struct StabilityWeights {
   bool AllZero() const;
 };
 
+// Metrics a term of J with a positive weight reads (λ, margins, the
+// quasi-stiffness). A metric that could not be computed is not a zero: an
+// evaluation or baseline without one of these has no cost.
+std::vector<std::string> WeightedMetricNames(const StabilityWeights& weights);
+// The weighted metrics absent from `metrics`, comma-separated ("" if none).
+std::string MissingWeightedMetrics(const GaitMetrics& metrics, const StabilityWeights& weights);
+
 // J(x). `reference` is the TC baseline; `k_d_nm_per_deg` the candidate's
 // K_d (for the tracking term); `u`, `u_start` the scaled parameters.
 double StabilityCost(const GaitMetrics& metrics, const GaitMetrics& reference,

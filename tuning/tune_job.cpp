@@ -18,7 +18,10 @@
 #include "datasets/number_rule.h"
 #include "gait/analysis.h"
 #include "datasets/input_error.h"
+#include "gait/cycles.h"
 #include "tuning/logged_surrogate.h"
+#include "tuning/sim_rollout.h"
+#include "tuning/stability_cost.h"
 #include "tuning/synthetic_cost.h"
 
 namespace ankletune::tuning {
@@ -331,6 +334,17 @@ TuneJob ParseTuneJob(const std::string& text, const fs::path& origin) {
       }
     }
   }
+  if (job.source == GaitSourceKind::kSimulated) {
+    const int needed = MinRolloutStrides(job.weights);
+    if (job.strides < needed && !WeightedMetricNames(job.weights).empty()) {
+      throw InputError(Where(origin, "simulation.strides") + ": " + std::to_string(job.strides) +
+                       " strides cannot give every weighted metric (" +
+                       WeightedMetricNames(job.weights).front() + ", ...): the analysis drops "
+                       "the first " + std::to_string(gait::StrideOptions{}.drop_first) +
+                       " as transients; at least " + std::to_string(needed) +
+                       " needed, or give the metrics weight 0 in [weights]");
+    }
+  }
   if (job.source == GaitSourceKind::kLogged) {
     for (const auto& v : job.variables) {
       if (v.name == "equilibrium_offset_deg") {
@@ -435,22 +449,22 @@ GaitMetrics Measure(const TuneRunOptions& opt, const ControllerSetting& s,
   return AverageMetrics(runs);
 }
 
-// Baseline metrics (TC) per terrain, checkpointed like evaluations.
+// Baseline metrics (TC) per terrain, a baseline record of the job's store.
 GaitMetrics Baseline(const TuneRunOptions& opt, const std::string& terrain,
-                     const std::vector<uint64_t>& seeds, const std::string& tag) {
-  const fs::path file = opt.out_dir / "evaluations" / ("baseline_" + tag + "_" + terrain + ".json");
-  if (opt.resume && fs::exists(file)) {
-    const json j = json::parse(datasets::ReadFile(file));
-    return j.at("metrics").get<GaitMetrics>();
-  }
+                     const std::vector<uint64_t>& seeds, const std::string& tag,
+                     const StabilityWeights& job_weights, EvaluationStore* store) {
+  const std::string name = tag + "_" + terrain;
+  if (auto found = store->FindBaseline(name, seeds)) return *found;
   ControllerSetting tc;
   tc.admittance = false;
   const GaitMetrics m = Measure(opt, tc, terrain, seeds);
-  json j;
-  j["terrain"] = terrain;
-  j["seeds"] = seeds;
-  j["metrics"] = m;
-  datasets::WriteFileAtomic(file, j.dump(1));
+  const std::string missing = MissingWeightedMetrics(m, job_weights);
+  if (!missing.empty()) {
+    throw InputError("TC baseline on terrain " + terrain + ": weighted metrics not computed (" +
+                     missing + "); the cost would read them as 0: give them weight 0 in "
+                     "[weights] or simulate more strides");
+  }
+  store->RecordBaseline(name, seeds, m);
   return m;
 }
 
@@ -524,7 +538,7 @@ json RunRolloutJob(const TuneJob& job, const TuneRunOptions& opt) {
     std::string tag;
     for (const auto& t : group) tag += (tag.empty() ? "" : "+") + t;
     std::map<std::string, GaitMetrics> tc;
-    for (const auto& t : group) tc[t] = Baseline(opt, t, seeds, "tuning");
+    for (const auto& t : group) tc[t] = Baseline(opt, t, seeds, "tuning", job.weights, &store);
     std::vector<MetricConstraint> constraints = ConstraintsOf(job, tc[group.front()]);
 
     // Cost: the sum over the group's terrains, metrics of the first terrain
@@ -536,9 +550,18 @@ json RunRolloutJob(const TuneJob& job, const TuneRunOptions& opt) {
       for (size_t ti = 0; ti < group.size(); ++ti) {
         std::vector<GaitMetrics> per_seed;
         for (uint64_t seed : s) per_seed.push_back(opt.rollout(setting, group[ti], seed));
-        for (const GaitMetrics& one : per_seed) {
+        for (size_t k = 0; k < per_seed.size(); ++k) {
+          const GaitMetrics& one = per_seed[k];
           const auto fell = one.find("fell");
-          if (fell != one.end() && fell->second > 0.0) e.infeasible = true;
+          if (fell != one.end() && fell->second > 0.0) {
+            e.infeasible = true;
+            continue;  // the fall penalty carries the cost
+          }
+          const std::string missing = MissingWeightedMetrics(one, job.weights);
+          if (!missing.empty()) {
+            throw std::runtime_error("terrain " + group[ti] + ", seed " + std::to_string(s[k]) +
+                                     ": weighted metrics not computed: " + missing);
+          }
         }
         const GaitMetrics m = AverageMetrics(per_seed);
         total += StabilityCost(m, tc.at(group[ti]), job.weights, setting.k_d_nm_per_deg,
@@ -750,7 +773,19 @@ json RunTuneJob(const TuneJob& job, const TuneRunOptions& opt) {
     case GaitSourceKind::kLogged: result = RunLoggedJob(job, opt.out_dir); break;
   }
   AddResultHeader(job, &result);
+  // result.json is a function of the job alone, so a job killed and resumed
+  // writes it byte for byte as an uninterrupted one; how much the checkpoints
+  // saved goes beside it.
+  json resume;
+  resume["runs"] = json::array();
+  for (json& run : result["runs"]) {
+    resume["runs"].push_back({{"terrains", run["terrains"]},
+                              {"evaluations", run.value("evaluations", 0)},
+                              {"reused_evaluations", run.value("reused_evaluations", 0)}});
+    run.erase("reused_evaluations");
+  }
   datasets::WriteFileAtomic(opt.out_dir / "result.json", result.dump(2));
+  datasets::WriteFileAtomic(opt.out_dir / "resume.json", resume.dump(2));
   return result;
 }
 

@@ -382,7 +382,8 @@ TEST(TuneJobTest, KilledJobResumesToTheSameResult) {
   const auto resumed = nlohmann::json::parse(datasets::ReadFile(dir / "killed" / "result.json"));
   EXPECT_EQ(resumed["optimum"], whole["optimum"]);
   if (!finished_before_kill) {
-    EXPECT_GT(resumed["runs"][0]["reused_evaluations"].get<int>(), 0);
+    const auto resume = nlohmann::json::parse(datasets::ReadFile(dir / "killed" / "resume.json"));
+    EXPECT_GT(resume["runs"][0]["reused_evaluations"].get<int>(), 0);
   }
 }
 
