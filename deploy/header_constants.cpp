@@ -52,6 +52,31 @@ size_t SkipSpace(const std::string& text, size_t i) {
   return i;
 }
 
+// `text` with its comments blanked out (same length, newlines kept): a
+// constant commented out is not defined.
+std::string WithoutComments(const std::string& text) {
+  std::string out = text;
+  for (size_t i = 0; i + 1 < out.size(); ++i) {
+    if (out[i] == '"') {  // string literals (the static_assert messages) stay
+      for (++i; i < out.size() && out[i] != '"' && out[i] != '\n'; ++i) {
+        if (out[i] == '\\') ++i;
+      }
+      continue;
+    }
+    if (out[i] == '/' && out[i + 1] == '/') {
+      for (; i < out.size() && out[i] != '\n'; ++i) out[i] = ' ';
+    } else if (out[i] == '/' && out[i + 1] == '*') {
+      const size_t end = out.find("*/", i + 2);
+      const size_t stop = end == std::string::npos ? out.size() : end + 2;
+      for (; i < stop; ++i) {
+        if (out[i] != '\n') out[i] = ' ';
+      }
+      --i;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<HeaderConstant> HeaderConstants(const ParameterSet& set) {
@@ -127,8 +152,10 @@ std::string TextPosition(const std::string& text, size_t byte) {
   return std::to_string(line) + ":" + std::to_string(col);
 }
 
-std::optional<FoundConstant> FindHeaderConstant(const std::string& text, const std::string& name,
+std::optional<FoundConstant> FindHeaderConstant(const std::string& header,
+                                                const std::string& name,
                                                 const std::string& where) {
+  const std::string text = WithoutComments(header);
   std::optional<FoundConstant> found;
   for (size_t at = text.find(name); at != std::string::npos; at = text.find(name, at + 1)) {
     const size_t after = at + name.size();

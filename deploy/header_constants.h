@@ -38,7 +38,8 @@ std::string FormatCppConstant(const HeaderConstant& constant);
 
 // The literal tokens of `name`'s definition in `text` (`name [N] = v;` or
 // `= { a, b, ... };`), and the byte where the name stands; nothing when the
-// header does not define it. Throws InputError (naming `where`, line and
+// header does not define it (a definition inside a comment does not
+// count). Throws InputError (naming `where`, line and
 // column) when it is defined twice or its value is not closed.
 struct FoundConstant {
   std::vector<std::string> tokens;

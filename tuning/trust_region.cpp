@@ -339,11 +339,12 @@ TrustRegionResult MinimizeNoisyCost(const ParameterSpace& space, const CostFunct
 
     const SubProblem refit = FitModels(space, result.evaluations, constraints, candidate, radius);
     const bool better = refit.ok && refit.objective.Value(candidate) < refit.objective.Value(center);
-    // The models never see an infeasible point, so they would accept a step
-    // onto one: the evaluation itself refuses it, and the radius shrinks.
+    // The models never see an infeasible or failed point, so they would
+    // accept a step onto one: the evaluation itself refuses it, and the
+    // radius shrinks.
     bool candidate_infeasible = false;
     for (const auto& e : result.evaluations) {
-      if (e.infeasible && InfNorm(space.ToUnit(e.x), candidate) < kSamePointTolerance) {
+      if ((e.infeasible || !e.ok) && InfNorm(space.ToUnit(e.x), candidate) < kSamePointTolerance) {
         candidate_infeasible = true;
       }
     }
@@ -364,11 +365,12 @@ TrustRegionResult MinimizeNoisyCost(const ParameterSpace& space, const CostFunct
 
   // The answer is the final model's minimiser, not the luckiest noisy sample,
   // searched no farther than halfway from the (feasible) centre to the
-  // nearest infeasible evaluation: the models know nothing of the cliff, and
-  // a minimiser extrapolated past the last feasible point would step off it.
+  // nearest infeasible or failed evaluation: the models know nothing of the
+  // cliff (or of a region whose metrics cannot be computed), and a minimiser
+  // extrapolated past the last good point would step off it.
   double final_radius = std::max(radius, options.min_radius);
   for (const auto& e : result.evaluations) {
-    if (e.infeasible) final_radius = std::min(final_radius, 0.5 * InfNorm(space.ToUnit(e.x), center));
+    if (e.infeasible || !e.ok) final_radius = std::min(final_radius, 0.5 * InfNorm(space.ToUnit(e.x), center));
   }
   const SubProblem final_sp = FitModels(space, result.evaluations, constraints, center,
                                         std::max(radius, options.min_radius));

@@ -221,12 +221,11 @@ TEST(CandumpReplay, ReplayReproducesThePushAndCatchesDivergence) {
   c::SealParameterBlock(&other);
   ReplayTransport replay2(ReadCandumpLog(log), log.string());
   CanHost host2(&replay2, push.options);
-  try {
-    host2.Push(BlockBytes(other), c::kParameterSchemaVersion, 1);
-    ADD_FAILURE() << "replay of another set did not diverge";
-  } catch (const TransportError& e) {
-    EXPECT_NE(std::string(e.what()).find("replay diverged"), std::string::npos) << e.what();
-  }
+  // The push still ends in a verdict (the bus failed before COMMIT: the
+  // replayed device cannot have applied it).
+  const PushResult diverged = host2.Push(BlockBytes(other), c::kParameterSchemaVersion, 1);
+  EXPECT_EQ(diverged.verdict, PushVerdict::kNotApplied) << diverged.message;
+  EXPECT_NE(diverged.message.find("replay diverged"), std::string::npos) << diverged.message;
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <regex>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -97,20 +98,26 @@ TEST_F(ParameterSetTest, BinaryIsTheBlockByteForByteCheckedByPython) {
   const ParameterSet set = Example();
   const fs::path p = dir_ / "set.bin";
   WriteParameterSet(p, set, ParameterFormat::kBinary);
-  EXPECT_EQ(fs::file_size(p), sizeof(c::ParameterBlock));
+  constexpr size_t kTrailerBytes = 16;  // "ATFC", firmware min, max, CRC-32
+  EXPECT_EQ(fs::file_size(p), sizeof(c::ParameterBlock) + kTrailerBytes);
   if (std::system("/usr/bin/python3 -c 'import zlib, struct' 2>/dev/null") != 0) {
     GTEST_SKIP() << "/usr/bin/python3 unavailable";
   }
   // Independent reading: magic, schema, ids, K_d (N·m/rad float at offset
-  // 16) and the CRC-32 of every byte before the last four, little-endian.
+  // 16), the block's CRC-32 of every byte before its last four, then the
+  // trailer: 'ATFC', the firmware range and the CRC-32 of all before it.
   const std::string script =
       "import zlib, struct, sys\n"
       "d = open(sys.argv[1], 'rb').read()\n"
+      "n = len(d) - 16\n"
       "magic, schema, _, set_id, gen, kd = struct.unpack_from('<IHHIIf', d, 0)\n"
-      "crc = struct.unpack_from('<I', d, len(d) - 4)[0]\n"
+      "crc = struct.unpack_from('<I', d, n - 4)[0]\n"
       "ok = magic == 0x42505441 and schema == 1 and set_id == 42 and gen == 3\n"
       "ok = ok and abs(kd - 18 * 180 / 3.141592653589793) < 1e-3\n"
-      "ok = ok and crc == zlib.crc32(d[:-4])\n"
+      "ok = ok and crc == zlib.crc32(d[:n - 4])\n"
+      "tag, lo, hi, tcrc = struct.unpack_from('<4sIII', d, n)\n"
+      "ok = ok and tag == b'ATFC' and lo == 0x10000 and hi == 0x1FFFF\n"
+      "ok = ok and tcrc == zlib.crc32(d[:-4])\n"
       "sys.exit(0 if ok else 1)\n";
   const fs::path py = dir_ / "check.py";
   Write(py, script);
@@ -212,6 +219,97 @@ TEST_F(ParameterSetTest, DamagedFilesAreRefusedWithTheirReason) {
   Write(dir_ / "garbage.txt", "hello");
   EXPECT_NE(ErrorOf([&] { ReadParameterSet(dir_ / "garbage.txt"); }).find("not a parameter set"),
             std::string::npos);
+}
+
+// Every field the JSON carries and the device checks (the whole block and
+// the firmware range of the push envelope) survives every format, both ways,
+// and json -> bin -> header -> json is the identity on them.
+TEST_F(ParameterSetTest, EveryFormatKeepsWhatTheDeviceChecks) {
+  ParameterSet set = Example();
+  set.firmware_min = 0x00020000;
+  set.firmware_max = 0x0002FFFF;
+  const c::ParameterBlock canonical = CanonicalBlock(set.block);
+  const ParameterFormat formats[] = {ParameterFormat::kJson, ParameterFormat::kBinary,
+                                     ParameterFormat::kHeader};
+  auto same = [&](const ParameterSet& back, const std::string& how) {
+    EXPECT_EQ(std::memcmp(&back.block, &canonical, sizeof canonical), 0) << how;
+    EXPECT_EQ(back.firmware_min, 0x00020000u) << how;
+    EXPECT_EQ(back.firmware_max, 0x0002FFFFu) << how;
+  };
+  for (ParameterFormat from : formats) {
+    const fs::path a = dir_ / (std::string("a.") + ParameterFormatName(from));
+    WriteParameterSet(a, set, from);
+    const ParameterSet first = ReadParameterSet(a);
+    same(first, ParameterFormatName(from));
+    for (ParameterFormat to : formats) {
+      const fs::path b = dir_ / (std::string("b_") + ParameterFormatName(from) + "." +
+                                 ParameterFormatName(to));
+      WriteParameterSet(b, first, to);
+      same(ReadParameterSet(b), std::string(ParameterFormatName(from)) + " -> " +
+                                    ParameterFormatName(to));
+    }
+  }
+  ParameterSet chain = set;
+  for (ParameterFormat f : {ParameterFormat::kJson, ParameterFormat::kBinary,
+                            ParameterFormat::kHeader, ParameterFormat::kJson}) {
+    const fs::path p = dir_ / (std::string("chain.") + ParameterFormatName(f));
+    WriteParameterSet(p, chain, f);
+    chain = ReadParameterSet(p);
+  }
+  same(chain, "json -> bin -> header -> json");
+}
+
+TEST_F(ParameterSetTest, BareBlockWithoutItsFirmwareRangeIsRefused) {
+  const ParameterSet set = Example();
+  const fs::path bin = dir_ / "set.bin";
+  WriteParameterSet(bin, set, ParameterFormat::kBinary);
+  const std::string bytes = Read(bin);
+  Write(dir_ / "bare.bin", bytes.substr(0, sizeof(c::ParameterBlock)));
+  const std::string bare = ErrorOf([&] { ReadParameterSet(dir_ / "bare.bin"); });
+  EXPECT_NE(bare.find("firmware range is unknown"), std::string::npos) << bare;
+  std::string widened = bytes;
+  widened[sizeof(c::ParameterBlock) + 11] = static_cast<char>(0xFF);  // firmware max widened
+  Write(dir_ / "widened.bin", widened);
+  const std::string e = ErrorOf([&] { ReadParameterSet(dir_ / "widened.bin"); });
+  EXPECT_NE(e.find("trailer damaged"), std::string::npos) << e;
+}
+
+// A header whose named constants were edited apart from kImage is refused,
+// naming the constant, its value and what the image implies.
+TEST_F(ParameterSetTest, HeaderConstantsMustAgreeWithTheImage) {
+  const ParameterSet set = Example();
+  const fs::path h = dir_ / "set.h";
+  WriteParameterSet(h, set, ParameterFormat::kHeader);
+  const std::string text = Read(h);
+  const c::ParameterBlock canonical = CanonicalBlock(set.block);
+  char crc[16];
+  std::snprintf(crc, sizeof crc, "0x%08xu", canonical.crc32);
+  struct Edit {
+    std::string from, to, named;
+  };
+  const std::vector<Edit> edits = {
+      {"kGeneration = 3u;", "kGeneration = 4u;", "kGeneration = 4u, but kImage"},
+      {"kParameterSetId = 42u;", "kParameterSetId = 41u;", "kParameterSetId = 41u"},
+      {std::string("kCrc32 = ") + crc + ";", "kCrc32 = 0x12345678u;", "kCrc32 = 0x12345678u"},
+      {"kFirmwareMax = 0x0001ffffu;", "kFirmwareMax = 0xffffffffu;", "firmware_compat"},
+      {"kLut1XCount = ", "kLut1XCount = 1 + ", "kLut1XCount"},
+      {"inline constexpr uint32_t kFirmwareMin", "// kFirmwareMin", "no constant kFirmwareMin"},
+  };
+  for (const Edit& e : edits) {
+    const size_t at = text.find(e.from);
+    ASSERT_NE(at, std::string::npos) << e.from << "\n" << text.substr(0, 3000);
+    std::string edited = text;
+    edited.replace(at, e.from.size(), e.to);
+    const fs::path p = dir_ / "edited.h";
+    Write(p, edited);
+    const std::string error = ErrorOf([&] { ReadParameterSet(p); });
+    EXPECT_NE(error.find(e.named), std::string::npos) << e.from << " -> " << e.to << ": " << error;
+  }
+  // The same value in another spelling is the same constant.
+  std::string respelled = text;
+  respelled.replace(respelled.find("kGeneration = 3u;"), 17, "kGeneration = 0x3;");
+  Write(dir_ / "respelled.h", respelled);
+  EXPECT_EQ(ReadParameterSet(dir_ / "respelled.h").block.generation, 3u);
 }
 
 TEST_F(ParameterSetTest, NothingInvalidIsWritten) {
