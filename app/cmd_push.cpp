@@ -40,6 +40,20 @@ deploy::VerdictLine Push(const PushArgs& a) {
     if (a.bus.iface.empty() && a.bus.replay_path.empty()) {
       throw std::invalid_argument("--iface (e.g. can0, vcan0 or sim) or --replay is required");
     }
+    // Ranges checked here rather than by the parser, so that a value out of
+    // range still ends in a verdict line.
+    auto range = [](const char* name, int v, int lo, int hi) {
+      if (v < lo || v > hi) {
+        throw std::invalid_argument(std::string(name) + " " + std::to_string(v) +
+                                    " outside [" + std::to_string(lo) + ", " +
+                                    std::to_string(hi) + "]");
+      }
+    };
+    range("--node", a.node, 1, 127);
+    range("--timeout-ms", a.timeout_ms, 1, 10000);
+    range("--retries", a.retries, 1, 100);
+    range("--silence-tolerance-ms", a.silence_ms, 0, 600000);
+    range("--commit-timeout-s", a.commit_timeout_s, 1, 600);
     datasets::OutputGuard()
         .Input(a.file, "parameter file")
         .Input(a.bus.replay_path, "--replay")
@@ -103,8 +117,7 @@ void Setup(CLI::App& root) {
       "push", "Send a parameter set to the device over SocketCAN (staged, then committed)");
   cmd->add_option("file", args->file, "parameter set (json, bin or header)")->required();
   cmd->add_option("--iface", args->bus.iface, "CAN interface (can0, vcan0) or 'sim'");
-  cmd->add_option("--node", args->node, "device node id")->check(CLI::Range(1, 127))
-      ->capture_default_str();
+  cmd->add_option("--node", args->node, "device node id (1..127)")->capture_default_str();
   cmd->add_flag("--fd", args->bus.fd, "use CAN FD frames (63-byte segments)");
   cmd->add_option("--log", args->bus.log_path, "record the session as a candump log");
   cmd->add_option("--replay", args->bus.replay_path, "replay a recorded candump log instead of a bus");
@@ -113,17 +126,16 @@ void Setup(CLI::App& root) {
                   "drop=0.1,corrupt=0.01,reorder=0.05,duplicate=0.01,delay=0.01,reset=0.001,"
                   "seed=7 (probabilities per frame) and outage=START+DURATION (ms, START may be "
                   "'commit', DURATION 'forever')");
-  cmd->add_option("--timeout-ms", args->timeout_ms, "answer timeout per command attempt")
-      ->check(CLI::Range(1, 10000))->capture_default_str();
-  cmd->add_option("--retries", args->retries, "least attempts per command")
-      ->check(CLI::Range(1, 100))->capture_default_str();
+  cmd->add_option("--timeout-ms", args->timeout_ms,
+                  "answer timeout per command attempt (1..10000)")->capture_default_str();
+  cmd->add_option("--retries", args->retries, "least attempts per command (1..100)")
+      ->capture_default_str();
   cmd->add_option("--silence-tolerance-ms", args->silence_ms,
                   "how long a silent node is asked again before a command gives up (the "
-                  "default rides out a 1 s bus outage)")
-      ->check(CLI::Range(0, 600000))->capture_default_str();
+                  "default rides out a 1 s bus outage; 0..600000)")->capture_default_str();
   cmd->add_option("--commit-timeout-s", args->commit_timeout_s,
-                  "how long to wait for a safe instant (swing or standstill)")
-      ->check(CLI::Range(1, 600))->capture_default_str();
+                  "how long to wait for a safe instant, swing or standstill (1..600)")
+      ->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "no progress bar");
   cmd->footer(
       "Every push ends with one verdict line on stdout and its exit status:\n"
@@ -133,6 +145,8 @@ void Setup(CLI::App& root) {
       "     instant, no answer before COMMIT)\n"
       "  4  unknown: <why>; find out with: ankletune inspect --iface IFACE --node N\n"
       "     (COMMIT went out, the read-back failed)\n"
+      "A command line the parser cannot read (an unknown option, a word where a number\n"
+      "belongs) is refused by it before anything, with its usage message.\n"
       "See docs/can-protocol.md, \"Verdicts and exit codes\".");
   cmd->callback([args] {
     const deploy::VerdictLine v = Push(*args);

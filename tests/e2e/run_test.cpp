@@ -16,10 +16,12 @@
 
 #include <gtest/gtest.h>
 
+#include "controllers/parameter_block.h"
 #include "datasets/atomic_file.h"
 
 namespace {
 
+namespace controllers = ankletune::controllers;
 namespace datasets = ankletune::datasets;
 
 namespace fs = std::filesystem;
@@ -126,14 +128,22 @@ TEST_F(RunJobTest, ChainsCachesAndRerunsOnlyDownstreamStages) {
   EXPECT_TRUE(Has(summary, "| 63 kN/m | TC (baseline) |")) << summary;
   EXPECT_TRUE(Has(first.output, "| 63 kN/m | tuned |"));
 
-  // The exported image is sealed with its CRC-32; the push report and the
-  // candump log name that same CRC.
+  // The exported image is the block sealed with its CRC-32, then the
+  // 16-byte firmware-range trailer sealed with the CRC-32 of all before it;
+  // the push report and the candump log name the block's CRC.
   const std::string image = datasets::ReadFile(out / "export" / "params.bin");
-  ASSERT_GT(image.size(), 4u);
-  const uint32_t crc = Crc32(image, image.size() - 4);
-  uint32_t seal = 0;
-  for (int i = 3; i >= 0; --i) seal = (seal << 8) | static_cast<uint8_t>(image[image.size() - 4 + i]);
-  EXPECT_EQ(crc, seal);
+  constexpr size_t kTrailerBytes = 16;
+  const size_t block = controllers::kParameterBlockSize;
+  ASSERT_EQ(image.size(), block + kTrailerBytes);
+  auto le32 = [&](size_t at) {
+    uint32_t v = 0;
+    for (int i = 3; i >= 0; --i) v = (v << 8) | static_cast<uint8_t>(image[at + static_cast<size_t>(i)]);
+    return v;
+  };
+  const uint32_t crc = Crc32(image, block - 4);
+  EXPECT_EQ(crc, le32(block - 4));
+  EXPECT_EQ(image.substr(block, 4), "ATFC");
+  EXPECT_EQ(Crc32(image, image.size() - 4), le32(image.size() - 4));
   char hex[16], le[16];
   std::snprintf(hex, sizeof hex, "%08X", static_cast<unsigned>(crc));
   std::snprintf(le, sizeof le, "%02X%02X%02X%02X", crc & 0xFFu, (crc >> 8) & 0xFFu,

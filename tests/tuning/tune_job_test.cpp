@@ -187,6 +187,9 @@ GaitMetrics FakeRollout(const ControllerSetting& s, const std::string& terrain, 
   }
   m["mos_ml_left_mm"] = 20.0 * (1.0 - z * z);
   m["mos_ml_right_mm"] = 20.0 * (1.0 - z * z);
+  // Every weighted metric must be there (a missing one fails the
+  // evaluation); the AP margins equal the baseline's: no deficit.
+  m["mos_ap_left_mm"] = m["mos_ap_right_mm"] = 30.0;
   return m;
 }
 
@@ -240,6 +243,7 @@ GaitMetrics FallingRollout(const ControllerSetting& s, const std::string& terrai
     m[std::string("lambda_l_") + d] = 0.3;
   }
   m["mos_ml_left_mm"] = m["mos_ml_right_mm"] = 20.0;
+  m["mos_ap_left_mm"] = m["mos_ap_right_mm"] = 30.0;
   const bool fresh = seed >= 900000;  // tune_job.cpp's fresh seeds
   m["fell"] = s.admittance && (s.k_d_nm_per_deg > 21.0 || (fall_on_fresh && fresh)) ? 1.0 : 0.0;
   (void)terrain;

@@ -243,10 +243,10 @@ size_t Checkpoints(const fs::path& out) {
   return n;
 }
 
-// Starts `tune job --out out -j 2 [--resume]`, waits until a first
-// checkpoint exists (for a source that writes them) and then `delay_ms`
-// more, and kills it with SIGKILL. Returns whether it had finished first.
-bool StartAndKill(const fs::path& job, const fs::path& out, bool resume, bool wait_checkpoint,
+// Starts `tune job --out out -j 2 [--resume]`, waits until `checkpoints`
+// records exist (0: none to wait for) and then `delay_ms` more, and kills
+// it with SIGKILL. Returns whether it had finished first.
+bool StartAndKill(const fs::path& job, const fs::path& out, bool resume, size_t checkpoints,
                   int delay_ms) {
   const pid_t pid = fork();
   if (pid == 0) {
@@ -266,7 +266,7 @@ bool StartAndKill(const fs::path& job, const fs::path& out, bool resume, bool wa
   }
   int status = 0;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
-  while (wait_checkpoint && Checkpoints(out) == 0 && std::chrono::steady_clock::now() < deadline) {
+  while (Checkpoints(out) < checkpoints && std::chrono::steady_clock::now() < deadline) {
     if (waitpid(pid, &status, WNOHANG) == pid) return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
@@ -290,23 +290,29 @@ void KillResumeIsBitForBit(const fs::path& dir, const fs::path& job, bool writes
                                             std::chrono::steady_clock::now() - t0).count());
   const std::string expected = datasets::ReadFile(whole / "result.json");
 
+  // First kill: after a random number of the run's checkpoints (so inside
+  // the search) and a random fraction of a rollout more; second kill (of the
+  // resumed run): at a random instant of it.
   std::random_device device;
   const unsigned seed = device();
   std::mt19937 rng(seed);
-  std::uniform_int_distribution<int> instant(0, std::max(1, whole_ms * 3 / 4));
+  const size_t records = writes_checkpoints ? Checkpoints(whole) : 0;
+  const size_t after = records > 1 ? std::uniform_int_distribution<size_t>(1, records - 1)(rng) : 0;
+  const int step_ms = records > 0 ? whole_ms / static_cast<int>(records) : whole_ms * 3 / 4;
+  const int first = std::uniform_int_distribution<int>(0, std::max(1, step_ms))(rng);
+  const int second = std::uniform_int_distribution<int>(0, std::max(1, whole_ms * 3 / 4))(rng);
   const fs::path killed = dir / "killed";
-  const int first = instant(rng);
-  const int second = instant(rng);
-  SCOPED_TRACE("kill instants " + std::to_string(first) + " and " + std::to_string(second) +
-               " ms (seed " + std::to_string(seed) + "), uninterrupted run " +
-               std::to_string(whole_ms) + " ms");
-  const bool finished = StartAndKill(job, killed, false, writes_checkpoints, first);
-  if (!finished && writes_checkpoints) {
+  SCOPED_TRACE("kill after " + std::to_string(after) + " of " + std::to_string(records) +
+               " checkpoints + " + std::to_string(first) + " ms, then the resumed run at " +
+               std::to_string(second) + " ms (seed " + std::to_string(seed) +
+               "), uninterrupted run " + std::to_string(whole_ms) + " ms");
+  const bool finished = StartAndKill(job, killed, false, after, first);
+  if (!finished && after > 0) {
     EXPECT_FALSE(fs::exists(killed / "result.json"));
     EXPECT_NE(RunAnkletune({"tune", job.string(), "--out", killed.string(), "-q"}), 0)
         << "a run into a killed job's directory without --resume must refuse";
   }
-  StartAndKill(job, killed, true, false, second);
+  StartAndKill(job, killed, true, 0, second);
   ASSERT_EQ(RunAnkletune({"tune", job.string(), "--out", killed.string(), "-j", "2", "-q", "--resume"}), 0);
   EXPECT_EQ(datasets::ReadFile(killed / "result.json"), expected)
       << "resumed result.json differs from the uninterrupted run's";
