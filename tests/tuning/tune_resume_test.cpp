@@ -2,7 +2,8 @@
 //
 // The checkpoint store knows its record kinds (a TC baseline is not read as
 // an evaluation); the built `ankletune tune` is killed with SIGKILL at
-// random instants on simulated and logged jobs over both compliant terrains
+// pseudo-random instants (a fixed seed, ANKLETUNE_KILL_SEED for others) on
+// simulated and logged jobs over both compliant terrains
 // and, resumed, writes a result.json identical byte for byte to an
 // uninterrupted run's. A weighted metric the rollouts cannot give refuses
 // the job before it runs (too few strides) or fails the evaluation; it is
@@ -18,6 +19,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -293,8 +295,10 @@ void KillResumeIsBitForBit(const fs::path& dir, const fs::path& job, bool writes
   // First kill: after a random number of the run's checkpoints (so inside
   // the search) and a random fraction of a rollout more; second kill (of the
   // resumed run): at a random instant of it.
-  std::random_device device;
-  const unsigned seed = device();
+  // A fixed seed (tests/README.md); ANKLETUNE_KILL_SEED draws other
+  // instants. The machine's load moves them further from run to run.
+  const char* env = std::getenv("ANKLETUNE_KILL_SEED");
+  const unsigned seed = env != nullptr ? static_cast<unsigned>(std::strtoul(env, nullptr, 10)) : 19u;
   std::mt19937 rng(seed);
   const size_t records = writes_checkpoints ? Checkpoints(whole) : 0;
   const size_t after = records > 1 ? std::uniform_int_distribution<size_t>(1, records - 1)(rng) : 0;
