@@ -23,7 +23,10 @@ int MinRolloutStrides(const StabilityWeights& weights) {
     needed = std::max(needed, lyapunov ? gait::WindowOptions{}.min_window_strides
                                        : analysis.min_kept_strides);
   }
-  return static_cast<int>(analysis.strides.drop_first + needed + 1);
+  // The shared stride rule decides how many of n strides it drops.
+  for (size_t n = 1;; ++n) {
+    if (n - gait::DropFirstFor(n, analysis.strides) >= needed + 1) return static_cast<int>(n);
+  }
 }
 
 RolloutFunction MakeSimulatedRollout(const TuneJob& job) {

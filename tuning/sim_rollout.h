@@ -10,10 +10,11 @@
 namespace ankletune::tuning {
 
 // The fewest recorded strides whose analysis gives every metric `weights`
-// reads: the analysis drops the first StrideOptions::drop_first strides as
-// transients, the Lyapunov exponents need WindowOptions::min_window_strides
-// consecutive kept strides after them and the margins min_kept_strides; one
-// more for the last stride, which the recording may end inside.
+// reads: after what the shared stride rule drops as transients
+// (gait/stride_rule.h), the Lyapunov exponents need
+// WindowOptions::min_window_strides consecutive kept strides and the margins
+// min_kept_strides; one more for the last stride, which the recording may
+// end inside.
 int MinRolloutStrides(const StabilityWeights& weights);
 
 // Subject, speed and strides come from the job; terrain "rigid" or kN/m.

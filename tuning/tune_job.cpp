@@ -19,6 +19,7 @@
 #include "gait/analysis.h"
 #include "datasets/input_error.h"
 #include "gait/cycles.h"
+#include "gait/stride_rule.h"
 #include "tuning/logged_surrogate.h"
 #include "tuning/sim_rollout.h"
 #include "tuning/stability_cost.h"
@@ -339,9 +340,9 @@ TuneJob ParseTuneJob(const std::string& text, const fs::path& origin) {
     if (job.strides < needed && !WeightedMetricNames(job.weights).empty()) {
       throw InputError(Where(origin, "simulation.strides") + ": " + std::to_string(job.strides) +
                        " strides cannot give every weighted metric (" +
-                       WeightedMetricNames(job.weights).front() + ", ...): the analysis drops "
-                       "the first " + std::to_string(gait::StrideOptions{}.drop_first) +
-                       " as transients; at least " + std::to_string(needed) +
+                       WeightedMetricNames(job.weights).front() + ", ...) under the stride rule (" +
+                       gait::StrideRuleText(gait::AnalysisOptions{}.strides) + "); at least " +
+                       std::to_string(needed) +
                        " needed, or give the metrics weight 0 in [weights]");
     }
   }

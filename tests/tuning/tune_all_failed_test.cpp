@@ -42,6 +42,7 @@ TEST(TuneAllFailed, EveryEvaluationFailedIsAnErrorNamingTheFirstReason) {
       m[std::string("lambda_l_") + d] = std::numeric_limits<double>::quiet_NaN();
     }
     m["mos_ml_left_mm"] = m["mos_ml_right_mm"] = 20.0;
+    m["mos_ap_left_mm"] = m["mos_ap_right_mm"] = 30.0;  // every weighted metric present
     m["fell"] = 0.0;
     return m;
   };

@@ -118,35 +118,33 @@ std::string ErrorOf(const std::string& text) {
   return "";
 }
 
-// 25 strides dropped as transients, 20 for the exponents, 1 the recording
-// may end inside: 46; without exponents the margins need 5: 31.
+// Under the shared stride rule a short trial loses no strides: 20 for the
+// exponents and 1 the recording may end inside make 21; without exponents
+// the margins need 5 (+1), below the job's floor of 10.
 TEST(WeightedMetrics, TooFewStridesForAWeightedMetricAreRefusedBeforeTheJobRuns) {
   const std::string job = kSimulatedJob;
-  const std::string e = ErrorOf(job + "[simulation]\nstrides = 40\n");
+  const std::string e = ErrorOf(job + "[simulation]\nstrides = 15\n");
   EXPECT_NE(e.find("simulation.strides"), std::string::npos) << e;
-  EXPECT_NE(e.find("40 strides"), std::string::npos) << e;
-  EXPECT_NE(e.find("at least 46"), std::string::npos) << e;
-  EXPECT_EQ(ErrorOf(job + "[simulation]\nstrides = 46\n"), "");
-  // [weights] is closed by [analysis] in kSimulatedJob: put the keys there.
+  EXPECT_NE(e.find("15 strides"), std::string::npos) << e;
+  EXPECT_NE(e.find("at least 21"), std::string::npos) << e;
+  EXPECT_EQ(ErrorOf(job + "[simulation]\nstrides = 21\n"), "");
   std::string margins_only = kSimulatedJob;
   margins_only.insert(margins_only.find("[analysis]"),
                       "lambda_s_ml = 0.0\nlambda_s_ap = 0.0\nlambda_s_vt = 0.0\n");
-  EXPECT_EQ(ErrorOf(margins_only + "[simulation]\nstrides = 40\n"), "");
-  EXPECT_NE(ErrorOf(margins_only + "[simulation]\nstrides = 30\n").find("at least 31"),
-            std::string::npos);
+  EXPECT_EQ(ErrorOf(margins_only + "[simulation]\nstrides = 10\n"), "");
 }
 
-// The minimum is real: the walker's rollout at 46 strides gives every
-// weighted metric; at 40 (accepted before) its λ are missing, which the
-// cost would have read as 0.
+// The minimum is real: the walker's rollout at the minimum gives every
+// weighted metric; at fewer strides its λ are missing, which the cost
+// would have read as 0.
 TEST(WeightedMetrics, MinimumStridesGiveEveryWeightedMetricAndFewerDoNot) {
-  TuneJob job = ParseTuneJob(std::string(kSimulatedJob) + "[simulation]\nstrides = 46\n", "job.toml");
-  ASSERT_EQ(MinRolloutStrides(job.weights), 46);
+  TuneJob job = ParseTuneJob(std::string(kSimulatedJob) + "[simulation]\nstrides = 21\n", "job.toml");
+  ASSERT_EQ(MinRolloutStrides(job.weights), 21);
   ControllerSetting tc;
   tc.admittance = false;
   const GaitMetrics enough = MakeSimulatedRollout(job)(tc, "63", 1);
   EXPECT_EQ(MissingWeightedMetrics(enough, job.weights), "");
-  job.strides = 40;
+  job.strides = 15;
   const GaitMetrics short_run = MakeSimulatedRollout(job)(tc, "63", 1);
   EXPECT_NE(MissingWeightedMetrics(short_run, job.weights).find("lambda_s_ml"), std::string::npos);
 }
@@ -326,7 +324,7 @@ TEST(KillResume, SimulatedJobOnBothTerrainsResumesBitForBit) {
   if (!fs::exists(kBinary)) GTEST_SKIP() << kBinary << " not built";
   const fs::path dir = TestDir();
   datasets::WriteFileAtomic(dir / "job.toml",
-                            std::string(kSimulatedJob) + "[simulation]\nstrides = 46\n");
+                            std::string(kSimulatedJob) + "[simulation]\nstrides = 21\n");
   KillResumeIsBitForBit(dir, dir / "job.toml", true);
   // Baselines and evaluations of both terrains were checkpointed.
   EXPECT_TRUE(fs::exists(dir / "killed" / "evaluations" / "baseline_tuning_63.json"));
