@@ -6,13 +6,19 @@
 //           and the block's CRC-32 (remove "crc32" after a hand edit; it is
 //           then recomputed, otherwise a mismatch means a damaged file);
 //   bin     the ParameterBlock byte for byte, little-endian, sealed with its
-//           CRC-32: what a firmware loads without parsing (no provenance);
+//           CRC-32: what a firmware loads without parsing (no provenance),
+//           then a 16-byte trailer with the firmware range and its own CRC-32
+//           (controllers/parameter_block.h, kParameterImageTrailerSize);
 //   header  a C11 header for firmware builds (also valid C++): constant
-//           arrays of the tables, the scalar parameters, the image bytes (the
-//           .bin's), and macros with the schema version and image size the
-//           firmware checks against its own build;
+//           arrays of the tables, the scalar parameters, the firmware range,
+//           the image bytes (the .bin's), and macros with the schema version
+//           and image size the firmware checks against its own build;
 //   cpp-header  the same as C++ (namespace ankletune_parameter_set,
 //           constexpr, a static_assert on the firmware's schema version).
+// Constants that disagree with the image are refused on reading
+// (deploy/header_constants.h). Every field the device checks (the whole
+// block, the firmware range) is carried by all forms: json -> bin -> header
+// -> json is the identity on them; the provenance lives in json and headers.
 // Every reader and writer runs the device's own ValidateParameterBlock()
 // (controllers/parameter_block.h): nothing invalid is read without an error
 // naming file, field, value and range, and nothing invalid is written.

@@ -9,10 +9,25 @@
 
 #include "datasets/units.h"
 #include "gait/analysis.h"
+#include "gait/lyapunov.h"
 #include "ident/quasi_stiffness.h"
 #include "sim/simulate.h"
 
 namespace ankletune::tuning {
+
+int MinRolloutStrides(const StabilityWeights& weights) {
+  const gait::AnalysisOptions analysis;
+  size_t needed = 0;
+  for (const std::string& name : WeightedMetricNames(weights)) {
+    const bool lyapunov = name.rfind("lambda_", 0) == 0;
+    needed = std::max(needed, lyapunov ? gait::WindowOptions{}.min_window_strides
+                                       : analysis.min_kept_strides);
+  }
+  // The shared stride rule decides how many of n strides it drops.
+  for (size_t n = 1;; ++n) {
+    if (n - gait::DropFirstFor(n, analysis.strides) >= needed + 1) return static_cast<int>(n);
+  }
+}
 
 RolloutFunction MakeSimulatedRollout(const TuneJob& job) {
   const double mass_kg = job.mass_kg;

@@ -9,6 +9,14 @@
 
 namespace ankletune::tuning {
 
+// The fewest recorded strides whose analysis gives every metric `weights`
+// reads: after what the shared stride rule drops as transients
+// (gait/stride_rule.h), the Lyapunov exponents need
+// WindowOptions::min_window_strides consecutive kept strides and the margins
+// min_kept_strides; one more for the last stride, which the recording may
+// end inside.
+int MinRolloutStrides(const StabilityWeights& weights);
+
 // Subject, speed and strides come from the job; terrain "rigid" or kN/m.
 RolloutFunction MakeSimulatedRollout(const TuneJob& job);
 

@@ -283,7 +283,9 @@ TrustRegionResult MinimizeNoisyCost(const ParameterSpace& space, const CostFunct
   auto infeasible_points = [&] {
     std::vector<Vec> q;
     for (const auto& e : result.evaluations) {
-      if (e.infeasible) q.push_back(space.ToUnit(e.x));
+      // A failed evaluation (its weighted metrics cannot be computed) bounds
+      // the search as a fall does: the models never see either.
+      if (e.infeasible || !e.ok) q.push_back(space.ToUnit(e.x));
     }
     return q;
   };
@@ -377,13 +379,13 @@ TrustRegionResult MinimizeNoisyCost(const ParameterSpace& space, const CostFunct
 
     const SubProblem refit = FitModels(space, result.evaluations, constraints, candidate, radius);
     const bool better = refit.ok && refit.objective.Value(candidate) < refit.objective.Value(center);
-    // The models never see an infeasible point, so they would accept a step
-    // onto one: the evaluation itself refuses it, and the radius shrinks. A
+    // The models never see an infeasible or failed point (a fall, or metrics
+    // that cannot be computed), so they would accept a step onto one: the evaluation itself refuses it, and the radius shrinks. A
     // candidate not asked because an earlier point lies within
     // kNearPointTolerance is judged by that point.
     bool candidate_infeasible = false;
     for (const auto& e : result.evaluations) {
-      if (e.infeasible && InfNorm(space.ToUnit(e.x), candidate) < kNearPointTolerance) {
+      if ((e.infeasible || !e.ok) && InfNorm(space.ToUnit(e.x), candidate) < kNearPointTolerance) {
         candidate_infeasible = true;
       }
     }

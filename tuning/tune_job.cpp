@@ -135,9 +135,12 @@ std::vector<std::vector<GaitMetrics>> MeasurePerSeed(RolloutPool& pool,
   return out;
 }
 
-// Baseline metrics (TC) per terrain, checkpointed like evaluations.
+// Baseline metrics (TC) per terrain, checkpointed beside the evaluations
+// (the store tells baseline records from evaluation records). A baseline
+// that lacks a weighted metric stops the job: every cost would read it as 0.
 GaitMetrics Baseline(RolloutPool& pool, const TuneRunOptions& opt, const std::string& terrain,
-                     const std::vector<uint64_t>& seeds, const std::string& tag) {
+                     const std::vector<uint64_t>& seeds, const std::string& tag,
+                     const StabilityWeights& job_weights) {
   const fs::path file = opt.out_dir / "evaluations" / ("baseline_" + tag + "_" + terrain + ".json");
   if (opt.resume && fs::exists(file)) {
     const json j = json::parse(datasets::ReadFile(file));
@@ -146,7 +149,14 @@ GaitMetrics Baseline(RolloutPool& pool, const TuneRunOptions& opt, const std::st
   ControllerSetting tc;
   tc.admittance = false;
   const GaitMetrics m = AverageMetrics(MeasurePerSeed(pool, {{tc, terrain}}, seeds).front());
+  const std::string missing = MissingWeightedMetrics(m, job_weights);
+  if (!missing.empty()) {
+    throw InputError("TC baseline on terrain " + terrain + ": weighted metrics not computed (" +
+                     missing + "); the cost would read them as 0: give them weight 0 in "
+                     "[weights] or simulate more strides");
+  }
   json j;
+  j["kind"] = "baseline";
   j["terrain"] = terrain;
   j["seeds"] = seeds;
   j["metrics"] = m;
@@ -325,7 +335,7 @@ json RunRolloutJob(const TuneJob& job, const TuneRunOptions& opt, RolloutPool& p
     std::string tag;
     for (const auto& t : group) tag += (tag.empty() ? "" : "+") + t;
     std::map<std::string, GaitMetrics> tc;
-    for (const auto& t : group) tc[t] = Baseline(pool, opt, t, seeds, "tuning");
+    for (const auto& t : group) tc[t] = Baseline(pool, opt, t, seeds, "tuning", job.weights);
     std::vector<MetricConstraint> constraints = ConstraintsOf(job, tc[group.front()]);
 
     // One task per (terrain, seed); the cost is the sum over the group's
@@ -353,6 +363,15 @@ json RunRolloutJob(const TuneJob& job, const TuneRunOptions& opt, RolloutPool& p
         std::vector<GaitMetrics> per_seed;
         for (size_t k = 0; k < s.size(); ++k) {
           per_seed.push_back(outcomes[k * group.size() + ti].metrics);
+          const GaitMetrics& one = per_seed.back();
+          const auto fell = one.find("fell");
+          const std::string missing = MissingWeightedMetrics(one, job.weights);
+          if (!(fell != one.end() && fell->second > 0.0) && !missing.empty()) {
+            // A metric that cannot be computed is not a zero: the evaluation
+            // fails (and bounds the search as a fall does).
+            throw std::runtime_error("terrain " + group[ti] + ", seed " + std::to_string(s[k]) +
+                                     ": weighted metrics not computed: " + missing);
+          }
           per_seed_cost[k] += StabilityCost(per_seed.back(), tc.at(group[ti]), job.weights,
                                             setting.k_d_nm_per_deg, u, u_start);
         }
@@ -638,6 +657,18 @@ json RunTuneJob(const TuneJob& job, const TuneRunOptions& opt) {
     case GaitSourceKind::kLogged: result = RunLoggedJob(job, opt.out_dir); break;
   }
   AddResultHeader(job, &result);
+  // result.json is a function of the job alone, so a job killed and resumed
+  // writes it byte for byte as an uninterrupted one; how much the checkpoints
+  // saved goes beside it.
+  json resume;
+  resume["runs"] = json::array();
+  for (json& run : result["runs"]) {
+    resume["runs"].push_back({{"terrains", run.value("terrains", json::array())},
+                              {"evaluations", run.value("evaluations", 0)},
+                              {"reused_evaluations", run.value("reused_evaluations", 0)}});
+    run.erase("reused_evaluations");
+  }
+  datasets::WriteFileAtomic(opt.out_dir / "resume.json", resume.dump(2));
   datasets::WriteFileAtomic(opt.out_dir / "result.json", result.dump(2));
   return result;
 }

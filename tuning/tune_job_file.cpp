@@ -14,6 +14,10 @@
 #include "datasets/content_hash.h"
 #include "datasets/input_error.h"
 #include "datasets/number_rule.h"
+#include "gait/analysis.h"
+#include "gait/stride_rule.h"
+#include "tuning/sim_rollout.h"
+#include "tuning/stability_cost.h"
 
 namespace ankletune::tuning {
 namespace fs = std::filesystem;
@@ -370,6 +374,18 @@ TuneJob ParseTuneJob(const std::string& text, const fs::path& origin) {
       job.synthetic_optimum.size() != job.variables.size()) {
     throw InputError(Where(origin, "synthetic.optimum") + ": needs one value per variable (" +
                      std::to_string(job.variables.size()) + ")");
+  }
+  // A rollout too short for a weighted metric would give it no value, and
+  // the cost would read it as 0: refused before anything runs.
+  if (job.source == GaitSourceKind::kSimulated && !WeightedMetricNames(job.weights).empty()) {
+    const int needed = MinRolloutStrides(job.weights);
+    if (job.strides < needed) {
+      throw InputError(Where(origin, "simulation.strides") + ": " + std::to_string(job.strides) +
+                       " strides cannot give every weighted metric (" +
+                       WeightedMetricNames(job.weights).front() + ", ...) under the stride rule (" +
+                       gait::StrideRuleText(gait::AnalysisOptions{}.strides) + "); at least " +
+                       std::to_string(needed) + " needed, or give the metrics weight 0 in [weights]");
+    }
   }
   return job;
 }

@@ -205,7 +205,7 @@ TEST(MpiTuneTest, KilledWorkerRankEndsTheRunCleanlyAndResumeGivesTheSameResult) 
   ASSERT_EQ(Shell(Mpirun(3) + Tune(dir / "job.toml", dir / "killed", "--resume"), dir / "resumed.log"), 0)
       << Slurp(dir / "resumed.log");
   EXPECT_EQ(Comparable(dir / "killed" / "result.json"), Comparable(dir / "whole" / "result.json"));
-  EXPECT_GE(json::parse(Slurp(dir / "killed" / "result.json"))["runs"][0]["reused_evaluations"].get<int>(), 10);
+  EXPECT_GE(json::parse(Slurp(dir / "killed" / "resume.json"))["runs"][0]["reused_evaluations"].get<int>(), 10);
 }
 
 TEST(MpiTuneTest, SigtermStopsWithTheResumableExitCode) {

@@ -188,6 +188,9 @@ GaitMetrics FakeRollout(const ControllerSetting& s, const std::string& terrain, 
   }
   m["mos_ml_left_mm"] = 20.0 * (1.0 - z * z);
   m["mos_ml_right_mm"] = 20.0 * (1.0 - z * z);
+  // Every weighted metric must be there (a missing one fails the
+  // evaluation); the AP margins equal the baseline's: no deficit.
+  m["mos_ap_left_mm"] = m["mos_ap_right_mm"] = 30.0;
   return m;
 }
 
@@ -241,6 +244,7 @@ GaitMetrics FallingRollout(const ControllerSetting& s, const std::string& terrai
     m[std::string("lambda_l_") + d] = 0.3;
   }
   m["mos_ml_left_mm"] = m["mos_ml_right_mm"] = 20.0;
+  m["mos_ap_left_mm"] = m["mos_ap_right_mm"] = 30.0;
   const bool fresh = seed >= 900000;  // tune_job.cpp's fresh seeds
   m["fell"] = s.admittance && (s.k_d_nm_per_deg > 21.0 || (fall_on_fresh && fresh)) ? 1.0 : 0.0;
   (void)terrain;
@@ -383,7 +387,8 @@ TEST(TuneJobTest, KilledJobResumesToTheSameResult) {
   const auto resumed = nlohmann::json::parse(datasets::ReadFile(dir / "killed" / "result.json"));
   EXPECT_EQ(resumed["optimum"], whole["optimum"]);
   if (!finished_before_kill) {
-    EXPECT_GT(resumed["runs"][0]["reused_evaluations"].get<int>(), 0);
+    const auto resume = nlohmann::json::parse(datasets::ReadFile(dir / "killed" / "resume.json"));
+    EXPECT_GT(resume["runs"][0]["reused_evaluations"].get<int>(), 0);
   }
 }
 
