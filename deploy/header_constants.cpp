@@ -138,6 +138,21 @@ std::string FormatCppConstant(const HeaderConstant& k) {
   return s + "\n};\n";
 }
 
+std::string FormatCConstant(const HeaderConstant& k, const std::string& attribute) {
+  std::string s;
+  if (!k.comment.empty()) s += k.comment + "\n";
+  if (k.align > 0) s += "ANKLETUNE_PARAMETER_SET_ALIGNAS(" + std::to_string(k.align) + ") ";
+  // The attribute stands before the name, so that the reader's pattern
+  // `name [N] = …` holds for every form.
+  s += "static const " + k.type + attribute + " " + k.name;
+  if (!k.array) return s + " = " + k.values.front() + ";\n";
+  s += "[" + std::to_string(k.values.size()) + "] = {";
+  for (size_t i = 0; i < k.values.size(); ++i) {
+    s += (i % static_cast<size_t>(k.per_line) == 0 ? "\n    " : " ") + k.values[i] + ",";
+  }
+  return s + "\n};\n";
+}
+
 std::string TextPosition(const std::string& text, size_t byte) {
   size_t line = 1;
   size_t col = 1;

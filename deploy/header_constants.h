@@ -36,6 +36,12 @@ std::vector<HeaderConstant> HeaderConstants(const ParameterSet& set);
 // One constant as C++17: `inline constexpr T kName = v;` or an array.
 std::string FormatCppConstant(const HeaderConstant& constant);
 
+// One constant as C11 (and C++): `static const T ATTR kName = v;` or an
+// array; `attribute` (e.g. an "unused" macro) stands before the name, and an
+// alignment is written through the macro ANKLETUNE_PARAMETER_SET_ALIGNAS,
+// which the header defines for both languages.
+std::string FormatCConstant(const HeaderConstant& constant, const std::string& attribute);
+
 // The literal tokens of `name`'s definition in `text` (`name [N] = v;` or
 // `= { a, b, ... };`), and the byte where the name stands; nothing when the
 // header does not define it (a definition inside a comment does not
