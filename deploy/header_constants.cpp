@@ -113,7 +113,8 @@ std::vector<HeaderConstant> HeaderConstants(const ParameterSet& set) {
     out.push_back(values);
   }
   HeaderConstant image{"// The parameter block byte for byte (little-endian): memcpy into a\n"
-                       "// ankletune::controllers::ParameterBlock and run ValidateParameterBlock().",
+                       "// ParameterBlock (controllers/parameter_block.h) and run\n"
+                       "// ValidateParameterBlock().",
                        "uint8_t", "kImage", {}, true, 16, 4};
   const auto* p = reinterpret_cast<const uint8_t*>(&b);
   char buf[8];
@@ -141,7 +142,7 @@ std::string FormatCppConstant(const HeaderConstant& k) {
 std::string FormatCConstant(const HeaderConstant& k, const std::string& attribute) {
   std::string s;
   if (!k.comment.empty()) s += k.comment + "\n";
-  if (k.align > 0) s += "ANKLETUNE_PARAMETER_SET_ALIGNAS(" + std::to_string(k.align) + ") ";
+  if (k.align > 0) s += "ANKLETUNE_PARAMETER_SET_ALIGNED(" + std::to_string(k.align) + ") ";
   // The attribute stands before the name, so that the reader's pattern
   // `name [N] = …` holds for every form.
   s += "static const " + k.type + attribute + " " + k.name;

@@ -38,8 +38,8 @@ std::string FormatCppConstant(const HeaderConstant& constant);
 
 // One constant as C11 (and C++): `static const T ATTR kName = v;` or an
 // array; `attribute` (e.g. an "unused" macro) stands before the name, and an
-// alignment is written through the macro ANKLETUNE_PARAMETER_SET_ALIGNAS,
-// which the header defines for both languages.
+// alignment is written through the macro ANKLETUNE_PARAMETER_SET_ALIGNED,
+// which the header defines (a GNU attribute, valid in C and C++).
 std::string FormatCConstant(const HeaderConstant& constant, const std::string& attribute);
 
 // The literal tokens of `name`'s definition in `text` (`name [N] = v;` or

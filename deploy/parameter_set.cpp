@@ -507,8 +507,8 @@ std::string FormatParameterHeader(const ParameterSet& set) {
   h += "#include <stdint.h>\n\n";
   h += "#if defined(__GNUC__)\n#define ANKLETUNE_PARAMETER_SET_UNUSED __attribute__((unused))\n"
        "#else\n#define ANKLETUNE_PARAMETER_SET_UNUSED\n#endif\n";
-  h += "#if defined(__cplusplus)\n#define ANKLETUNE_PARAMETER_SET_ALIGNAS(n) alignas(n)\n"
-       "#else\n#define ANKLETUNE_PARAMETER_SET_ALIGNAS(n) _Alignas(n)\n#endif\n\n";
+  h += "#if defined(__GNUC__)\n#define ANKLETUNE_PARAMETER_SET_ALIGNED(n) __attribute__((aligned(n)))\n"
+       "#else\n#define ANKLETUNE_PARAMETER_SET_ALIGNED(n) _Alignas(n)\n#endif\n\n";
   h += "// The firmware checks these against its own build (schema and block size).\n";
   h += "#define ANKLETUNE_PARAMETER_SET_SCHEMA_VERSION " + std::to_string(b.schema_version) + "\n";
   h += "#define ANKLETUNE_PARAMETER_SET_IMAGE_BYTES " + std::to_string(sizeof b) + "\n";

@@ -277,9 +277,11 @@ TEST_F(ParameterSetTest, BareBlockWithoutItsFirmwareRangeIsRefused) {
 // A header whose named constants were edited apart from kImage is refused,
 // naming the constant, its value and what the image implies.
 TEST_F(ParameterSetTest, HeaderConstantsMustAgreeWithTheImage) {
+  for (const ParameterFormat format : {ParameterFormat::kHeader, ParameterFormat::kCppHeader}) {
+  SCOPED_TRACE(ParameterFormatName(format));
   const ParameterSet set = Example();
   const fs::path h = dir_ / "set.h";
-  WriteParameterSet(h, set, ParameterFormat::kHeader);
+  WriteParameterSet(h, set, format);
   const std::string text = Read(h);
   const c::ParameterBlock canonical = CanonicalBlock(set.block);
   char crc[16];
@@ -293,7 +295,7 @@ TEST_F(ParameterSetTest, HeaderConstantsMustAgreeWithTheImage) {
       {std::string("kCrc32 = ") + crc + ";", "kCrc32 = 0x12345678u;", "kCrc32 = 0x12345678u"},
       {"kFirmwareMax = 0x0001ffffu;", "kFirmwareMax = 0xffffffffu;", "firmware_compat"},
       {"kLut1XCount = ", "kLut1XCount = 1 + ", "kLut1XCount"},
-      {"inline constexpr uint32_t kFirmwareMin", "// kFirmwareMin", "no constant kFirmwareMin"},
+      {"kFirmwareMin = ", "kFirmwareLow = ", "no constant kFirmwareMin"},
   };
   for (const Edit& e : edits) {
     const size_t at = text.find(e.from);
@@ -310,6 +312,7 @@ TEST_F(ParameterSetTest, HeaderConstantsMustAgreeWithTheImage) {
   respelled.replace(respelled.find("kGeneration = 3u;"), 17, "kGeneration = 0x3;");
   Write(dir_ / "respelled.h", respelled);
   EXPECT_EQ(ReadParameterSet(dir_ / "respelled.h").block.generation, 3u);
+  }
 }
 
 TEST_F(ParameterSetTest, NothingInvalidIsWritten) {

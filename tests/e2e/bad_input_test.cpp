@@ -173,8 +173,8 @@ class BadInput : public ::testing::Test {
     Write(w / "p_nan.json", with_kd("NaN"));
     Write(w / "job_nan.toml", WithLine(kSyntheticJob, "noise_sd", "noise_sd = nan"));
     Write(w / "job_inf.toml", WithLine(kSyntheticJob, "start", "start = inf"));
-    Write(w / "map_big.toml", WithLine(datasets::ReadFile(w / "map.toml"), "id =",
-                                       "id = \"x\"\nmass_kg = -1e300"));
+    Write(w / "map_big.toml", WithLine(datasets::ReadFile(w / "map.toml"), "mass_kg",
+                                       "mass_kg = -1e300"));
     Write(w / "sim_nan.toml", WithLine(datasets::ReadFile(w / "sim.toml"), "speed_m_per_s",
                                        "speed_m_per_s = nan"));
 
@@ -209,13 +209,15 @@ class BadInput : public ::testing::Test {
     if (!fs::exists(kBinary)) GTEST_SKIP() << "no " << kBinary << " (build target ankletune)";
   }
 
-  // Exit 1, `message` in the output, no file of the work directory changed.
+  // Exit 1 (push: its verdict, exit 2 "not applied", nothing sent),
+  // `message` in the output, no file of the work directory changed.
   void ExpectRefused(const std::string& args, const std::string& message) {
     SCOPED_TRACE("ankletune " + args);
     const auto before = Snapshot(work_);
     const Result r = RunIn(work_, args);
-    EXPECT_EQ(r.exit_code, 1) << r.output;
-    EXPECT_NE(r.output.find(": error: "), std::string::npos) << r.output;
+    const bool push = args.rfind("push ", 0) == 0;
+    EXPECT_EQ(r.exit_code, push ? 2 : 1) << r.output;
+    EXPECT_NE(r.output.find(push ? "not applied: " : ": error: "), std::string::npos) << r.output;
     EXPECT_NE(r.output.find(message), std::string::npos) << "expected: " << message << "\n" << r.output;
     // ANKLETUNE_BAD_INPUT_TABLE=FILE appends the row docs/bad-input.md shows.
     if (const char* table = std::getenv("ANKLETUNE_BAD_INPUT_TABLE")) {

@@ -179,9 +179,13 @@ TEST_F(Reports, WritesHtmlMarkdownAndFigures) {
 
 TEST_F(Reports, TuningSaysByHowMuchTheTunedSetBeatsEachReference) {
   const ReportContent c = BuildReport({DetectResults(*tune_)});
-  EXPECT_NE(c.markdown.find("| 63 | beats AC20 by 0.050 ± 0.025 (p = 0.10, 6 seeds) |"),
-            std::string::npos)
-      << c.markdown;
+  // One row of the table (its columns padded to align): the terrain, then
+  // the sentence.
+  const std::string sentence = "| beats AC20 by 0.050 ± 0.025 (p = 0.10, 6 seeds) |";
+  const size_t at = c.markdown.find(sentence);
+  ASSERT_NE(at, std::string::npos) << c.markdown;
+  const size_t line = c.markdown.rfind('\n', at) + 1;
+  EXPECT_EQ(c.markdown.substr(line, 5), "| 63 ") << c.markdown.substr(line, at - line);
   EXPECT_NE(c.tables_html.find("beats AC20 by 0.050 ± 0.025 (p = 0.10, 6 seeds)"), std::string::npos);
 }
 

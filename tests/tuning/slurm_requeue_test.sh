@@ -135,12 +135,12 @@ done
 [ "$(job_state)" = COMPLETED ] || fail "job did not complete (state $(job_state))"
 restarts=$(grep -c "rollouts on 2 MPI worker ranks" "$tmp"/out/slurm-*.out || true)
 [ "$restarts" -ge 2 ] || fail "the job was not run twice (requeue) — $restarts starts"
-/usr/bin/python3 - "$tmp/ref/result.json" "$tmp/out/result.json" <<'PY' || fail "result differs"
+/usr/bin/python3 - "$tmp/ref/result.json" "$tmp/out/result.json" "$tmp/out/resume.json" <<'PY' || fail "result differs"
 import json, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:3])
-reused = b["runs"][0]["reused_evaluations"]
-for r in a["runs"] + b["runs"]:
-    r.pop("reused_evaluations")
+# result.json is a function of the job alone; what the checkpoints saved is
+# in resume.json beside it.
+reused = json.load(open(sys.argv[3]))["runs"][0]["reused_evaluations"]
 assert a == b, "requeued result.json differs from -j 1"
 assert reused > 0, "the requeued job did not resume from the checkpoints"
 print(f"requeued job resumed {reused} evaluations; result.json equals -j 1's")
