@@ -88,9 +88,10 @@ void PushOnce(benchmark::State& state, size_t image_bytes, bool fd) {
   BenchDevice hooks;
   c::CanReceiverConfig config;
   config.schema_id = 1;
+  auto flash = std::make_unique<c::CanSlotMemory>();
   for (auto _ : state) {
     state.PauseTiming();
-    auto rx = std::make_unique<c::CanReceiver>(config, &hooks);
+    auto rx = std::make_unique<c::CanReceiver>(config, &hooks, &flash->flash);
     std::vector<uint8_t> first(image_bytes, 0);
     Seal(&first);
     rx->InstallActive(first.data(), static_cast<uint32_t>(first.size()), 0);

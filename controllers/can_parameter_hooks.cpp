@@ -6,10 +6,10 @@
 namespace ankletune::controllers {
 namespace {
 
-// Aligned copy of an image (the slot bytes carry no alignment promise).
-// Static, and one for both uses (never live at once): keeps 12 KiB off the
-// device stack and another 12 KiB out of its RAM.
-ParameterBlock g_scratch_block;
+uint32_t Verdict(ParameterFault fault) {
+  if (fault == ParameterFault::kNone) return 0;
+  return static_cast<uint32_t>(CanAbortCode::kValidationBase) + static_cast<uint8_t>(fault);
+}
 
 }  // namespace
 
@@ -17,15 +17,21 @@ uint32_t ParameterImageVerdict(const uint8_t* image, uint32_t size) {
   if (size != sizeof(ParameterBlock)) {
     return static_cast<uint32_t>(CanAbortCode::kLengthMismatch);
   }
-  ParameterBlock& block = g_scratch_block;
+  // Aligned copy (slot bytes carry no alignment promise); static to keep
+  // 12 KiB off the stack, and local so that a firmware which never calls
+  // this (the hooks check in the controller's pending buffer) links none.
+  static ParameterBlock block;
   std::memcpy(&block, image, sizeof block);
-  const ParameterFault fault = ValidateParameterBlock(block);
-  if (fault == ParameterFault::kNone) return 0;
-  return static_cast<uint32_t>(CanAbortCode::kValidationBase) + static_cast<uint8_t>(fault);
+  return Verdict(ValidateParameterBlock(block));
 }
 
 uint32_t CanParameterHooks::ValidateImage(const uint8_t* image, uint32_t size) {
-  return ParameterImageVerdict(image, size);
+  // Without a controller nothing could apply it: refused like a bad block.
+  if (controller_ == nullptr) return Verdict(ParameterFault::kBadMagic);
+  if (size != sizeof(ParameterBlock)) {
+    return static_cast<uint32_t>(CanAbortCode::kLengthMismatch);
+  }
+  return Verdict(controller_->CheckParameterImage(image, size));
 }
 
 bool CanParameterHooks::IsSafeInstant() {
@@ -34,9 +40,7 @@ bool CanParameterHooks::IsSafeInstant() {
 
 void CanParameterHooks::ApplyImage(const uint8_t* image, uint32_t size) {
   if (controller_ == nullptr || size != sizeof(ParameterBlock)) return;
-  ParameterBlock& block = g_scratch_block;
-  std::memcpy(&block, image, sizeof block);
-  last_swap_result_ = controller_->RequestParameterSwap(block);
+  last_swap_result_ = controller_->RequestParameterSwap(image, size);
 }
 
 }  // namespace ankletune::controllers

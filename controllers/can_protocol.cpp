@@ -36,6 +36,7 @@ const char* CanAbortReason(uint32_t code) {
     case CanAbortCode::kBadEnvelope: return "bad envelope (magic or header CRC)";
     case CanAbortCode::kNothingStaged: return "no staged image with that CRC to commit";
     case CanAbortCode::kNoPrevious: return "no previous set with that CRC to roll back to";
+    case CanAbortCode::kStorageFailed: return "device flash failed to erase or program the slot";
     case CanAbortCode::kHostAbort: return "cancelled by the host";
     case CanAbortCode::kValidationBase: break;
   }

@@ -86,6 +86,7 @@ enum class CanAbortCode : uint32_t {
   kTooLarge = 0x05040005,           // image larger than a slot
   kProtocolVersion = 0x05040006,    // host speaks another protocol version
   kNoTransfer = 0x05040007,         // BLOCK_END/END with no transfer in progress
+  kStorageFailed = 0x06060000,      // device: slot flash failed to erase or program
   kSchemaMismatch = 0x06040043,     // envelope schema id != device schema
   kFirmwareIncompatible = 0x06040047,  // device firmware outside [min, max]
   kLengthMismatch = 0x06070010,     // envelope length != INITIATE length

@@ -8,11 +8,26 @@ namespace {
 
 uint32_t Code(CanAbortCode c) { return static_cast<uint32_t>(c); }
 
+bool FlashFits(const NorFlash* flash) {
+  return flash != nullptr && flash->size_bytes() >= kCanSlotsFlashBytes &&
+         flash->sector_bytes() > 0 && kCanSlotCapacityBytes % flash->sector_bytes() == 0;
+}
+
+// Image offset of a stream position (the envelope comes first).
+uint32_t ImageOffset(uint32_t stream_pos) {
+  return stream_pos > kCanEnvelopeBytes ? stream_pos - kCanEnvelopeBytes : 0;
+}
+
 }  // namespace
 
-CanReceiver::CanReceiver(const CanReceiverConfig& config, CanDeviceHooks* hooks)
-    : config_(config), hooks_(hooks), config_ok_(config.IsValid() && hooks != nullptr) {
-  for (CanSlot& s : slots_) {
+CanReceiver::CanReceiver(const CanReceiverConfig& config, CanDeviceHooks* hooks, NorFlash* flash)
+    : config_(config),
+      hooks_(hooks),
+      flash_(flash),
+      config_ok_(config.IsValid() && hooks != nullptr && FlashFits(flash)) {
+  for (int i = 0; i < 2; ++i) {
+    CanSlot& s = slots_[i];
+    s.image = config_ok_ ? flash->data() + static_cast<uint32_t>(i) * kCanSlotCapacityBytes : nullptr;
     s.size = 0;
     s.crc32 = 0;
     s.generation = 0;
@@ -24,7 +39,10 @@ bool CanReceiver::InstallActive(const uint8_t* image, uint32_t size, uint32_t ge
   if (!config_ok_ || size > kCanSlotCapacityBytes || !CanImageSealed(image, size)) return false;
   if (hooks_->ValidateImage(image, size) != 0) return false;
   CanSlot& s = slots_[0];
-  for (uint32_t i = 0; i < size; ++i) s.image[i] = image[i];
+  if (image != s.image) {
+    s.state = CanSlotState::kEmpty;
+    if (!EraseSlot(0) || !flash_->Program(0, image, size)) return false;
+  }
   s.size = size;
   s.crc32 = CanImageId(s.image, size);
   s.generation = generation;
@@ -40,6 +58,19 @@ void CanReceiver::Reset() {
   pending_slot_ = -1;
   tx_head_ = 0;
   tx_count_ = 0;
+}
+
+bool CanReceiver::EraseSlot(int index) {
+  const uint32_t base = static_cast<uint32_t>(index) * kCanSlotCapacityBytes;
+  for (uint32_t off = 0; off < kCanSlotCapacityBytes; off += flash_->sector_bytes()) {
+    if (!flash_->Erase(base + off)) return false;
+  }
+  return true;
+}
+
+uint8_t CanReceiver::BlockSegments() const {
+  const uint32_t fit = kCanBlockBufferBytes / segment_bytes_;
+  return static_cast<uint8_t>(fit < config_.block_size ? fit : config_.block_size);
 }
 
 uint32_t CanReceiver::SegmentCount() const {
@@ -166,8 +197,13 @@ void CanReceiver::OnInitiate(const CanFrame& frame, uint32_t now_ms) {
   // a rollback to it, no longer refers to the same bytes.
   pending_slot_ = -1;
   CanSlot& staging = slots_[1 - active_];
-  staging.state = CanSlotState::kReceiving;
+  staging.state = CanSlotState::kEmpty;
   staging.size = 0;
+  if (!EraseSlot(1 - active_)) {
+    Abort(Code(CanAbortCode::kStorageFailed));
+    return;
+  }
+  staging.state = CanSlotState::kReceiving;
   receiving_ = true;
   envelope_checked_ = false;
   token_ = d[3];
@@ -178,7 +214,7 @@ void CanReceiver::OnInitiate(const CanFrame& frame, uint32_t now_ms) {
   checkpoint_bytes_ = 0;
   checkpoint_crc_ = 0;
   last_activity_ms_ = now_ms;
-  Push(MakeInitiateAck(config_.node_id, fd_, token_, config_.block_size,
+  Push(MakeInitiateAck(config_.node_id, fd_, token_, BlockSegments(),
                        kCanSlotCapacityBytes + kCanEnvelopeBytes));
 }
 
@@ -220,13 +256,16 @@ void CanReceiver::HandleSegment(const CanFrame& frame, uint32_t now_ms) {
   const uint32_t left = total_bytes_ - received_bytes_;
   const uint32_t count = left < segment_bytes_ ? left : segment_bytes_;
   if (frame.len < 1 + count || last != (index + 1 == segments)) return;
-  CanSlot& staging = slots_[1 - active_];
+  // A block longer than the one advertised does not fit the buffer: the
+  // segment is not taken (BLOCK_ACK says where to resume).
+  const uint32_t block_start = ImageOffset(checkpoint_bytes_);
+  if (ImageOffset(received_bytes_ + count) - block_start > kCanBlockBufferBytes) return;
   for (uint32_t i = 0; i < count; ++i) {
     const uint32_t pos = received_bytes_ + i;
     if (pos < kCanEnvelopeBytes) {
       envelope_bytes_[pos] = frame.data[1 + i];
     } else {
-      staging.image[pos - kCanEnvelopeBytes] = frame.data[1 + i];
+      block_[pos - kCanEnvelopeBytes - block_start] = frame.data[1 + i];
     }
   }
   running_crc_ = Crc32Update(running_crc_, frame.data + 1, count);
@@ -246,6 +285,15 @@ void CanReceiver::OnBlockEnd(const CanFrame& frame, uint32_t now_ms) {
   const uint32_t index = (received_bytes_ + segment_bytes_ - 1) / segment_bytes_;
   if (index == end) {
     if (running_crc_ == crc) {
+      // Verified: the block goes to the flash (erased at INITIATE).
+      const uint32_t start = ImageOffset(checkpoint_bytes_);
+      const uint32_t end_offset = ImageOffset(received_bytes_);
+      const uint32_t base = static_cast<uint32_t>(1 - active_) * kCanSlotCapacityBytes;
+      if (end_offset > start && !flash_->Program(base + start, block_, end_offset - start)) {
+        Discard();
+        Abort(Code(CanAbortCode::kStorageFailed));
+        return;
+      }
       checkpoint_bytes_ = received_bytes_;
       checkpoint_crc_ = running_crc_;
       if (!envelope_checked_ && checkpoint_bytes_ >= kCanEnvelopeBytes) {

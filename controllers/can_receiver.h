@@ -13,14 +13,19 @@
 // a safe instant and discards a transfer that stalled longer than
 // timeout_ms), and drains PopTx() into the CAN controller.
 //
-// Slots: A/B. The image is received into the slot that is not active; its
-// former content (the previous set) is lost when a transfer starts, so a
-// rollback is possible only until the next push begins. Slots model
-// non-volatile storage: Reset() (a power cycle) keeps them and loses the
-// transfer, the pending commit and the transmit queue.
+// Slots: A/B, in NOR flash (nor_flash.h) given at construction: slot i is
+// bytes [i * kCanSlotCapacityBytes, (i + 1) * kCanSlotCapacityBytes) of it.
+// The image is received into the slot that is not active; INITIATE erases
+// it, so its former content (the previous set) is lost when a transfer
+// starts and a rollback is possible only until the next push begins. The
+// bytes of the block being received wait in RAM (kCanBlockBufferBytes) and
+// are programmed only once BLOCK_END has verified them, so a rewind never
+// asks the flash to set a bit back to 1; the device advertises a block size
+// that fits that buffer. Reset() (a power cycle) keeps the slots and loses
+// the transfer, the pending commit and the transmit queue.
 //
 // Example (firmware main loop):
-//   static CanReceiver rx(config, &hooks);
+//   static CanReceiver rx(config, &hooks, &flash);  // flash: >= kCanSlotsFlashBytes
 //   rx.InstallActive(factory_image, sizeof factory_image, 0);
 //   on_can_frame: rx.HandleFrame(frame, now_ms);
 //   each 1 ms:    rx.Poll(now_ms); while (rx.PopTx(&f)) can_send(f);
@@ -31,11 +36,17 @@
 
 #include "controllers/can_frame.h"
 #include "controllers/can_protocol.h"
+#include "controllers/nor_flash.h"
 
 namespace ankletune::controllers {
 
 inline constexpr uint32_t kCanSlotCapacityBytes = 16384;
 inline constexpr int kCanTxQueueDepth = 8;
+// NOR flash the two slots take.
+inline constexpr uint32_t kCanSlotsFlashBytes = 2 * kCanSlotCapacityBytes;
+// Bytes of one block held until verified: 144 classic segments (so the
+// protocol's 127 fit) or 16 CAN FD segments.
+inline constexpr uint32_t kCanBlockBufferBytes = 1008;
 
 // What the receiver asks of the rest of the firmware.
 class CanDeviceHooks {
@@ -74,7 +85,7 @@ enum class CanSlotState : uint8_t {
 };
 
 struct CanSlot {
-  uint8_t image[kCanSlotCapacityBytes];
+  const uint8_t* image;  // in the flash (nullptr without valid storage)
   uint32_t size;
   uint32_t crc32;
   uint32_t generation;
@@ -83,13 +94,15 @@ struct CanSlot {
 
 class CanReceiver {
  public:
-  // hooks must outlive the receiver. An invalid config leaves the receiver
-  // ignoring every frame (config_ok() is false).
-  CanReceiver(const CanReceiverConfig& config, CanDeviceHooks* hooks);
+  // hooks and flash must outlive the receiver. An invalid config, or a flash
+  // smaller than kCanSlotsFlashBytes or whose sectors do not divide a slot,
+  // leaves the receiver ignoring every frame (config_ok() is false).
+  CanReceiver(const CanReceiverConfig& config, CanDeviceHooks* hooks, NorFlash* flash);
 
-  // Boot: puts a (factory or stored) image into slot 0 as the active set.
-  // Returns false if it is too large, not sealed (CanImageSealed) or the
-  // hooks refuse it.
+  // Boot: puts a (factory or stored) image into slot 0 as the active set
+  // (erased and programmed unless `image` is slot 0's own bytes). Returns
+  // false if it is too large, not sealed (CanImageSealed), the hooks refuse
+  // it or the flash fails.
   bool InstallActive(const uint8_t* image, uint32_t size, uint32_t generation);
 
   void HandleFrame(const CanFrame& frame, uint32_t now_ms);
@@ -122,9 +135,12 @@ class CanReceiver {
   void Push(const CanFrame& frame);
   bool TryActivatePending();
   uint32_t SegmentCount() const;
+  bool EraseSlot(int index);
+  uint8_t BlockSegments() const;
 
   CanReceiverConfig config_;
   CanDeviceHooks* hooks_;
+  NorFlash* flash_;
   bool config_ok_;
   bool fd_ = false;
   uint8_t request_cs_ = 0;     // command being answered (echoed in ABORT)
@@ -144,12 +160,26 @@ class CanReceiver {
   uint32_t checkpoint_crc_ = 0;
   uint32_t last_activity_ms_ = 0;
   uint8_t envelope_bytes_[kCanEnvelopeBytes];
+  // Image bytes after the last verified block (stream bytes
+  // checkpoint_bytes_ .. received_bytes_), programmed at BLOCK_END.
+  uint8_t block_[kCanBlockBufferBytes];
   CanEnvelope envelope_{};
   // Transmit ring.
   CanFrame tx_[kCanTxQueueDepth];
   int tx_head_ = 0;
   int tx_count_ = 0;
   uint32_t tx_overflows_ = 0;
+};
+
+// The slots' flash in ordinary memory, for host tools and tests (the
+// firmware's region is the `.nv_slots` section of its flash instead).
+struct CanSlotMemory {
+  CanSlotMemory() = default;
+  CanSlotMemory(const CanSlotMemory&) = delete;
+  CanSlotMemory& operator=(const CanSlotMemory&) = delete;
+
+  alignas(4) uint8_t bytes[kCanSlotsFlashBytes];
+  MemoryNorFlash flash{bytes, kCanSlotsFlashBytes, kNorFlashSectorBytes};
 };
 
 }  // namespace ankletune::controllers

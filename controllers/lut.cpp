@@ -45,36 +45,80 @@ void KeysWeights(float t, float w[4]) {
   w[3] = 0.5f * (t3 - t2);
 }
 
-// The four node values around `cell` on a line of `count` values read by
-// `get(i)`; nodes beyond the ends follow Keys' boundary rule
-// f[-1] = 3 f[0] - 3 f[1] + f[2] (and its mirror), which needs count >= 3;
-// with two nodes the line is extended linearly.
-template <typename Get>
-void Stencil(int cell, int count, Get get, float f[4]) {
-  // Interior cells (all but the first and last): four plain reads, the
-  // common case; the same values as the loop below, without its branches.
-  if (cell >= 1 && cell + 2 < count) {
-    f[0] = get(cell - 1);
-    f[1] = get(cell);
-    f[2] = get(cell + 1);
-    f[3] = get(cell + 2);
-    return;
+// The cubic along one axis as weights w[0..3] on the four consecutive table
+// nodes base .. base + 3, so that every cell, edge cells included, is the
+// same weighted sum of 4 (4 x 4) table values. Keys' boundary rule is linear
+// in the node values, so the node beyond an end is folded into the weights
+// of the nodes it is made of:
+//   f[-1] = 3 f[0] - 3 f[1] + f[2],  f[n] = 3 f[n-1] - 3 f[n-2] + f[n-3].
+// Needs count >= 4 (LineWeights covers shorter axes).
+struct CubicStencil {
+  int base;
+  float w[4];
+};
+
+CubicStencil MakeCubicStencil(const AxisPosition& p, int count) {
+  CubicStencil s;
+  float* w = s.w;
+  KeysWeights(p.t, w);
+  if (p.cell == 0) {
+    // Nodes -1, 0, 1, 2 -> 0, 1, 2 (and node 3 with weight 0).
+    s.base = 0;
+    const float g = w[0];
+    w[0] = w[1] + 3.0f * g;
+    w[1] = w[2] - 3.0f * g;
+    w[2] = w[3] + g;
+    w[3] = 0.0f;
+  } else if (p.cell + 2 >= count) {
+    // Nodes n-3, n-2, n-1, n -> n-3, n-2, n-1 (and n-4 with weight 0).
+    s.base = count - 4;
+    const float g = w[3];
+    w[3] = w[2] + 3.0f * g;
+    w[2] = w[1] - 3.0f * g;
+    w[1] = w[0] + g;
+    w[0] = 0.0f;
+  } else {
+    s.base = p.cell - 1;  // interior: the convolution sum itself
   }
-  for (int k = 0; k < 4; ++k) {
-    const int i = cell - 1 + k;
-    if (i >= 0 && i < count) {
-      f[k] = get(i);
-    } else if (count >= 3) {
-      if (i < 0) {
-        f[k] = 3.0f * get(0) - 3.0f * get(1) + get(2);
-      } else {
-        f[k] = 3.0f * get(count - 1) - 3.0f * get(count - 2) + get(count - 3);
-      }
-    } else if (i < 0) {
-      f[k] = 2.0f * get(0) - get(1);
-    } else {
-      f[k] = 2.0f * get(count - 1) - get(count - 2);
-    }
+  return s;
+}
+
+// Axes of two or three nodes: weights on every node of the line (nodes
+// beyond count - 1 get weight 0); two-node lines are extended linearly,
+// f[-1] = 2 f[0] - f[1], f[2] = 2 f[1] - f[0].
+struct CubicStencilSmall {
+  float w[3];
+};
+
+CubicStencilSmall MakeCubicStencilSmall(const AxisPosition& p, int count) {
+  float k[4];
+  KeysWeights(p.t, k);
+  CubicStencilSmall s{};
+  if (count == 2) {
+    s.w[0] = k[1] + 2.0f * k[0] - k[3];
+    s.w[1] = k[2] - k[0] + 2.0f * k[3];
+  } else if (p.cell == 0) {
+    s.w[0] = k[1] + 3.0f * k[0];
+    s.w[1] = k[2] - 3.0f * k[0];
+    s.w[2] = k[3] + k[0];
+  } else {
+    s.w[0] = k[0] + k[3];
+    s.w[1] = k[1] - 3.0f * k[3];
+    s.w[2] = k[2] + 3.0f * k[3];
+  }
+  return s;
+}
+
+// Weights of every node of an axis (a full line of kLutMaxNodes, zero where
+// the cubic does not reach): lets the short-axis case share one sum.
+void LineWeights(const AxisPosition& p, int count, float w[kLutMaxNodes]) {
+  for (int i = 0; i < count; ++i) w[i] = 0.0f;
+  if (count >= 4) {
+    const CubicStencil s = MakeCubicStencil(p, count);
+    for (int j = 0; j < 4; ++j) w[s.base + j] = s.w[j];
+  } else {
+    const CubicStencilSmall s = MakeCubicStencilSmall(p, count);
+    for (int j = 0; j < count; ++j) w[j] = s.w[j];
   }
 }
 
@@ -94,11 +138,17 @@ LutResult Evaluate(const Lut1d& t, float x, Interpolation mode) {
   const AxisPosition p = Locate(t.x, x);
   const int n = t.x.count;
   if (mode == Interpolation::kCubic) {
-    float f[4];
-    float w[4];
-    Stencil(p.cell, n, [&t](int i) { return t.values[i]; }, f);
-    KeysWeights(p.t, w);
-    return LutResult{w[0] * f[0] + w[1] * f[1] + w[2] * f[2] + w[3] * f[3], p.out_of_range};
+    if (n < 4) {
+      float w[kLutMaxNodes];
+      LineWeights(p, n, w);
+      float sum = 0.0f;
+      for (int i = 0; i < n; ++i) sum += w[i] * t.values[i];
+      return LutResult{sum, p.out_of_range};
+    }
+    const CubicStencil s = MakeCubicStencil(p, n);
+    const float* v = t.values + s.base;
+    return LutResult{s.w[0] * v[0] + s.w[1] * v[1] + s.w[2] * v[2] + s.w[3] * v[3],
+                     p.out_of_range};
   }
   const float v0 = t.values[p.cell];
   const float v1 = t.values[p.cell + 1];
@@ -112,31 +162,31 @@ LutResult Evaluate(const Lut2d& t, float x, float y, Interpolation mode) {
   const int nx = t.x.count;
   const int ny = t.y.count;
   if (mode == Interpolation::kCubic) {
-    float wy[4];
-    float wx[4];
-    KeysWeights(py.t, wy);
-    KeysWeights(px.t, wx);
-    if (px.cell >= 1 && px.cell + 2 < nx && py.cell >= 1 && py.cell + 2 < ny) {
-      // Interior: the 4 x 4 nodes straight from the table, summed in the
-      // same order as the general path below (same bits, fewer branches).
-      const float* p = t.values + (px.cell - 1) * ny + (py.cell - 1);
-      float row[4];
-      for (int k = 0; k < 4; ++k, p += ny) {
-        row[k] = wy[0] * p[0] + wy[1] * p[1] + wy[2] * p[2] + wy[3] * p[3];
+    if (nx < 4 || ny < 4) {
+      // Short axes (two or three nodes): the same cubic over whole lines.
+      float wx[kLutMaxNodes];
+      float wy[kLutMaxNodes];
+      LineWeights(px, nx, wx);
+      LineWeights(py, ny, wy);
+      float sum = 0.0f;
+      for (int i = 0; i < nx; ++i) {
+        float row = 0.0f;
+        for (int j = 0; j < ny; ++j) row += wy[j] * t.values[i * ny + j];
+        sum += wx[i] * row;
       }
-      return LutResult{wx[0] * row[0] + wx[1] * row[1] + wx[2] * row[2] + wx[3] * row[3], out};
+      return LutResult{sum, out};
     }
-    // Interpolate along y on each row the x stencil touches, then along x;
-    // rows outside the table are extended with Keys' rule on the row results
-    // (the cubic is separable, so the order does not matter).
+    // Along y on each of the four rows of the x stencil, then along x, in
+    // the order of the convolution sum (w[0] term first).
+    const CubicStencil sx = MakeCubicStencil(px, nx);
+    const CubicStencil sy = MakeCubicStencil(py, ny);
+    const float* r = t.values + sx.base * ny + sy.base;
     float row[4];
-    auto along_y = [&](int ix) {
-      float f[4];
-      Stencil(py.cell, ny, [&](int iy) { return t.values[ix * ny + iy]; }, f);
-      return wy[0] * f[0] + wy[1] * f[1] + wy[2] * f[2] + wy[3] * f[3];
-    };
-    Stencil(px.cell, nx, along_y, row);
-    return LutResult{wx[0] * row[0] + wx[1] * row[1] + wx[2] * row[2] + wx[3] * row[3], out};
+    for (int k = 0; k < 4; ++k, r += ny) {
+      row[k] = sy.w[0] * r[0] + sy.w[1] * r[1] + sy.w[2] * r[2] + sy.w[3] * r[3];
+    }
+    return LutResult{sx.w[0] * row[0] + sx.w[1] * row[1] + sx.w[2] * row[2] + sx.w[3] * row[3],
+                     out};
   }
   const float* r0 = t.values + px.cell * ny;
   const float* r1 = r0 + ny;

@@ -2,15 +2,28 @@
 #include "controllers/prosthesis_controller.h"
 
 #include <cmath>
+#include <cstring>
 
 namespace ankletune::controllers {
 
 ParameterFault ProsthesisController::Init(const ParameterBlock& params, ControllerMode mode) {
   const ParameterFault fault = ValidateParameterBlock(params);
+  if (fault == ParameterFault::kNone) buffers_[0] = params;
+  return FinishInit(fault, mode);
+}
+
+ParameterFault ProsthesisController::Init(const uint8_t* image, uint32_t size, ControllerMode mode) {
+  ParameterFault fault = ParameterFault::kBadMagic;
+  if (size == sizeof(ParameterBlock)) {
+    std::memcpy(&buffers_[0], image, sizeof(ParameterBlock));
+    fault = ValidateParameterBlock(buffers_[0]);
+  }
+  return FinishInit(fault, mode);
+}
+
+ParameterFault ProsthesisController::FinishInit(ParameterFault fault, ControllerMode mode) {
   state_ = ProsthesisControllerState{};
-  if (fault == ParameterFault::kNone) {
-    buffers_[0] = params;
-  } else {
+  if (fault != ParameterFault::kNone) {
     FillParameterBlockFromGeometry(SeaGeometry{}, &buffers_[0]);  // the defaults, in place
     state_.latched_faults |= FaultBit(Fault::kParameterRejected);
   }
@@ -36,6 +49,32 @@ ParameterFault ProsthesisController::RequestParameterSwap(const ParameterBlock& 
   state_.swap_pending = 1;
   if (!state_.initialised || IsSafeInstant()) return ParameterFault::kNone;
   return ParameterFault::kNotSafeInstant;
+}
+
+ParameterFault ProsthesisController::RequestParameterSwap(const uint8_t* image, uint32_t size) {
+  ParameterFault fault = ParameterFault::kBadMagic;
+  ParameterBlock& pending = buffers_[active_ ^ 1u];
+  state_.swap_pending = 0;
+  if (size == sizeof(ParameterBlock)) {
+    std::memcpy(&pending, image, sizeof pending);
+    fault = ValidateParameterBlock(pending);
+  }
+  state_.last_swap_result = fault;
+  if (fault != ParameterFault::kNone) {
+    state_.latched_faults |= FaultBit(Fault::kParameterRejected);
+    return fault;
+  }
+  state_.swap_pending = 1;
+  if (!state_.initialised || IsSafeInstant()) return ParameterFault::kNone;
+  return ParameterFault::kNotSafeInstant;
+}
+
+ParameterFault ProsthesisController::CheckParameterImage(const uint8_t* image, uint32_t size) {
+  if (state_.swap_pending) return ParameterFault::kNotSafeInstant;
+  if (size != sizeof(ParameterBlock)) return ParameterFault::kBadMagic;
+  ParameterBlock& scratch = buffers_[active_ ^ 1u];
+  std::memcpy(&scratch, image, sizeof scratch);
+  return ValidateParameterBlock(scratch);
 }
 
 void ProsthesisController::ApplyPendingIfSafe() {

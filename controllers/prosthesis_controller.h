@@ -81,6 +81,9 @@ class ProsthesisController {
   // MakeDefaultParameterBlock() and latches kParameterRejected.
   // Returns the validation result.
   ParameterFault Init(const ParameterBlock& params, ControllerMode mode);
+  // The same from a block held as bytes (kBadMagic if size is not
+  // sizeof(ParameterBlock)), copied straight into the active buffer.
+  ParameterFault Init(const uint8_t* image, uint32_t size, ControllerMode mode);
 
   ControlOutput Step(const SensorSample& in, float period_s);
 
@@ -88,6 +91,15 @@ class ProsthesisController {
   // the controller is at a safe instant now (applied at the next Step()),
   // kNotSafeInstant if accepted and waiting, or the reason it was refused.
   ParameterFault RequestParameterSwap(const ParameterBlock& candidate);
+  // The same for a block held as bytes (a CAN receiver slot in flash, no
+  // alignment promise): copied straight into the pending buffer, so no
+  // second 12 KiB block is needed. kBadMagic if size is not
+  // sizeof(ParameterBlock). A refused image also cancels a swap waiting.
+  ParameterFault RequestParameterSwap(const uint8_t* image, uint32_t size);
+  // ValidateParameterBlock() of a block held as bytes, using the pending
+  // buffer as its aligned copy. While a swap waits in that buffer it is not
+  // touched and the answer is kNotSafeInstant (ask again after the swap).
+  ParameterFault CheckParameterImage(const uint8_t* image, uint32_t size);
 
   // Swing phase or standstill, with |M| below limits.swap_moment_max_nm,
   // as of the last Step().
@@ -103,6 +115,8 @@ class ProsthesisController {
 
  private:
   void ApplyPendingIfSafe();
+  // Init() after buffers_[0] holds the candidate whose verdict is `fault`.
+  ParameterFault FinishInit(ParameterFault fault, ControllerMode mode);
 
   ParameterBlock buffers_[2];  // active and pending
   uint8_t active_ = 0;

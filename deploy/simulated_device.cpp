@@ -42,7 +42,8 @@ SimulatedDevice::SimulatedDevice(const SimulatedDeviceOptions& options,
   config.schema_id = c::kParameterSchemaVersion;
   config.firmware_version = options.firmware_version;
   config.timeout_ms = options.timeout_ms;
-  receiver_ = std::make_unique<c::CanReceiver>(config, hooks_.get());
+  flash_ = std::make_unique<c::CanSlotMemory>();
+  receiver_ = std::make_unique<c::CanReceiver>(config, hooks_.get(), &flash_->flash);
   if (!receiver_->config_ok()) throw std::invalid_argument("simulated device: invalid node/config");
   uint8_t bytes[sizeof(c::ParameterBlock)];
   std::memcpy(bytes, &initial, sizeof bytes);

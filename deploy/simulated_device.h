@@ -39,6 +39,7 @@ class SimulatedDevice {
  private:
   class Hooks;
   std::unique_ptr<Hooks> hooks_;
+  std::unique_ptr<controllers::CanSlotMemory> flash_;
   std::unique_ptr<controllers::CanReceiver> receiver_;
   std::unique_ptr<LoopbackBus> bus_;
 };

@@ -8,7 +8,8 @@ they came from: controllers/ (libcontrollers.a), this folder's runtime
 (startup, semihosting, ...), the program's own objects, newlib-nano
 (libc_nano.a, libm.a), libgcc / libstdc++ support. Flash = .isr_vector,
 .text, .rodata, .ARM.exidx, .init_array, .data (its load image); RAM =
-.data, .bss, .stack.
+.data, .bss, .stack; NV = .nv_slots (the CAN receiver's image slots in the
+flash region, written at run time, not part of the loaded image).
 """
 import re
 import sys
@@ -33,7 +34,7 @@ def origin(obj):
 
 
 def main(path):
-    flash, ram = {}, {}
+    flash, ram, nv = {}, {}, {}
     out_section = None
     pending = None
     in_memory_map = False
@@ -73,6 +74,8 @@ def main(path):
             flash[o] = flash.get(o, 0) + size
         if out_section in (".data", ".bss"):
             ram[o] = ram.get(o, 0) + size
+        if out_section == ".nv_slots":
+            nv[o] = nv.get(o, 0) + size
     stack = 0
     for line in open(path, encoding="utf-8", errors="replace"):
         m = re.match(r"^\s+0x[0-9a-f]+\s+__stack_size__ = 0x([0-9a-f]+)", line)
@@ -80,10 +83,11 @@ def main(path):
             stack = int(m.group(1), 16)
     if stack:
         ram["main stack (linker script)"] = stack
-    print(f"{'origin':34s} {'flash B':>9s} {'RAM B':>9s}")
-    for o in sorted(set(flash) | set(ram), key=lambda k: -(flash.get(k, 0) + ram.get(k, 0))):
-        print(f"{o:34s} {flash.get(o, 0):9d} {ram.get(o, 0):9d}")
-    print(f"{'total':34s} {sum(flash.values()):9d} {sum(ram.values()):9d}")
+    print(f"{'origin':34s} {'flash B':>9s} {'RAM B':>9s} {'NV B':>9s}")
+    keys = set(flash) | set(ram) | set(nv)
+    for o in sorted(keys, key=lambda k: -(flash.get(k, 0) + ram.get(k, 0) + nv.get(k, 0))):
+        print(f"{o:34s} {flash.get(o, 0):9d} {ram.get(o, 0):9d} {nv.get(o, 0):9d}")
+    print(f"{'total':34s} {sum(flash.values()):9d} {sum(ram.values()):9d} {sum(nv.values()):9d}")
 
 
 if __name__ == "__main__":

@@ -3,12 +3,15 @@
  * the code (the vector table must sit at VTOR = 0), ZBT SSRAM2&3 at
  * 0x20000000 the data. Both regions are cut to sizes a prosthesis MCU of
  * the Cortex-M7 class has (flash 512 KiB, SRAM 256 KiB), so a firmware
- * that outgrows them fails to link. */
+ * that outgrows them fails to link. The last 32 KiB of the flash are the
+ * CAN receiver's two image slots (NV, controllers/nor_flash.h): erased and
+ * programmed at run time, never loaded, not counted as RAM. */
 ENTRY(Reset_Handler)
 
 MEMORY
 {
-  FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 512K
+  FLASH (rx)  : ORIGIN = 0x00000000, LENGTH = 480K
+  NV    (rw)  : ORIGIN = 0x00078000, LENGTH = 32K
   RAM   (rwx) : ORIGIN = 0x20000000, LENGTH = 256K
 }
 
@@ -43,6 +46,11 @@ SECTIONS
     *(.ARM.exidx* .gnu.linkonce.armexidx.*)
     __exidx_end = .;
   } > FLASH
+
+  .nv_slots (NOLOAD) : ALIGN(4096)
+  {
+    KEEP(*(.nv_slots))
+  } > NV
 
   .data : ALIGN(4)
   {

@@ -17,22 +17,28 @@ ctl::CanReceiverConfig ReceiverConfig(const PushReplayDevice::Options& o) {
   return c;
 }
 
-// The boot image as an aligned block (the bytes carry no alignment).
-ctl::ParameterBlock g_boot_block;
+// The receiver's two slots: NOR flash in the flash region of the memory map
+// (section .nv_slots, firmware/mps2_an500.ld), not RAM; the host tools'
+// replay keeps them in an ordinary array.
+#if defined(__arm__)
+__attribute__((section(".nv_slots"), aligned(ctl::kNorFlashSectorBytes)))
+#endif
+uint8_t g_slot_flash[ctl::kCanSlotsFlashBytes];
 
 }  // namespace
 
 PushReplayDevice::PushReplayDevice(const Options& options, const uint8_t* image, uint32_t size,
                                    uint32_t generation)
-    : hooks_(&controller_), receiver_(ReceiverConfig(options), &hooks_) {
-  if (size != sizeof g_boot_block) return;
-  std::memcpy(&g_boot_block, image, sizeof g_boot_block);
+    : hooks_(&controller_),
+      flash_(g_slot_flash, sizeof g_slot_flash, ctl::kNorFlashSectorBytes),
+      receiver_(ReceiverConfig(options), &hooks_, &flash_) {
+  if (size != sizeof(ctl::ParameterBlock)) return;
   boot_image_id_ = ctl::CanImageId(image, size);
   // Receiver first: InstallActive() hands the image to the hooks, which ask
   // the controller for a swap; Init() then starts the controller clean with
   // the same set (no swap left pending).
   ok_ = receiver_.config_ok() && receiver_.InstallActive(image, size, generation) &&
-        controller_.Init(g_boot_block, options.mode) == ctl::ParameterFault::kNone;
+        controller_.Init(image, size, options.mode) == ctl::ParameterFault::kNone;
 }
 
 void PushReplayDevice::Drain(uint32_t step, PushAnswerSink* sink) {

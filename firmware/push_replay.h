@@ -107,6 +107,7 @@ class PushReplayDevice {
 
   controllers::ProsthesisController controller_;
   controllers::CanParameterHooks hooks_;
+  controllers::MemoryNorFlash flash_;
   controllers::CanReceiver receiver_;
   uint32_t boot_image_id_ = 0;
   uint32_t commit_step_ = kNoStep;

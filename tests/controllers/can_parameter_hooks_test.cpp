@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <cstring>
 #include <memory>
 #include <vector>
@@ -39,18 +40,23 @@ CanFrame Transfer(CanReceiver* rx, const std::vector<uint8_t>& image, uint8_t to
   const uint32_t n = static_cast<uint32_t>((s.size() + 6) / 7);
   CanFrame f;
   rx->HandleFrame(MakeInitiate(kNode, false, token, static_cast<uint32_t>(s.size())), 0);
-  while (rx->PopTx(&f)) {
-  }
-  for (uint32_t i = 0; i < n; ++i) {
-    const uint32_t count = std::min<uint32_t>(7, static_cast<uint32_t>(s.size()) - 7 * i);
-    rx->HandleFrame(MakeSegment(kNode, false, i, i + 1 == n, s.data() + 7 * i,
-                                static_cast<uint8_t>(count)),
+  uint32_t block = 1;
+  while (rx->PopTx(&f)) block = f.data[2];  // the device's block size
+  // Blocks of that many segments, each closed by BLOCK_END.
+  for (uint32_t first = 0; first < n; first += block) {
+    const uint32_t end = std::min(n, first + block);
+    for (uint32_t i = first; i < end; ++i) {
+      const uint32_t count = std::min<uint32_t>(7, static_cast<uint32_t>(s.size()) - 7 * i);
+      rx->HandleFrame(MakeSegment(kNode, false, i, i + 1 == n, s.data() + 7 * i,
+                                  static_cast<uint8_t>(count)),
+                      0);
+    }
+    const size_t bytes = std::min<size_t>(s.size(), 7u * end);
+    rx->HandleFrame(MakeBlockEnd(kNode, false, token, static_cast<uint16_t>(end),
+                                 Crc32Update(0, s.data(), bytes)),
                     0);
-  }
-  rx->HandleFrame(MakeBlockEnd(kNode, false, token, static_cast<uint16_t>(n),
-                               Crc32Update(0, s.data(), s.size())),
-                  0);
-  while (rx->PopTx(&f)) {
+    while (rx->PopTx(&f)) {
+    }
   }
   rx->HandleFrame(MakeEnd(kNode, false, token, id), 0);
   CanFrame answer{};
@@ -83,7 +89,8 @@ TEST(CanParameterHooks, CommitWaitsForTheControllersSafeInstant) {
   CanReceiverConfig config;
   config.node_id = kNode;
   config.schema_id = kParameterSchemaVersion;
-  auto rx = std::make_unique<CanReceiver>(config, &hooks);
+  auto flash = std::make_unique<CanSlotMemory>();
+  auto rx = std::make_unique<CanReceiver>(config, &hooks, &flash->flash);
   const std::vector<uint8_t> first = Bytes(initial);
   ASSERT_TRUE(rx->InstallActive(first.data(), static_cast<uint32_t>(first.size()), 0));
 

@@ -79,7 +79,7 @@ class ReceiverTest : public ::testing::Test {
     c.schema_id = kSchema;
     c.firmware_version = kFirmware;
     c.timeout_ms = kTimeoutMs;
-    rx = std::make_unique<CanReceiver>(c, &hooks);
+    rx = std::make_unique<CanReceiver>(c, &hooks, &flash->flash);
     base = Image(1);
     ASSERT_TRUE(rx->InstallActive(base.data(), kImageBytes, 0));
   }
@@ -117,6 +117,7 @@ class ReceiverTest : public ::testing::Test {
     return One();
   }
   FakeHooks hooks;
+  std::unique_ptr<CanSlotMemory> flash = std::make_unique<CanSlotMemory>();
   std::unique_ptr<CanReceiver> rx;
   std::vector<uint8_t> base;
 };

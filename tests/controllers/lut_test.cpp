@@ -2,9 +2,11 @@
 // exactly) and against Keys' cubic convolution written as a kernel sum.
 #include "controllers/lut.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -162,6 +164,118 @@ TEST(Lut2d, TwoNodeAxesStayExactForPlanesInCubicMode) {
     for (float y = -1.0f; y <= 1.0f; y += 0.1f) {
       EXPECT_NEAR(Evaluate(t, x, y, Interpolation::kCubic).value, 1.0 + 2.0 * static_cast<double>(x) - 3.0 * static_cast<double>(y),
                   kCubicTolerance);
+    }
+  }
+}
+
+// Independent bicubic: Keys' kernel sum in double over the node line
+// extended by one ghost node at each end (his eq. (25); two-node lines
+// linearly), built explicitly rather than folded into weights.
+std::vector<double> ExtendLine(const std::vector<double>& f) {
+  const size_t n = f.size();
+  std::vector<double> e(n + 2);
+  for (size_t i = 0; i < n; ++i) e[i + 1] = f[i];
+  if (n >= 3) {
+    e[0] = 3.0 * f[0] - 3.0 * f[1] + f[2];
+    e[n + 1] = 3.0 * f[n - 1] - 3.0 * f[n - 2] + f[n - 3];
+  } else {
+    e[0] = 2.0 * f[0] - f[1];
+    e[n + 1] = 2.0 * f[1] - f[0];
+  }
+  return e;
+}
+
+// Cell and fraction of v on the axis, clamped, in double.
+void Cell(const LutAxis& a, double v, int* cell, double* t) {
+  const double u = std::clamp((v - a.min) / a.step, 0.0, static_cast<double>(a.count - 1));
+  *cell = std::min(static_cast<int>(u), a.count - 2);
+  *t = u - *cell;
+}
+
+double ReferenceBicubic(const Lut2d& lut, double x, double y) {
+  const int nx = lut.x.count, ny = lut.y.count;
+  // Ghost columns on every row, then ghost rows on every (extended) column.
+  std::vector<std::vector<double>> rows(nx);
+  for (int i = 0; i < nx; ++i) {
+    std::vector<double> r(ny);
+    for (int j = 0; j < ny; ++j) r[j] = At(lut, i, j);
+    rows[i] = ExtendLine(r);
+  }
+  std::vector<std::vector<double>> ext(nx + 2, std::vector<double>(ny + 2));
+  for (int j = 0; j < ny + 2; ++j) {
+    std::vector<double> c(nx);
+    for (int i = 0; i < nx; ++i) c[i] = rows[i][j];
+    const std::vector<double> ce = ExtendLine(c);
+    for (int i = 0; i < nx + 2; ++i) ext[i][j] = ce[i];
+  }
+  int cx, cy;
+  double tx, ty;
+  Cell(lut.x, x, &cx, &tx);
+  Cell(lut.y, y, &cy, &ty);
+  double sum = 0.0;
+  for (int a = -1; a <= 2; ++a) {
+    for (int b = -1; b <= 2; ++b) {
+      sum += KeysKernel(tx - a) * KeysKernel(ty - b) * ext[cx + a + 1][cy + b + 1];
+    }
+  }
+  return sum;
+}
+
+TEST(Lut2d, CubicEqualsAnIndependentBicubicInEveryCellEdgesIncluded) {
+  std::mt19937 rng(2025);
+  std::uniform_real_distribution<float> val(-1.0f, 1.0f);
+  const uint16_t counts[] = {2, 3, 4, 5, 9, kLutMaxNodes};
+  for (uint16_t cx : counts) {
+    for (uint16_t cy : counts) {
+      Lut2d t{};
+      t.x = LutAxis{-0.02f, 0.004f, cx, 0};
+      t.y = LutAxis{-0.5f, 0.125f, cy, 0};
+      for (int i = 0; i < cx; ++i) {
+        for (int j = 0; j < cy; ++j) At(t, i, j) = val(rng);
+      }
+      // Points in every cell, at both ends of each cell and on the nodes.
+      const double fr[] = {0.0, 0.03, 0.5, 0.97};
+      for (int i = 0; i < cx - 1; ++i) {
+        for (int j = 0; j < cy - 1; ++j) {
+          for (double fx : fr) {
+            for (double fy : fr) {
+              const float x = AxisNode(t.x, i) + static_cast<float>(fx) * t.x.step;
+              const float y = AxisNode(t.y, j) + static_cast<float>(fy) * t.y.step;
+              const LutResult r = Evaluate(t, x, y, Interpolation::kCubic);
+              ASSERT_NEAR(r.value, ReferenceBicubic(t, x, y), 2e-5)
+                  << "counts " << cx << " x " << cy << ", cell " << i << ", " << j;
+            }
+          }
+        }
+      }
+      // The last nodes and beyond (clamped) too.
+      const float xe = AxisMax(t.x), ye = AxisMax(t.y);
+      EXPECT_NEAR(Evaluate(t, xe, ye, Interpolation::kCubic).value, ReferenceBicubic(t, xe, ye), 2e-5);
+      EXPECT_NEAR(Evaluate(t, xe + 1.0f, t.y.min - 1.0f, Interpolation::kCubic).value,
+                  ReferenceBicubic(t, xe, t.y.min), 2e-5);
+    }
+  }
+}
+
+TEST(Lut1d, CubicEqualsAnIndependentCubicInEveryCellEdgesIncluded) {
+  std::mt19937 rng(2026);
+  std::uniform_real_distribution<float> val(-1.0f, 1.0f);
+  for (int n : {2, 3, 4, 7, kLutMaxNodes}) {
+    Lut1d t{};
+    t.x = LutAxis{0.1f, 0.05f, static_cast<uint16_t>(n), 0};
+    std::vector<double> f(static_cast<size_t>(n));
+    for (int i = 0; i < n; ++i) f[i] = t.values[i] = val(rng);
+    const std::vector<double> e = ExtendLine(f);
+    for (int i = 0; i < n - 1; ++i) {
+      for (double fx : {0.0, 0.01, 0.3, 0.5, 0.99}) {
+        const float x = AxisNode(t.x, i) + static_cast<float>(fx) * t.x.step;
+        int c;
+        double tt;
+        Cell(t.x, x, &c, &tt);
+        double ref = 0.0;
+        for (int a = -1; a <= 2; ++a) ref += KeysKernel(tt - a) * e[c + a + 1];
+        ASSERT_NEAR(Evaluate(t, x, Interpolation::kCubic).value, ref, 2e-5) << n << " nodes, cell " << i;
+      }
     }
   }
 }

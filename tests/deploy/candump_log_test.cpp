@@ -93,7 +93,7 @@ struct RecordedPush {
     c::CanReceiverConfig config;
     config.node_id = 2;
     config.schema_id = c::kParameterSchemaVersion;
-    rx = std::make_unique<c::CanReceiver>(config, &hooks);
+    rx = std::make_unique<c::CanReceiver>(config, &hooks, &flash->flash);
     const std::vector<uint8_t> first = BlockBytes(c::MakeDefaultParameterBlock());
     rx->InstallActive(first.data(), static_cast<uint32_t>(first.size()), 0);
     bus = std::make_unique<LoopbackBus>(rx.get(), LoopbackOptions{});
@@ -116,6 +116,7 @@ struct RecordedPush {
     bool IsSafeInstant() override { return true; }
     void ApplyImage(const uint8_t*, uint32_t) override {}
   } hooks;
+  std::unique_ptr<c::CanSlotMemory> flash = std::make_unique<c::CanSlotMemory>();
   std::unique_ptr<c::CanReceiver> rx;
   std::unique_ptr<LoopbackBus> bus;
   std::unique_ptr<RecordingTransport> recorder;

@@ -72,7 +72,8 @@ c::ParameterBlock RandomBlock(std::mt19937_64* rng, uint32_t generation) {
 }
 
 struct Rig {
-  explicit Rig(const LoopbackOptions& options) : rx(Config(), &device), bus(&rx, options) {
+  explicit Rig(const LoopbackOptions& options)
+      : rx(Config(), &device, &flash.flash), bus(&rx, options) {
     bus.set_on_poll([this](int64_t now_us) { device.SetTime(now_us); });
   }
   static c::CanReceiverConfig Config() {
@@ -84,6 +85,7 @@ struct Rig {
     return config;
   }
   GaitDevice device;
+  c::CanSlotMemory flash;
   c::CanReceiver rx;
   LoopbackBus bus;
 };

@@ -119,7 +119,8 @@ TEST(SocketCanLive, PushOverVcan0) {
   c::CanReceiverConfig config;
   config.node_id = kNode;
   config.schema_id = c::kParameterSchemaVersion;
-  auto rx = std::make_unique<c::CanReceiver>(config, &hooks);
+  auto flash = std::make_unique<c::CanSlotMemory>();
+  auto rx = std::make_unique<c::CanReceiver>(config, &hooks, &flash->flash);
   const std::vector<uint8_t> first = BlockBytes(c::MakeDefaultParameterBlock());
   ASSERT_TRUE(rx->InstallActive(first.data(), static_cast<uint32_t>(first.size()), 0));
   std::atomic<bool> stop{false};
