@@ -40,6 +40,12 @@ bool CanParameterHooks::IsSafeInstant() {
 
 void CanParameterHooks::ApplyImage(const uint8_t* image, uint32_t size) {
   if (controller_ == nullptr || size != sizeof(ParameterBlock)) return;
+  // The set already running (a boot install after Init): no swap, so the
+  // pending buffer stays free for checking the next image.
+  if (std::memcmp(&controller_->active_parameters(), image, size) == 0) {
+    last_swap_result_ = ParameterFault::kNone;
+    return;
+  }
   last_swap_result_ = controller_->RequestParameterSwap(image, size);
 }
 

@@ -190,6 +190,90 @@ TEST_F(ReceiverTest, CorruptedSegmentRewindsToLastVerifiedBlock) {
   rx->HandleFrame(MakeBlockEnd(kNode, false, 1, 16, RefCrc(s, 112)), 0);
   ack = One();
   EXPECT_EQ(ack.data[2], 16);
+  // The rest, then END: the slot in flash holds the image byte for byte
+  // (the flipped bit never reached the flash, which could not set it back).
+  const uint32_t n = static_cast<uint32_t>((s.size() + 6) / 7);
+  SendSegments(s, 16, n, 0);
+  rx->HandleFrame(MakeBlockEnd(kNode, false, 1, static_cast<uint16_t>(n), RefCrc(s, s.size())), 0);
+  Drain();
+  const std::vector<uint8_t> image = Image(2);
+  rx->HandleFrame(MakeEnd(kNode, false, 1, Id(image)), 0);
+  EXPECT_EQ(One().data[0], static_cast<uint8_t>(CanCommand::kEndAck));
+  EXPECT_EQ(std::memcmp(flash->bytes + kCanSlotCapacityBytes, image.data(), image.size()), 0);
+}
+
+TEST_F(ReceiverTest, SlotsAreTheFlashAndOnlyVerifiedBlocksAreProgrammed) {
+  EXPECT_EQ(rx->slot(0).image, flash->bytes);
+  EXPECT_EQ(rx->slot(1).image, flash->bytes + kCanSlotCapacityBytes);
+  EXPECT_EQ(std::memcmp(flash->bytes, base.data(), base.size()), 0);  // the boot set
+  std::memset(flash->bytes + kCanSlotCapacityBytes, 0x00, 64);
+  const std::vector<uint8_t> s = Stream(Image(5), kSchema, 1);
+  rx->HandleFrame(MakeInitiate(kNode, false, 1, static_cast<uint32_t>(s.size())), 0);
+  Drain();
+  uint8_t* staging = flash->bytes + kCanSlotCapacityBytes;
+  for (uint32_t i = 0; i < kCanSlotCapacityBytes; i += 997) EXPECT_EQ(staging[i], 0xFF) << i;  // erased
+  SendSegments(s, 0, 10, 0);  // 70 stream bytes: envelope + 38 image bytes
+  EXPECT_EQ(staging[0], 0xFF);  // not verified yet: still in RAM
+  rx->HandleFrame(MakeBlockEnd(kNode, false, 1, 10, RefCrc(s, 70)), 0);
+  Drain();
+  EXPECT_EQ(std::memcmp(staging, s.data() + kCanEnvelopeBytes, 70 - kCanEnvelopeBytes), 0);
+  EXPECT_EQ(staging[70 - kCanEnvelopeBytes], 0xFF);
+}
+
+// A flash whose programming fails (a worn or locked part).
+class RefusingFlash final : public NorFlash {
+ public:
+  explicit RefusingFlash(NorFlash* inner) : inner_(inner) {}
+  uint32_t size_bytes() const override { return inner_->size_bytes(); }
+  uint32_t sector_bytes() const override { return inner_->sector_bytes(); }
+  const uint8_t* data() const override { return inner_->data(); }
+  bool Erase(uint32_t offset) override { return inner_->Erase(offset); }
+  bool Program(uint32_t offset, const uint8_t* b, uint32_t n) override {
+    return refuse ? false : inner_->Program(offset, b, n);
+  }
+  bool refuse = false;
+
+ private:
+  NorFlash* inner_;
+};
+
+TEST_F(ReceiverTest, FlashFailureAbortsAndKeepsTheActiveSet) {
+  RefusingFlash bad(&flash->flash);
+  CanReceiverConfig c;
+  c.node_id = kNode;
+  c.schema_id = kSchema;
+  c.firmware_version = kFirmware;
+  rx = std::make_unique<CanReceiver>(c, &hooks, &bad);
+  ASSERT_TRUE(rx->InstallActive(base.data(), kImageBytes, 0));
+  bad.refuse = true;
+  const std::vector<uint8_t> s = Stream(Image(6), kSchema, 1);
+  rx->HandleFrame(MakeInitiate(kNode, false, 1, static_cast<uint32_t>(s.size())), 0);
+  Drain();
+  SendSegments(s, 0, 10, 0);
+  rx->HandleFrame(MakeBlockEnd(kNode, false, 1, 10, RefCrc(s, 70)), 0);
+  const CanFrame abort = One();
+  EXPECT_EQ(abort.data[0], static_cast<uint8_t>(CanCommand::kAbort));
+  EXPECT_EQ(GetU32(abort.data + 4), static_cast<uint32_t>(CanAbortCode::kStorageFailed));
+  EXPECT_FALSE(rx->receiving());
+  EXPECT_EQ(std::memcmp(rx->active().image, base.data(), base.size()), 0);
+  EXPECT_FALSE(rx->InstallActive(Image(7).data(), kImageBytes, 1));
+}
+
+TEST_F(ReceiverTest, FlashTooSmallOrOddSectorsLeaveTheReceiverOff) {
+  std::vector<uint8_t> small(kCanSlotCapacityBytes);
+  MemoryNorFlash too_small(small.data(), kCanSlotCapacityBytes, kNorFlashSectorBytes);
+  CanReceiverConfig c;
+  EXPECT_FALSE(CanReceiver(c, &hooks, &too_small).config_ok());
+  MemoryNorFlash odd(flash->bytes, 3 * 6000, 6000);  // sectors do not divide a slot
+  EXPECT_FALSE(CanReceiver(c, &hooks, &odd).config_ok());
+  EXPECT_FALSE(CanReceiver(c, &hooks, nullptr).config_ok());
+  EXPECT_TRUE(CanReceiver(c, &hooks, &flash->flash).config_ok());
+}
+
+TEST(CanReceiverFootprint, ImagesLiveInFlashNotInTheReceiver) {
+  // RAM budget of the device (<= 32 KiB with the controller's 25 KiB): the
+  // receiver keeps one block buffer, not the 2 x 16 KiB of its slots.
+  EXPECT_LE(sizeof(CanReceiver), 2 * kCanBlockBufferBytes);
 }
 
 TEST_F(ReceiverTest, LostSegmentIsReportedAndLaterOnesIgnored) {

@@ -187,7 +187,8 @@ std::vector<double> ExtendLine(const std::vector<double>& f) {
 
 // Cell and fraction of v on the axis, clamped, in double.
 void Cell(const LutAxis& a, double v, int* cell, double* t) {
-  const double u = std::clamp((v - a.min) / a.step, 0.0, static_cast<double>(a.count - 1));
+  const double u = std::clamp((v - static_cast<double>(a.min)) / static_cast<double>(a.step), 0.0,
+                              static_cast<double>(a.count - 1));
   *cell = std::min(static_cast<int>(u), a.count - 2);
   *t = u - *cell;
 }

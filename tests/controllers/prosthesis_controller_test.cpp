@@ -218,6 +218,43 @@ TEST(ProsthesisController, SwapAtStandstillAppliesAtTheNextStep) {
   EXPECT_EQ(ctl.active_parameters().parameter_set_id, 9u);
 }
 
+// A block as the bytes a CAN slot in flash holds, at an odd address (flash
+// bytes carry no alignment promise).
+std::vector<uint8_t> OddBytes(const ParameterBlock& b) {
+  std::vector<uint8_t> v(sizeof b + 1);
+  std::memcpy(v.data() + 1, &b, sizeof b);
+  return v;
+}
+
+TEST(ProsthesisController, BlocksHeldAsBytesInitSwapAndCheckLikeBlocks) {
+  const std::vector<uint8_t> one = OddBytes(Candidate(1, 15.0f));
+  const auto size = static_cast<uint32_t>(sizeof(ParameterBlock));
+  ProsthesisController ctl;
+  EXPECT_EQ(ctl.Init(one.data() + 1, size, ControllerMode::kTibia), ParameterFault::kNone);
+  EXPECT_EQ(std::memcmp(&ctl.active_parameters(), one.data() + 1, size), 0);
+  EXPECT_EQ(ctl.Init(one.data() + 1, size - 1, ControllerMode::kTibia), ParameterFault::kBadMagic);
+  EXPECT_EQ(ctl.active_parameters().parameter_set_id, 0u);  // the defaults
+  ASSERT_EQ(ctl.Init(one.data() + 1, size, ControllerMode::kTibia), ParameterFault::kNone);
+  for (int i = 0; i < 1000; ++i) ctl.Step(SensorSample{0.0f, 0.0f, 0.0f}, kPeriodS);
+  ASSERT_TRUE(ctl.IsSafeInstant());
+
+  const std::vector<uint8_t> nine = OddBytes(Candidate(9, 12.0f));
+  const std::vector<uint8_t> bad = OddBytes(Candidate(3, 55.0f));
+  EXPECT_EQ(ctl.CheckParameterImage(nine.data() + 1, size), ParameterFault::kNone);
+  EXPECT_EQ(ctl.CheckParameterImage(bad.data() + 1, size), ParameterFault::kKdOutOfRange);
+  EXPECT_FALSE(ctl.swap_pending());  // checking requests nothing
+  EXPECT_EQ(ctl.RequestParameterSwap(nine.data() + 1, size), ParameterFault::kNone);
+  // The pending buffer holds the set waiting: checks do not touch it.
+  EXPECT_EQ(ctl.CheckParameterImage(bad.data() + 1, size), ParameterFault::kNotSafeInstant);
+  ctl.Step(SensorSample{0.0f, 0.0f, 0.0f}, kPeriodS);
+  EXPECT_EQ(ctl.active_parameters().parameter_set_id, 9u);
+  EXPECT_EQ(ctl.active_parameters().admittance.k_d_nm_per_rad, 12.0f * kNmPerDegInNmPerRad);
+  EXPECT_EQ(ctl.RequestParameterSwap(bad.data() + 1, size), ParameterFault::kKdOutOfRange);
+  EXPECT_FALSE(ctl.swap_pending());
+  ctl.Step(SensorSample{0.0f, 0.0f, 0.0f}, kPeriodS);
+  EXPECT_EQ(ctl.active_parameters().parameter_set_id, 9u);
+}
+
 // Inputs with walking content, noise and rare bad values, from a fixed seed.
 std::vector<SensorSample> MixedInputs(int n, uint32_t seed) {
   std::mt19937 rng(seed);
