@@ -44,9 +44,9 @@ inline constexpr uint32_t kCanSlotCapacityBytes = 16384;
 inline constexpr int kCanTxQueueDepth = 8;
 // NOR flash the two slots take.
 inline constexpr uint32_t kCanSlotsFlashBytes = 2 * kCanSlotCapacityBytes;
-// Bytes of one block held until verified: 144 classic segments (so the
-// protocol's 127 fit) or 16 CAN FD segments.
-inline constexpr uint32_t kCanBlockBufferBytes = 1008;
+// Bytes of one block held until verified: 288 classic segments (so the
+// protocol's 127 fit) or 32 CAN FD segments.
+inline constexpr uint32_t kCanBlockBufferBytes = 2016;
 
 // What the receiver asks of the rest of the firmware.
 class CanDeviceHooks {

@@ -278,40 +278,41 @@ TEST_F(ParameterSetTest, BareBlockWithoutItsFirmwareRangeIsRefused) {
 // naming the constant, its value and what the image implies.
 TEST_F(ParameterSetTest, HeaderConstantsMustAgreeWithTheImage) {
   for (const ParameterFormat format : {ParameterFormat::kHeader, ParameterFormat::kCppHeader}) {
-  SCOPED_TRACE(ParameterFormatName(format));
-  const ParameterSet set = Example();
-  const fs::path h = dir_ / "set.h";
-  WriteParameterSet(h, set, format);
-  const std::string text = Read(h);
-  const c::ParameterBlock canonical = CanonicalBlock(set.block);
-  char crc[16];
-  std::snprintf(crc, sizeof crc, "0x%08xu", canonical.crc32);
-  struct Edit {
-    std::string from, to, named;
-  };
-  const std::vector<Edit> edits = {
-      {"kGeneration = 3u;", "kGeneration = 4u;", "kGeneration = 4u, but kImage"},
-      {"kParameterSetId = 42u;", "kParameterSetId = 41u;", "kParameterSetId = 41u"},
-      {std::string("kCrc32 = ") + crc + ";", "kCrc32 = 0x12345678u;", "kCrc32 = 0x12345678u"},
-      {"kFirmwareMax = 0x0001ffffu;", "kFirmwareMax = 0xffffffffu;", "firmware_compat"},
-      {"kLut1XCount = ", "kLut1XCount = 1 + ", "kLut1XCount"},
-      {"kFirmwareMin = ", "kFirmwareLow = ", "no constant kFirmwareMin"},
-  };
-  for (const Edit& e : edits) {
-    const size_t at = text.find(e.from);
-    ASSERT_NE(at, std::string::npos) << e.from << "\n" << text.substr(0, 3000);
-    std::string edited = text;
-    edited.replace(at, e.from.size(), e.to);
-    const fs::path p = dir_ / "edited.h";
-    Write(p, edited);
-    const std::string error = ErrorOf([&] { ReadParameterSet(p); });
-    EXPECT_NE(error.find(e.named), std::string::npos) << e.from << " -> " << e.to << ": " << error;
-  }
-  // The same value in another spelling is the same constant.
-  std::string respelled = text;
-  respelled.replace(respelled.find("kGeneration = 3u;"), 17, "kGeneration = 0x3;");
-  Write(dir_ / "respelled.h", respelled);
-  EXPECT_EQ(ReadParameterSet(dir_ / "respelled.h").block.generation, 3u);
+    SCOPED_TRACE(ParameterFormatName(format));
+    const ParameterSet set = Example();
+    const fs::path h = dir_ / "set.h";
+    WriteParameterSet(h, set, format);
+    const std::string text = Read(h);
+    const c::ParameterBlock canonical = CanonicalBlock(set.block);
+    char crc[16];
+    std::snprintf(crc, sizeof crc, "0x%08xu", canonical.crc32);
+    struct Edit {
+      std::string from, to, named;
+    };
+    const std::vector<Edit> edits = {
+        {"kGeneration = 3u;", "kGeneration = 4u;", "kGeneration = 4u, but kImage"},
+        {"kParameterSetId = 42u;", "kParameterSetId = 41u;", "kParameterSetId = 41u"},
+        {std::string("kCrc32 = ") + crc + ";", "kCrc32 = 0x12345678u;", "kCrc32 = 0x12345678u"},
+        {"kFirmwareMax = 0x0001ffffu;", "kFirmwareMax = 0xffffffffu;", "firmware_compat"},
+        {"kLut1XCount = ", "kLut1XCount = 1 + ", "kLut1XCount"},
+        {"kFirmwareMin = ", "kFirmwareLow = ", "no constant kFirmwareMin"},
+    };
+    for (const Edit& e : edits) {
+      const size_t at = text.find(e.from);
+      ASSERT_NE(at, std::string::npos) << e.from << "\n" << text.substr(0, 3000);
+      std::string edited = text;
+      edited.replace(at, e.from.size(), e.to);
+      const fs::path p = dir_ / "edited.h";
+      Write(p, edited);
+      const std::string error = ErrorOf([&] { ReadParameterSet(p); });
+      EXPECT_NE(error.find(e.named), std::string::npos)
+          << e.from << " -> " << e.to << ": " << error;
+    }
+    // The same value in another spelling is the same constant.
+    std::string respelled = text;
+    respelled.replace(respelled.find("kGeneration = 3u;"), 17, "kGeneration = 0x3;");
+    Write(dir_ / "respelled.h", respelled);
+    EXPECT_EQ(ReadParameterSet(dir_ / "respelled.h").block.generation, 3u);
   }
 }
 

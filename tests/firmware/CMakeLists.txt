@@ -11,7 +11,7 @@ target_compile_options(ankletune_firmware_golden PRIVATE -ffp-contract=off)
 add_executable(firmware_golden_tool golden_tool.cpp)
 ankletune_target_defaults(firmware_golden_tool)
 target_compile_options(firmware_golden_tool PRIVATE -ffp-contract=off)
-target_link_libraries(firmware_golden_tool PRIVATE ankletune_firmware_golden)
+target_link_libraries(firmware_golden_tool PRIVATE ankletune_firmware_golden ankletune::datasets)
 
 # The push replay: the same device loop as the firmware, on the host.
 add_library(ankletune_firmware_push_replay STATIC ${CMAKE_SOURCE_DIR}/firmware/push_replay.cpp)
@@ -23,7 +23,7 @@ add_executable(firmware_push_tool push_tool.cpp)
 ankletune_target_defaults(firmware_push_tool)
 target_compile_options(firmware_push_tool PRIVATE -ffp-contract=off)
 target_link_libraries(firmware_push_tool PRIVATE ankletune_firmware_push_replay
-                      ankletune_firmware_golden ankletune::deploy)
+                      ankletune_firmware_golden ankletune::deploy ankletune::datasets)
 
 # The tests, in order: build (fixture), golden trajectories, push replays,
 # the no-heap link rule.
@@ -45,6 +45,11 @@ foreach(mutation none drop-segment flip-segment flip-commit truncate)
   list(APPEND ANKLETUNE_FIRMWARE_REPLAYS firmware_push_replay_${mutation})
 endforeach()
 set_tests_properties(${ANKLETUNE_FIRMWARE_REPLAYS} PROPERTIES FIXTURES_REQUIRED firmware_elfs
+                     LABELS firmware TIMEOUT 600)
+add_test(NAME firmware_step_instruction_budget
+         COMMAND ${ANKLETUNE_FIRMWARE_TEST} budget ${ANKLETUNE_FIRMWARE_WORK}
+                 $<TARGET_FILE:firmware_golden_tool>)
+set_tests_properties(firmware_step_instruction_budget PROPERTIES FIXTURES_REQUIRED firmware_elfs
                      LABELS firmware TIMEOUT 600)
 add_test(NAME firmware_no_heap_link
          COMMAND ${ANKLETUNE_FIRMWARE_TEST} no-heap ${ANKLETUNE_FIRMWARE_WORK} ${CMAKE_SOURCE_DIR})

@@ -10,6 +10,9 @@
 #   firmware_test.sh push    WORK PUSH_TOOL MUTATION
 #       replays the recorded push (MUTATION: none, drop-segment, flip-segment,
 #       flip-commit, truncate) through the device side in QEMU and checks it
+#   firmware_test.sh budget  WORK GOLDEN_TOOL
+#       runs step_cost.elf under -icount on recorded golden inputs: every
+#       scenario's worst Step() must stay within the instruction budget
 #   firmware_test.sh no-heap WORK SRC
 #       builds heap_probe.elf, which calls malloc and new: the link must fail
 # QEMU runs under a timeout and reports the firmware's exit status through
@@ -23,6 +26,26 @@ work="$2"
 # Worst stack depth the firmware may reach (16 KiB reserved, mps2_an500.ld):
 # the painted high-water mark it prints must stay below this.
 stack_limit_bytes=4096
+
+# Goals of the issue: a controller step within 2 000 instructions (a 1 kHz
+# loop on a 200 MHz Cortex-M7 spends <= 1 % in it), the device's controllers/
+# RAM (controller, CAN receiver and hooks, their statics, stack) within
+# 32 KiB. Instruction counts under -icount are deterministic (no timing).
+step_budget_instructions=2000
+ram_budget_bytes=32768
+
+check_ram() {  # LOG MAP: PushReplayDevice + controllers/ statics + stack
+  local device stack statics total
+  device=$(sed -n 's/.*sizeof PushReplayDevice \([0-9]*\).*/\1/p' "$1" | tail -1)
+  stack=$(sed -n 's/.*stack high-water bytes \([0-9]*\).*/\1/p' "$1" | tail -1)
+  statics=$(/usr/bin/python3 "$(dirname "$0")/../../firmware/footprint.py" "$2" |
+    awk '$1 == "controllers/" { print $3 }')
+  [ -n "$device" ] && [ -n "$stack" ] && [ -n "$statics" ] ||
+    { echo "firmware_test: RAM figures missing" >&2; return 1; }
+  total=$((device + statics + stack))
+  echo "device RAM: $device (objects) + $statics (controllers/ statics) + $stack (stack) = $total bytes (limit $ram_budget_bytes)"
+  [ "$total" -le "$ram_budget_bytes" ]
+}
 
 check_stack() {  # LOG
   local used
@@ -84,8 +107,26 @@ case "$step" in
     run_qemu build/push_replay.elf "push_in_$mutation.bin" "answers_$mutation.bin" \
       "steps_$mutation.bin" "summary_$mutation.bin" 2>&1 | tee "push_qemu_$mutation.log"
     check_stack "push_qemu_$mutation.log"
+    check_ram "push_qemu_$mutation.log" build/push_replay.map
     "$tool" check push.log boot.bin tuned.bin "$mutation" "push_in_$mutation.bin" \
       "answers_$mutation.bin" "steps_$mutation.bin" "summary_$mutation.bin"
+    ;;
+  budget)
+    tool="$3"
+    cd "$work"
+    "$tool" record budget_in.bin budget_expected.bin
+    local_semi="enable=on,target=native,arg=step_cost,arg=budget_in.bin"
+    status=0
+    timeout "$qemu_timeout_s" qemu-system-arm -M mps2-an500 -nographic -monitor none -serial none \
+      -icount shift=7,align=off -semihosting-config "$local_semi" -kernel build/step_cost.elf \
+      > step_cost.log 2>&1 || status=$?
+    cat step_cost.log
+    [ "$status" -eq 0 ] || { echo "firmware_test: step_cost.elf exited with status $status" >&2; exit 1; }
+    awk -v limit="$step_budget_instructions" '
+      $1 == "step" && $3 == "max_instructions" { n++; if ($4 + 0 > limit) { bad++; print "over budget: " $2 " " $4 } }
+      END { if (n < 16) { print "firmware_test: only " n " scenarios measured"; exit 1 }
+            if (bad) exit 1
+            print "all " n " scenarios within " limit " instructions per step" }' step_cost.log
     ;;
   no-heap)
     src="$3"

@@ -10,12 +10,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
 #include "controllers/safety.h"
+#include "datasets/atomic_file.h"
 #include "tests/firmware/golden_trajectory.h"
 
 namespace fh = ankletune::firmware::host;
@@ -23,18 +22,10 @@ namespace c = ankletune::controllers;
 
 namespace {
 
-std::string ReadAll(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error(path + ": cannot open");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
+// Files through datasets/ (outputs via temp file + rename).
+std::string ReadAll(const std::string& path) { return ankletune::datasets::ReadFile(path); }
 void WriteAll(const std::string& path, const std::string& bytes) {
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  if (!f) throw std::runtime_error(path + ": cannot write");
+  ankletune::datasets::WriteFileAtomic(path, bytes);
 }
 
 // The recorded run must exercise what the harness claims to compare.

@@ -20,9 +20,7 @@
 //       device must have aborted.
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <memory>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -30,6 +28,7 @@
 #include "controllers/can_protocol.h"
 #include "controllers/parameter_block.h"
 #include "controllers/prosthesis_controller.h"
+#include "datasets/atomic_file.h"
 #include "deploy/candump_log.h"
 #include "deploy/parameter_set.h"
 #include "firmware/push_replay.h"
@@ -51,18 +50,10 @@ constexpr uint32_t kSearchStepUs = 5'000;
 constexpr uint32_t kSearchSpanUs = 1'500'000;   // one stride and then some
 constexpr uint32_t kTailUs = 1'500'000;         // after the last frame (> receiver timeout)
 
-std::string ReadAll(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error(path + ": cannot open");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
+// Files through datasets/ (outputs via temp file + rename).
+std::string ReadAll(const std::string& path) { return ankletune::datasets::ReadFile(path); }
 void WriteAll(const std::string& path, const std::string& bytes) {
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  if (!f) throw std::runtime_error(path + ": cannot write");
+  ankletune::datasets::WriteFileAtomic(path, bytes);
 }
 
 template <typename T>
