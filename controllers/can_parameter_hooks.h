@@ -9,7 +9,7 @@
 // fault f -> kValidationBase + f (so the host can print its name). The
 // image is checked in the controller's pending buffer
 // (ProsthesisController::CheckParameterImage), so while a committed set
-// waits there for its safe instant a new image is refused with
+// waits there for its safe instant another image is refused with
 // kValidationBase + kNotSafeInstant.
 #ifndef ANKLETUNE_CONTROLLERS_CAN_PARAMETER_HOOKS_H_
 #define ANKLETUNE_CONTROLLERS_CAN_PARAMETER_HOOKS_H_
