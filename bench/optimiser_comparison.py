@@ -44,7 +44,8 @@ def run_cmaes(exe, problem, noise, stream, budget, extra):
         p.stdin.flush()
         return p.stdout.readline()
 
-    while used + opt.population_size <= budget:
+    evaluations = head["evaluations"]  # budget / seeds per evaluation (the protocol)
+    while used + opt.population_size <= evaluations:
         sols = []
         for _ in range(opt.population_size):
             u = opt.ask()
@@ -64,13 +65,14 @@ def collect(args):
         budgets = {int(b) for b in args.budgets.split(",")}
         noises = set(args.noise.split(","))
         peers = [r for r in peers if r["optimiser"] != "trust_region" and r["stream"] < args.streams
-                 and r["budget"] in budgets and r["noise"] in noises]
+                 and r["budget"] in budgets and r["noise"] in noises
+                 and r.get("seed_key") == args.seed_key]
         if args.search_from:
             with open(args.search_from) as f:
                 return peers + [json.loads(line) for line in f]
         return peers + run_search(args)
     exe = f"{args.build}/bench/tuning_optimiser_comparison_bench"
-    extra = ["--sd", str(args.sd), "--correlation", str(args.correlation)]
+    extra = ["--sd", str(args.sd), "--correlation", str(args.correlation), "--seed-key", str(args.seed_key)]
     common = ["--streams", str(args.streams), "--budgets", args.budgets, "--noise", args.noise] + extra
     procs = [subprocess.Popen([exe, "run", "--shard", f"{i}/{args.jobs}"] + common,
                               stdout=subprocess.PIPE, text=True) for i in range(args.jobs)]
@@ -90,7 +92,8 @@ def collect(args):
 def run_search(args):
     exe = f"{args.build}/bench/tuning_optimiser_comparison_bench"
     common = ["--streams", str(args.streams), "--budgets", args.budgets, "--noise", args.noise,
-              "--sd", str(args.sd), "--correlation", str(args.correlation), "--optimisers", "trust_region"]
+              "--sd", str(args.sd), "--correlation", str(args.correlation), "--seed-key", str(args.seed_key),
+              "--optimisers", "trust_region"]
     procs = [subprocess.Popen([exe, "run", "--shard", f"{i}/{args.jobs}"] + common,
                               stdout=subprocess.PIPE, text=True) for i in range(args.jobs)]
     rows = []
@@ -152,6 +155,8 @@ def main():
     ap.add_argument("--noise", default="hash,smooth")
     ap.add_argument("--sd", type=float, default=0.05)
     ap.add_argument("--correlation", type=float, default=0.2)
+    ap.add_argument("--seed-key", type=int, default=23,
+                    help="key of the noise streams' seeds (tuning/tuning_seeds.h)")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--rows", help="also write every run as JSON lines here")
     ap.add_argument("--peers-from", help="take the peers' runs from these JSON lines (an earlier --rows) "

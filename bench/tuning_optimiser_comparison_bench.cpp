@@ -2,18 +2,31 @@
 // and CRS2 (and, through `serve`, CMA-ES driven from Python) on the
 // walker-shaped synthetic problems (tuning/synthetic_problems.h) at equal
 // rollout budgets. Every optimiser sees the same cost, the same unit-box
-// bounds and start, the same common random numbers (one seed per noise
-// stream, the same for every point it asks) and the same number of
-// rollouts. A run's score is the true regret of the point it returns (the
-// fall penalty if that point is infeasible) and its distance to the optimum.
+// bounds and start, the same common random numbers and the same number of
+// rollouts (one per seed of each evaluation). A run's score is the true
+// regret of the point it returns (the fall penalty if that point is
+// infeasible) and its distance to the optimum.
+//
+// Protocol (BENCHMARKS.md): noise stream s evaluates every point with the
+// same seeds, seeds 64 s … of DrawTuningSeeds(seed_key) (tuning_seeds.h).
+//   hash noise:   1 seed per evaluation, budget B = B evaluations; the noise
+//                 of two points is independent, so more evaluations average it.
+//   smooth noise: B / 20 seeds per evaluation, 20 evaluations; one seed's
+//                 field is a fixed bias under common random numbers (the
+//                 minimiser of g + σ ε_seed is not x*, however many points are
+//                 asked), so the budget buys seeds, whose mean field has
+//                 variance 1/seeds: the regret of the noisy cost's own minimiser
+//                 falls as 1/B.
 //
 //   tuning_optimiser_comparison_bench run [--streams 20] [--budgets 20,40,80]
 //       [--optimisers trust_region,bobyqa,cobyla,sbplx,crs2] [--noise hash,smooth]
-//       [--sd 0.05] [--correlation 0.2] [--problems valley2,…] [--shard i/m]  → JSON lines
+//       [--sd 0.05] [--correlation 0.2] [--seed-key 23] [--problems valley2,…]
+//       [--shard i/m]  → JSON lines
 //   tuning_optimiser_comparison_bench serve PROBLEM NOISE STREAM BUDGET [--sd] [--correlation]
-//       a line protocol for an optimiser in another process (bench/optimiser_comparison.py):
-//       first line out: {"n", "start", "budget"} (unit box [0, 1]^n); then per line in
-//       "eval u0 … un-1" → the noisy cost, "final u0 … un-1" → the run's JSON line, then exit.
+//       [--seed-key] a line protocol for an optimiser in another process
+//       (bench/optimiser_comparison.py): first line out: {"n", "start", "budget",
+//       "evaluations"} (unit box [0, 1]^n); then per line in "eval u0 … un-1" → the
+//       noisy cost, "final u0 … un-1" → the run's JSON line, then exit.
 //
 // bench/optimiser_comparison.py runs both and writes the table into BENCHMARKS.md.
 #include <nlopt.hpp>
@@ -31,6 +44,7 @@
 
 #include "tuning/synthetic_problems.h"
 #include "tuning/trust_region.h"
+#include "tuning/tuning_seeds.h"
 
 namespace {
 
@@ -38,9 +52,20 @@ using namespace ankletune::tuning;
 using Vec = std::vector<double>;
 using nlohmann::json;
 
-// Stream s uses seed 1000 + s for every rollout it asks, as a tuning job's
-// common random numbers.
-std::vector<uint64_t> StreamSeeds(int stream) { return {1000u + static_cast<uint64_t>(stream)}; }
+// Evaluations of a smooth-noise run, whatever its budget (see the protocol).
+constexpr int kSmoothEvaluations = 20;
+constexpr int kSeedsPerStream = 64;
+
+int SeedsPerEvaluation(const std::string& noise, int budget) {
+  return noise == "smooth" ? std::max(1, budget / kSmoothEvaluations) : 1;
+}
+
+// Stream s's common random numbers: seeds 64 s … of the key's list, so
+// streams never share a seed and a larger budget's seeds extend a smaller one's.
+std::vector<uint64_t> StreamSeeds(uint64_t key, int stream, int count) {
+  if (count > kSeedsPerStream) throw std::invalid_argument("more than 64 seeds per evaluation");
+  return DrawTuningSeeds(key, count, kSeedsPerStream * stream);
+}
 
 struct Setup {
   int streams = 20;
@@ -50,6 +75,7 @@ struct Setup {
   std::vector<std::string> problems;  // empty: all
   double sd = 0.05;
   double correlation = 0.2;
+  uint64_t seed_key = 23;
   // Ipopt's linear solver (MUMPS) is not thread-safe: parallel runs are
   // separate processes, each taking every `shards`-th job.
   int shard = 0, shards = 1;
@@ -65,9 +91,10 @@ SyntheticNoiseOptions NoiseOf(const Setup& s, const std::string& noise) {
 // A cost that counts rollouts (one per seed) and refuses to exceed the budget.
 class BudgetedCost {
  public:
-  BudgetedCost(const SyntheticProblem& p, const SyntheticNoiseOptions& noise, int stream,
+  BudgetedCost(const SyntheticProblem& p, const Setup& s, const std::string& noise, int stream,
                int budget)
-      : problem_(p), cost_(MakeProblemCost(p, noise)), seeds_(StreamSeeds(stream)),
+      : problem_(p), cost_(MakeProblemCost(p, NoiseOf(s, noise))),
+        seeds_(StreamSeeds(s.seed_key, stream, SeedsPerEvaluation(noise, budget))),
         budget_(budget) {}
   double AtUnit(const Vec& u) {
     Vec x = problem_.space.FromUnit(u);
@@ -162,8 +189,12 @@ Vec RunNlopt(const std::string& name, const SyntheticProblem& p, BudgetedCost* c
 }
 
 json Score(const SyntheticProblem& p, const std::string& noise, int stream, int budget,
-           const std::string& optimiser, const Vec& x, int rollouts) {
+           const std::string& optimiser, const Vec& x, const BudgetedCost& cost,
+           uint64_t seed_key) {
   json j;
+  const int rollouts = cost.rollouts();
+  j["seed_key"] = seed_key;
+  j["seeds"] = cost.seeds();
   j["problem"] = p.name;
   j["noise"] = noise;
   j["stream"] = stream;
@@ -215,10 +246,10 @@ int Run(const Setup& s) {
   }
   for (size_t i = s.shard; i < jobs.size(); i += s.shards) {
     const Job& jb = jobs[i];
-    BudgetedCost cost(*jb.p, NoiseOf(s, jb.noise), jb.stream, jb.budget);
+    BudgetedCost cost(*jb.p, s, jb.noise, jb.stream, jb.budget);
     const Vec x = jb.optimiser == "trust_region" ? RunTrustRegion(*jb.p, &cost)
                                                  : RunNlopt(jb.optimiser, *jb.p, &cost);
-    std::cout << Score(*jb.p, jb.noise, jb.stream, jb.budget, jb.optimiser, x, cost.rollouts())
+    std::cout << Score(*jb.p, jb.noise, jb.stream, jb.budget, jb.optimiser, x, cost, s.seed_key)
                      .dump()
               << "\n" << std::flush;
   }
@@ -229,9 +260,13 @@ int Serve(const Setup& s, const std::string& problem, const std::string& noise, 
           int budget) {
   const std::vector<SyntheticProblem> problems = WalkerShapedProblems();
   const SyntheticProblem& p = ProblemNamed(problems, problem);
-  BudgetedCost cost(p, NoiseOf(s, noise), stream, budget);
+  BudgetedCost cost(p, s, noise, stream, budget);
   const size_t n = p.space.names.size();
-  std::cout << json{{"n", n}, {"start", p.space.ToUnit(p.space.start)}, {"budget", budget}}.dump()
+  std::cout << json{{"n", n},
+                    {"start", p.space.ToUnit(p.space.start)},
+                    {"budget", budget},
+                    {"evaluations", cost.evaluations_allowed()}}
+                   .dump()
             << "\n" << std::flush;
   for (std::string line; std::getline(std::cin, line);) {
     std::istringstream in(line);
@@ -248,7 +283,7 @@ int Serve(const Setup& s, const std::string& problem, const std::string& noise, 
       std::cout.precision(17);
       std::cout << cost.AtUnit(u) << "\n" << std::flush;
     } else if (verb == "final") {
-      std::cout << Score(p, noise, stream, budget, "cmaes", p.space.FromUnit(u), cost.rollouts())
+      std::cout << Score(p, noise, stream, budget, "cmaes", p.space.FromUnit(u), cost, s.seed_key)
                        .dump()
                 << "\n" << std::flush;
       return 0;
@@ -281,6 +316,7 @@ int main(int argc, char** argv) {
       else if (a == "--problems") s.problems = Split(value());
       else if (a == "--sd") s.sd = std::stod(value());
       else if (a == "--correlation") s.correlation = std::stod(value());
+      else if (a == "--seed-key") s.seed_key = std::stoull(value());
       else if (a == "--shard") {
         const std::string v = value();
         const size_t slash = v.find('/');

@@ -22,6 +22,7 @@
 #include "tuning/rollout_evaluation.h"
 #include "tuning/rollout_pool.h"
 #include "tuning/synthetic_cost.h"
+#include "tuning/tuning_seeds.h"
 
 namespace ankletune::tuning {
 namespace fs = std::filesystem;
@@ -36,15 +37,12 @@ uint64_t FreshSeedKey(const TuneJob& job) {
   return job.job_hash.empty() ? 0 : std::stoull(job.job_hash, nullptr, 16);
 }
 
-std::vector<uint64_t> Seeds(uint64_t base, int count) {
-  std::vector<uint64_t> s;
-  for (int i = 0; i < count; ++i) s.push_back(base + static_cast<uint64_t>(i));
-  return s;
+// The key the tuning seeds are drawn from (DrawTuningSeeds): the job's
+// [search] seed_key, else the fresh seeds' key; re-measurement uses fresh
+// seeds (DrawFreshSeeds), which never meet a tuning seed.
+uint64_t TuningSeedKey(const TuneJob& job) {
+  return job.seed_key_given ? job.seed_key : FreshSeedKey(job);
 }
-
-// Seeds used while tuning start at 1000; re-measurement uses fresh ones
-// (DrawFreshSeeds).
-constexpr uint64_t kTuningSeedBase = 1000;
 
 json MetricsJson(const GaitMetrics& m) {
   json j = json::object();
@@ -253,13 +251,14 @@ std::function<std::vector<uint64_t>(const Evaluation&, const std::vector<uint64_
   if (job.adaptive_seeds_max <= job.seeds_per_evaluation) return {};
   const int step = job.seeds_per_evaluation, most = job.adaptive_seeds_max;
   const double target = job.adaptive_cost_se;
-  return [step, most, target](const Evaluation& e, const std::vector<uint64_t>& s) {
+  const uint64_t key = TuningSeedKey(job);
+  return [step, most, target, key](const Evaluation& e, const std::vector<uint64_t>& s) {
     const auto se = e.metrics.find("cost_se");
     const int have = static_cast<int>(s.size());
     if (e.infeasible || have >= most || se == e.metrics.end() || se->second <= target) {
       return std::vector<uint64_t>{};
     }
-    return Seeds(kTuningSeedBase + static_cast<uint64_t>(have), std::min(step, most - have));
+    return DrawTuningSeeds(key, std::min(step, most - have), have);
   };
 }
 
@@ -319,7 +318,7 @@ json OptimumJson(const ParameterSpace& space, const std::vector<double>& x) {
 json RunRolloutJob(const TuneJob& job, const TuneRunOptions& opt, RolloutPool& pool,
                    std::chrono::steady_clock::time_point t0) {
   const ParameterSpace space = SpaceOf(job);
-  const std::vector<uint64_t> seeds = Seeds(kTuningSeedBase, job.seeds_per_evaluation);
+  const std::vector<uint64_t> seeds = DrawTuningSeeds(TuningSeedKey(job), job.seeds_per_evaluation);
   const std::vector<uint64_t> fresh = FreshSeedsOf(job);
   const std::vector<double> u_start = space.ToUnit(space.start);
 
@@ -485,7 +484,7 @@ json RunSyntheticJob(const TuneJob& job, const TuneRunOptions& opt, RolloutPool&
   const ParameterSpace space = SpaceOf(job);
   // One task per seed; the evaluation is the mean of the per-seed costs.
   RolloutPlan plan;
-  const std::vector<uint64_t> seeds = Seeds(kTuningSeedBase, job.seeds_per_evaluation);
+  const std::vector<uint64_t> seeds = DrawTuningSeeds(TuningSeedKey(job), job.seeds_per_evaluation);
   plan.seeds = seeds;
   plan.tasks = [&job](const std::vector<double>& x, const std::vector<uint64_t>& s) {
     std::vector<RolloutTask> tasks;
@@ -528,6 +527,7 @@ json RunSyntheticJob(const TuneJob& job, const TuneRunOptions& opt, RolloutPool&
   run["cost"]["tuned"] = AverageMetrics(measured[0]).at("synthetic_cost");
   run["cost"]["start"] = AverageMetrics(measured[1]).at("synthetic_cost");
   run["fresh_seeds"] = fresh;
+  run["tuning_seeds"] = seeds;
   run["fresh_seed_statistics"]["synthetic"] = FreshSeedStatisticsJson(per_seed);
   run["ipopt_status"] = r.ipopt_status;
   run["ipopt_converged"] = r.ipopt_converged;
@@ -619,6 +619,7 @@ void AddResultHeader(const TuneJob& job, json* out) {
     result["adaptive_seeds"] = {{"max", job.adaptive_seeds_max}, {"cost_se", job.adaptive_cost_se}};
   }
   result["fresh_seed_key"] = FreshSeedKey(job);
+  result["seed_key"] = TuningSeedKey(job);
   for (const char* k : {"optimum", "cost", "ipopt_status", "optima"}) result.erase(k);
   const json& runs = result["runs"];
   if (runs.is_array() && runs.size() == 1) {

@@ -32,6 +32,8 @@
 //               its mean above adaptive_cost_se gets seeds_per_evaluation more
 //               seeds, up to adaptive_seeds_max; history[].metrics records
 //               seeds_used and cost_se). Off unless both are given.
+//               seed_key (integer >= 0): draws the tuning seeds (tuning_seeds.h;
+//               default: the key of the fresh seeds), recorded in result.json.
 //   [logged]    sessions = [dirs…]                  (source = logged)
 //   [synthetic] optimum = […], noise_sd, noise_correlation, evaluation_delay_s
 //               (source = synthetic: a noisy bowl with a known optimum, for checks
@@ -104,6 +106,9 @@ struct TuneJob {
   double adaptive_cost_se = 0.0;
   uint64_t fresh_seed_key = 0;
   bool fresh_seed_key_given = false;
+  // Draws the tuning seeds (tuning_seeds.h); default: the fresh seeds' key.
+  uint64_t seed_key = 0;
+  bool seed_key_given = false;
 };
 
 // Reads and validates a job file; throws datasets::InputError naming the

@@ -282,8 +282,14 @@ TuneJob ParseTuneJob(const std::string& text, const fs::path& origin) {
   if (const toml::table* s = Table(root, "search", origin)) {
     CheckKeys(*s,
               {"initial_radius", "min_radius", "parallel_candidates", "adaptive_seeds_max",
-               "adaptive_cost_se"},
+               "adaptive_cost_se", "seed_key"},
               origin, "search");
+    if (const toml::node* n = s->get("seed_key")) {
+      const auto v = n->value<int64_t>();
+      if (!v || *v < 0) throw InputError(Where(origin, "search.seed_key") + ": expected an integer >= 0");
+      job.seed_key = static_cast<uint64_t>(*v);
+      job.seed_key_given = true;
+    }
     Get(*s, "adaptive_seeds_max", &job.adaptive_seeds_max, origin, "search.");
     Get(*s, "adaptive_cost_se", &job.adaptive_cost_se, origin, "search.");
     if (s->get("adaptive_seeds_max") || s->get("adaptive_cost_se")) {
