@@ -67,6 +67,8 @@ def collect(args):
         peers = [r for r in peers if r["optimiser"] != "trust_region" and r["stream"] < args.streams
                  and r["budget"] in budgets and r["noise"] in noises
                  and r.get("seed_key") == args.seed_key]
+        if "smooth" in noises and not any(r["optimiser"] == "floor" for r in peers):
+            peers += run_search(args, "floor", "smooth")
         if args.search_from:
             with open(args.search_from) as f:
                 return peers + [json.loads(line) for line in f]
@@ -86,14 +88,18 @@ def collect(args):
             if p.wait() != 0:
                 sys.exit(f"{exe} failed")
         rows += [f.result() for f in futures]
+    if "smooth" in args.noise.split(","):
+        rows += run_search(args, "floor", "smooth")
     return rows
 
 
-def run_search(args):
+def run_search(args, optimiser="trust_region", noise=None):
+    """The bench program's runs of one optimiser (the search, or the noise
+    floor of smooth noise), sharded over --jobs processes."""
     exe = f"{args.build}/bench/tuning_optimiser_comparison_bench"
-    common = ["--streams", str(args.streams), "--budgets", args.budgets, "--noise", args.noise,
+    common = ["--streams", str(args.streams), "--budgets", args.budgets, "--noise", noise or args.noise,
               "--sd", str(args.sd), "--correlation", str(args.correlation), "--seed-key", str(args.seed_key),
-              "--optimisers", "trust_region"]
+              "--optimisers", optimiser]
     procs = [subprocess.Popen([exe, "run", "--shard", f"{i}/{args.jobs}"] + common,
                               stdout=subprocess.PIPE, text=True) for i in range(args.jobs)]
     rows = []
@@ -111,8 +117,8 @@ def table(rows, args):
     budgets = [int(b) for b in args.budgets.split(",")]
     opts = ["trust_region"] + PEERS
     out = ["| problem | noise | rollouts | " + " | ".join(opts) +
-           " | best peer | p (search < best peer) | search distance |",
-           "|---|---|---:|" + "---:|" * len(opts) + "---|---:|---:|"]
+           " | CRN floor | best peer | p (search < best peer) | search distance |",
+           "|---|---|---:|" + "---:|" * len(opts) + "---:|---|---:|---:|"]
     summary = []
     for pr in PROBLEMS:
         for nz in args.noise.split(","):
@@ -141,9 +147,11 @@ def table(rows, args):
                 y = np.array([peer[s]["regret"] for s in streams])
                 pval = wilcoxon(x, y, alternative="less").pvalue if np.any(x != y) else 1.0
                 dist = np.median([tr[s]["distance"] for s in streams])
+                floor = by.get((pr, nz, b, "floor"), {})
+                floor_cell = f"{np.median([r['regret'] for r in floor.values()]):.4f}" if floor else "–"
                 summary.append((pr, nz, b, med["trust_region"], med[best], pval, dist))
                 out.append(f"| {pr} | {nz} | {b} | " + " | ".join(cells) +
-                           f" | {best} | {pval:.3g} | {dist:.3f} |")
+                           f" | {floor_cell} | {best} | {pval:.3g} | {dist:.3f} |")
     return "\n".join(out), summary
 
 
@@ -172,8 +180,10 @@ def main():
     text, summary = table(rows, args)
     falls = sum(r["infeasible"] for r in rows if r["optimiser"] == "trust_region")
     text += (f"\n\nσ = {args.sd} per rollout, smooth noise correlated over {args.correlation} of the range, "
-             f"{args.streams} noise streams; cells: median regret [25–75 %]; p: one-sided paired "
-             f"Wilcoxon over the streams; search distance: median largest |u − u*| of its answer. "
+             f"{args.streams} noise streams, seed key {args.seed_key}; hash noise: 1 seed per evaluation, "
+             f"smooth noise: budget / 20 seeds per evaluation, 20 evaluations; cells: median regret [25–75 %]; p: one-sided paired "
+             f"Wilcoxon over the streams; CRN floor: median regret of the exact minimiser of the smooth cost the optimisers see; "
+             f"search distance: median largest |u − u*| of its answer. "
              f"Returned points of the search that fell: {falls}.")
     print(text)
     if args.write:

@@ -19,7 +19,7 @@
 //                 falls as 1/B.
 //
 //   tuning_optimiser_comparison_bench run [--streams 20] [--budgets 20,40,80]
-//       [--optimisers trust_region,bobyqa,cobyla,sbplx,crs2] [--noise hash,smooth]
+//       [--optimisers trust_region,bobyqa,cobyla,sbplx,crs2,floor] [--noise hash,smooth]
 //       [--sd 0.05] [--correlation 0.2] [--seed-key 23] [--problems valley2,…]
 //       [--shard i/m]  → JSON lines
 //   tuning_optimiser_comparison_bench serve PROBLEM NOISE STREAM BUDGET [--sd] [--correlation]
@@ -37,6 +37,7 @@
 #include <iostream>
 #include <limits>
 #include <mutex>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -188,6 +189,59 @@ Vec RunNlopt(const std::string& name, const SyntheticProblem& p, BudgetedCost* c
   return p.space.FromUnit(best_u);
 }
 
+// The noise floor of smooth noise under common random numbers: the
+// minimiser of the very cost every optimiser sees, g + σ ε_seeds (a smooth,
+// deterministic function of u), found without a budget: BOBYQA from the
+// true optimum and 32 uniform starts, 400 evaluations each, through an
+// uncounted copy of the cost. No optimiser that only sees these seeds can
+// do better on average; noise averaging predicts its regret falls as
+// 1/seeds, i.e. halves from budget to budget.
+Vec RunFloor(const SyntheticProblem& p, const Setup& s, const std::string& noise,
+             const BudgetedCost& counted) {
+  const CostFunction f = MakeProblemCost(p, NoiseOf(s, noise));
+  const std::vector<uint64_t> seeds = counted.seeds();
+  const size_t n = p.space.names.size();
+  struct Ctx {
+    const CostFunction* f;
+    const SyntheticProblem* p;
+    const std::vector<uint64_t>* seeds;
+  } ctx{&f, &p, &seeds};
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  Vec best_u = p.optimum_u;
+  double best = std::numeric_limits<double>::infinity();
+  for (int start = 0; start <= 32; ++start) {
+    Vec u = p.optimum_u;
+    if (start > 0) {
+      for (double& v : u) v = uni(rng);
+    }
+    nlopt::opt opt(nlopt::LN_BOBYQA, static_cast<unsigned>(n));
+    opt.set_lower_bounds(Vec(n, 0.0));
+    opt.set_upper_bounds(Vec(n, 1.0));
+    opt.set_maxeval(400);
+    opt.set_xtol_abs(1e-7);
+    opt.set_initial_step(0.05);
+    opt.set_min_objective(
+        [](unsigned k, const double* x, double*, void* data) {
+          auto* c = static_cast<Ctx*>(data);
+          const Vec uv(x, x + k);
+          return (*c->f)(c->p->space.FromUnit(uv), *c->seeds).cost;
+        },
+        &ctx);
+    double v = 0.0;
+    try {
+      opt.optimize(u, v);
+    } catch (const std::exception&) {
+      v = f(p.space.FromUnit(u), seeds).cost;
+    }
+    if (v < best) {
+      best = v;
+      best_u = u;
+    }
+  }
+  return p.space.FromUnit(best_u);
+}
+
 json Score(const SyntheticProblem& p, const std::string& noise, int stream, int budget,
            const std::string& optimiser, const Vec& x, const BudgetedCost& cost,
            uint64_t seed_key) {
@@ -248,6 +302,7 @@ int Run(const Setup& s) {
     const Job& jb = jobs[i];
     BudgetedCost cost(*jb.p, s, jb.noise, jb.stream, jb.budget);
     const Vec x = jb.optimiser == "trust_region" ? RunTrustRegion(*jb.p, &cost)
+                  : jb.optimiser == "floor"      ? RunFloor(*jb.p, s, jb.noise, cost)
                                                  : RunNlopt(jb.optimiser, *jb.p, &cost);
     std::cout << Score(*jb.p, jb.noise, jb.stream, jb.budget, jb.optimiser, x, cost, s.seed_key)
                      .dump()

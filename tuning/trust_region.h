@@ -50,7 +50,10 @@ struct MetricConstraint {
 struct TrustRegionOptions {
   int max_evaluations = 40;
   double initial_radius = 0.25;      // in unit-box coordinates
-  double min_radius = 0.01;
+  // 0.05, not 0.01: at ±0.01 a step changes the cost by far less than the
+  // noise and the centre stopped moving (BENCHMARKS.md, issue 23: at 40 and
+  // 80 rollouts the median regret fell 1.5-4x on bowl3, bound3, cliff3).
+  double min_radius = 0.05;
   double max_radius = 0.5;
   int extra_points_per_iteration = 1;
   int threads = 1;

@@ -23,7 +23,7 @@
 //   [analysis]  lyapunov_normalisation = "run" | "stride"  (gait/stride_normalise.h;
 //               default "run", as `ankletune analyze`)
 //   [search]    initial_radius, min_radius          (trust region, as fractions
-//               of each variable's range; defaults 0.25, 0.01)
+//               of each variable's range; defaults 0.25, 0.05)
 //               parallel_candidates (points evaluated per iteration: the
 //               model's candidate and geometry points; default 2, 1-256).
 //               The result depends on it, never on -j or the MPI ranks.

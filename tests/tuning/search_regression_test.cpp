@@ -1,10 +1,11 @@
 // Regression guard of the search on the walker-shaped synthetic problems
 // (tuning/synthetic_problems.h), scored against their known optima: the
 // median regret at 40 rollouts (one seed per evaluation, σ 0.05 hash noise,
-// 10 noise streams, the streams of bench/tuning_optimiser_comparison_bench)
-// may not grow more than 20 % above the figure recorded here, and no
-// returned point may fall. The full comparison with NLopt and CMA-ES, 20
-// streams and three budgets, is in BENCHMARKS.md.
+// the first 7 noise streams of bench/tuning_optimiser_comparison_bench,
+// seed key 23) may not grow more than 20 % above the figure recorded here,
+// and no returned point may fall. 35 runs of 40 evaluations: seconds. The
+// full comparison with NLopt and CMA-ES, 20 streams and three budgets, is in
+// BENCHMARKS.md.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,12 +15,14 @@
 
 #include "tuning/synthetic_problems.h"
 #include "tuning/trust_region.h"
+#include "tuning/tuning_seeds.h"
 
 namespace ankletune::tuning {
 namespace {
 
-constexpr int kStreams = 10;
+constexpr int kStreams = 7;
 constexpr double kAllowedGrowth = 1.2;
+constexpr uint64_t kSeedKey = 23;  // the bench's default --seed-key
 
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -27,34 +30,40 @@ double Median(std::vector<double> v) {
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
+// Stream s evaluates every point on the same `seeds` seeds, 64 s … of the
+// key's list (the bench's StreamSeeds), with budget / seeds evaluations.
 std::vector<double> RunStreams(const SyntheticProblem& p, const SyntheticNoiseOptions& noise,
-                               int budget, int* falls) {
+                               int budget, int seeds, int* falls) {
   std::vector<double> regrets;
   const CostFunction cost = MakeProblemCost(p, noise);
   TrustRegionOptions o;
-  o.max_evaluations = budget;
+  o.max_evaluations = budget / seeds;
   for (int s = 0; s < kStreams; ++s) {
     EvaluationStore store;
     const TrustRegionResult r =
-        MinimizeNoisyCost(p.space, cost, {1000u + static_cast<uint64_t>(s)}, {}, o, &store);
+        MinimizeNoisyCost(p.space, cost, DrawTuningSeeds(kSeedKey, seeds, 64 * s), {}, o, &store);
     regrets.push_back(Regret(p, r.x));
     if (p.infeasible(p.space.ToUnit(r.x))) ++*falls;
   }
   return regrets;
 }
 
-// Medians measured with this search (hash noise, σ 0.05, 40 rollouts, 10
-// streams); before its noise-averaging geometry and the 1 + 2n first design
-// they were valley2 0.0117, bowl3 0.0059, bound3 0.0059, cliff3 0.0160,
-// valley5 0.0167 (each more than 1.2 times the record).
+// Medians of this search (hash noise, σ 0.05, 40 rollouts, streams 0-6;
+// the same runs as BENCHMARKS.md's table). Measured against them: with
+// min_radius 0.01 (the search before it was raised to 0.05) the medians are
+// valley2 0.0055, bowl3 0.0022, bound3 0.0034, cliff3 0.0114, valley5 0.0172
+// (1.4-2.5× the record); the search before its noise-averaging geometry and
+// 1 + 2n first design (first design 1 + 2n + 2^n, geometry points down to
+// ±0.005) gives 0.0116, 0.0078, 0.0080, 0.0232 (one answer fell), 0.0095
+// (1.3-6.9×), and one answer under smooth noise below fell. Each fails here.
 const std::map<std::string, double> kRecordedMedianRegret = {
-    {"valley2", 0.003485}, {"bowl3", 0.001693}, {"bound3", 0.004252},
-    {"cliff3", 0.003057},  {"valley5", 0.0122}};
+    {"valley2", 0.004061}, {"bowl3", 0.001122}, {"bound3", 0.001357},
+    {"cliff3", 0.004917},  {"valley5", 0.007147}};
 
 TEST(SearchRegressionTest, MedianRegretAt40RolloutsHoldsItsRecord) {
   for (const SyntheticProblem& p : WalkerShapedProblems()) {
     int falls = 0;
-    const double median = Median(RunStreams(p, SyntheticNoiseOptions{}, 40, &falls));
+    const double median = Median(RunStreams(p, SyntheticNoiseOptions{}, 40, 1, &falls));
     const double record = kRecordedMedianRegret.at(p.name);
     EXPECT_LE(median, kAllowedGrowth * record) << p.name << ": median regret " << median;
     EXPECT_EQ(falls, 0) << p.name;
@@ -62,18 +71,19 @@ TEST(SearchRegressionTest, MedianRegretAt40RolloutsHoldsItsRecord) {
 }
 
 // Smooth noise (correlated over 0.2 of the range, as a simulator's common
-// random numbers make it) at 80 rollouts: the returned point never falls
-// (before the halfway planes and the span of the feasible evaluations bounded
-// the answer, 2 of these 10 fell).
+// random numbers make it) at 80 rollouts as the bench spends them (4 seeds ×
+// 20 evaluations) on the problem with the fall cliff: the returned point
+// never falls (before the halfway planes and the span of the feasible
+// evaluations bounded the answer, 2 of 10 fell).
 TEST(SearchRegressionTest, ReturnedPointNeverFallsUnderSmoothNoise) {
   for (const SyntheticProblem& p : WalkerShapedProblems()) {
     if (p.name != "cliff3") continue;
     SyntheticNoiseOptions noise;
     noise.correlation = 0.2;
-    for (int budget : {80}) {
+    for (int seeds : {1, 4}) {
       int falls = 0;
-      RunStreams(p, noise, budget, &falls);
-      EXPECT_EQ(falls, 0) << budget << " rollouts";
+      RunStreams(p, noise, 20 * seeds, seeds, &falls);
+      EXPECT_EQ(falls, 0) << seeds << " seeds per evaluation";
     }
   }
 }
