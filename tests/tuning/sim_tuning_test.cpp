@@ -2,12 +2,13 @@
 // tuner finds on the MuJoCo walker (sim/, the real controllers/ code in the
 // loop) gives a lower stability cost than the tibia controller and than the
 // paper's AC settings K_d = 10, 15, 20 N·m/deg, all re-measured on seeds the
-// tuning never used (tune_job.cpp: tuning seeds from 1000, fresh from 900000).
+// tuning never used (tune_job.cpp: tuning and fresh seeds drawn from the job
+// key, tuning_seeds.h and fresh_seed_stats.h, never meeting).
 // The comparison is made by a second computation written here: the fresh
 // metrics result.json reports are pushed through StabilityCost against the
 // fresh TC metrics, independently of the job's own cost column.
 //
-// Deterministic (fixed seeds, bit-reproducible simulation), so it cannot
+// Deterministic (seeds fixed by the job text, bit-reproducible simulation), so it cannot
 // flake; ≈ 77 rollouts of 200 strides per terrain (about 10 CPU minutes).
 #include <gtest/gtest.h>
 
