@@ -51,8 +51,10 @@ struct TrustRegionOptions {
   int max_evaluations = 40;
   double initial_radius = 0.25;      // in unit-box coordinates
   // 0.05, not 0.01: at ±0.01 a step changes the cost by far less than the
-  // noise and the centre stopped moving (BENCHMARKS.md, issue 23: at 40 and
-  // 80 rollouts the median regret fell 1.5-4x on bowl3, bound3, cliff3).
+  // noise and the centre stopped moving. BENCHMARKS.md (issue 23, 20 noise
+  // streams, hash noise): median regret at 40 rollouts lower on bowl3,
+  // bound3, cliff3, valley5 (e.g. bowl3 0.0030 → 0.0016), at 80 on bowl3,
+  // bound3, valley5, higher on cliff3 at 80; no paired change significant.
   double min_radius = 0.05;
   double max_radius = 0.5;
   int extra_points_per_iteration = 1;
