@@ -61,7 +61,17 @@ std::string SummaryJson(const sim::SimulationSummary& s, const std::string& conf
   os << "],\n"
      << "  \"mean_net_prosthetic_ankle_work_j\": " << s.checks.mean_net_ankle_work_j << ",\n"
      << "  \"mean_peak_prosthetic_ankle_power_w\": " << s.checks.mean_peak_ankle_power_w << ",\n"
-     << "  \"mean_com_vertical_excursion_mm\": " << s.checks.mean_com_excursion_m * 1e3 << "\n}\n";
+     << "  \"mean_com_vertical_excursion_mm\": " << s.checks.mean_com_excursion_m * 1e3 << ",\n"
+     << "  \"mean_vgrf_first_peak_bw\": " << s.checks.mean_first_peak_bw << ",\n"
+     << "  \"mean_vgrf_valley_bw\": " << s.checks.mean_valley_bw << ",\n"
+     << "  \"mean_vgrf_second_peak_bw\": " << s.checks.mean_second_peak_bw << ",\n"
+     << "  \"stance_max_vgrf_bw\": [";
+  sep = "";
+  for (const sim::StanceRecord& r : s.checks.stances) {
+    os << sep << r.max_bw;
+    sep = ", ";
+  }
+  os << "]\n}\n";
   return os.str();
 }
 

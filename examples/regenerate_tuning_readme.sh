@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# Regenerates the simulated tuning figures of tuning/README.md ("On the
+# simulator"), written between the README's markers (examples/regenerate_common.sh):
+#   block walker-noise   the cost's noise per rollout at the TC and AC20, both
+#                        compliant terrains, both time normalisations, λ_L
+#                        weighted or not (build/bench/tuning_walker_noise_bench 5 200:
+#                        40 rollouts of 200 strides, about 5 CPU minutes)
+#   block sim-tuning     `ankletune tune examples/tune_simulated.toml -j 2`:
+#                        tuned set and fresh-seed costs of tuned, TC, AC10-20 per
+#                        terrain (2 × 30 evaluations × 2 seeds + 3 fresh seeds ×
+#                        5 settings; about 11 min on two cores, 22 CPU minutes)
+# Usage: examples/regenerate_tuning_readme.sh [OUT_DIR] [noise|tuning|both]
+#   (default out/tuning_readme, both). ANKLETUNE=path/to/ankletune (default:
+#   the Release build); NOISE_BENCH (default build/bench/tuning_walker_noise_bench).
+# Run it after a change to sim/, gait/ or the cost and commit tuning/README.md.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source examples/regenerate_common.sh
+out=${1:-out/tuning_readme}
+what=${2:-both}
+bin=$(ankletune_binary)
+mkdir -p "$out"
+script=examples/regenerate_tuning_readme.sh
+
+if [ "$what" = noise ] || [ "$what" = both ]; then
+  bench=${NOISE_BENCH:-build/bench/tuning_walker_noise_bench}
+  [ -x "$bench" ] || { echo "$bench: not built (cmake --build build --target tuning_walker_noise_bench)" >&2; exit 1; }
+  start=$(date +%s)
+  "$bench" 5 200 > "$out/noise_table.md"
+  seconds=$(( $(date +%s) - start ))
+  {
+    echo "The cost's noise per rollout, SD over seeds 1000-1004 (5 rollouts of 200"
+    echo "strides each, the reference the TC mean over the same seeds, no"
+    echo "regularisation; \`build/bench/tuning_walker_noise_bench 5 200\`, $seconds s):"
+    echo
+    cat "$out/noise_table.md"
+  } > "$out/walker-noise.md"
+  write_generated_block tuning/README.md "$script" walker-noise "$out/walker-noise.md"
+fi
+
+if [ "$what" = tuning ] || [ "$what" = both ]; then
+  # A new directory each time: evaluations of an earlier walker must not be resumed.
+  run=$(mktemp -d "$out/tune_simulated.XXXXXX")
+  start=$(date +%s)
+  "$bin" tune examples/tune_simulated.toml --out "$run" -j 2 > "$run.txt"
+  seconds=$(( $(date +%s) - start ))
+  /usr/bin/python3 - "$run/result.json" "$seconds" "$out/sim-tuning.md" <<'EOF'
+import json, sys
+path, seconds, dest = sys.argv[1:4]
+r = json.load(open(path))
+lines = ["`ankletune tune examples/tune_simulated.toml -j 2` (%s s on this machine; fresh" % seconds,
+         "seeds %s drawn from the job key %s; costs on them, lower is more" % (
+             ", ".join(str(s) for s in r["runs"][0]["fresh_seeds"]), r["fresh_seed_key"]),
+         "stable, TC 3 by construction):", "",
+         "| terrain | tuned K_d / K / B_d | tuned | TC | AC10 | AC15 | AC20 |",
+         "|---|---|---:|---:|---:|---:|---:|"]
+margins = []
+for run in r["runs"]:
+    o, c = run["optimum"], run["cost"]
+    terrain = " + ".join("%s kN/m" % t for t in run["terrains"])
+    lines.append("| %s | %.2f / %.3f / %.3g | %.3f | %.3f | %.3f | %.3f | %.3f |" % (
+        terrain, o["K_d_nm_per_deg"], o["K"], o["B_d_nms_per_deg"], c["tuned"], c["tc"],
+        c["ac10"], c["ac15"], c["ac20"]))
+    best = min(("tc", "ac10", "ac15", "ac20"), key=lambda k: c[k])
+    margins.append((terrain, c[best] - c["tuned"], best.upper(),
+                    run.get("tuned_falls_on_fresh_seeds", 0)))
+lines.append("")
+lines.append("Tuned minus the best reference: " + "; ".join(
+    "%s %+.3f against %s%s" % (t, -m, b, ", %d falls on fresh seeds" % f if f else "")
+    for t, m, b, f in margins) + ".")
+open(dest, "w", encoding="utf-8").write("\n".join(lines) + "\n")
+EOF
+  write_generated_block tuning/README.md "$script" sim-tuning "$out/sim-tuning.md"
+fi
