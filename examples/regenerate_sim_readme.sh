@@ -10,6 +10,7 @@
 #   block walker-checks  the GaitMonitor checks of the simulate summaries
 #                        (unloaded and crossing stances, vertical GRF peaks,
 #                        net prosthetic ankle work, CoM vertical excursion)
+#   block walker-limits  (README.md, "Known limits") the same trials in one sentence
 #   block moore-curves   the walker's mean stride curves against a real
 #                        person's (the printout of MooreComparison.
 #                        WalkerCurvesFollowARealPersonsWhereTheyDo, 2 × 40
@@ -194,6 +195,22 @@ para(checks, "The feet stay loaded from strike to toe-off in %s %% of stances; %
         max(over), "" if max(over) == 1 else "s", "s" if max(over) == 1 else ""),
     rng(work, "%.2f"), rng([x / mass for x in work], "%.3f"), mass))
 
+# README.md's "Known limits": the same trials, in one sentence.
+limits = []
+inside = (min(ap) >= 140 and max(ap) <= 300 and min(ml) >= 6 and max(ml) <= 40)
+text = ("Its feet stay loaded from strike to toe-off in ≥ %.1f %% of stances; its "
+        "MOS_AP %s mm and MOS_ML %s mm lie %s the paper's ranges (140-300 and 6-40); "
+        "net prosthetic ankle work ≤ %.3f J/kg per stride; λ_S %s and λ_L %s /stride" % (
+            min(loaded), rng(ap, "%.0f"), rng(ml, "%.0f"), "inside" if inside else "partly outside",
+            max(work) / mass, rng(ls, "%.2f"), rng(ll, "%.3f")))
+if moore:
+    text += (", where a real person's walk under the same analysis gives λ_S %s and λ_L %s "
+             "(Moore et al.)" % (
+                 rng([m["lyapunov"][d]["lambda_s"]["mean"] for d in ("ml", "ap", "vt")], "%.2f"),
+                 rng([m["lyapunov"][d]["lambda_l"]["mean"] for d in ("ml", "ap", "vt")], "%.3f")))
+text += "; the paper's are 5-9 and 0.1-0.6."
+para(limits, text)
+
 curves = []
 if moore_curves:
     names = [("hip angle, intact", "hip angle, intact (rad)", "0.9"),
@@ -232,7 +249,8 @@ if moore_curves:
     para(curves, "CoM vertical excursion (mean stride curve) %.1f / %.1f mm against the "
          "person's %.1f mm." % (com["TC"][0], com["AC15"][0], com["TC"][1]), "  ")
 
-for block, lines in (("walker-cells", cells_txt), ("walker-checks", checks), ("moore-curves", curves)):
+for block, lines in (("walker-cells", cells_txt), ("walker-checks", checks), ("moore-curves", curves),
+                     ("walker-limits", limits)):
     if not lines:
         continue
     with open(os.path.join(out, block + ".md"), "w", encoding="utf-8") as f:
@@ -242,3 +260,4 @@ for block in walker-cells walker-checks moore-curves; do
   [ -f "$out/$block.md" ] || { echo "block $block: not regenerated (no real data or no $moore_test)" >&2; continue; }
   write_generated_block sim/README.md examples/regenerate_sim_readme.sh "$block" "$out/$block.md"
 done
+write_generated_block README.md examples/regenerate_sim_readme.sh walker-limits "$out/walker-limits.md"

@@ -8,7 +8,8 @@
 #   block sim-tuning     `ankletune tune examples/tune_simulated.toml -j 2`:
 #                        tuned set and fresh-seed costs of tuned, TC, AC10-20 per
 #                        terrain (2 × 30 evaluations × 2 seeds + 3 fresh seeds ×
-#                        5 settings; about 11 min on two cores, 22 CPU minutes)
+#                        5 settings; about 11 min on two cores, 22 CPU minutes);
+#                        also README.md's block tuning-outcome (the same, one sentence)
 # Usage: examples/regenerate_tuning_readme.sh [OUT_DIR] [noise|tuning|both]
 #   (default out/tuning_readme, both). ANKLETUNE=path/to/ankletune (default:
 #   the Release build); NOISE_BENCH (default build/bench/tuning_walker_noise_bench).
@@ -34,6 +35,17 @@ if [ "$what" = noise ] || [ "$what" = both ]; then
     echo "regularisation; \`build/bench/tuning_walker_noise_bench 5 200\`, $seconds s):"
     echo
     cat "$out/noise_table.md"
+    echo
+    /usr/bin/python3 - "$out/noise_table.md" <<'EOF'
+import sys
+sd = {"λ_L 0": [], "λ_L weighted": []}
+for line in open(sys.argv[1], encoding="utf-8"):
+    c = [x.strip() for x in line.strip().strip("|").split("|")]
+    if len(c) == 6 and c[2] in sd:
+        sd[c[2]] += [float(c[3]), float(c[4])]
+print("SD per rollout with λ_L unweighted %.3f-%.3f, with λ_L weighted %.3f-%.3f." % (
+    min(sd["λ_L 0"]), max(sd["λ_L 0"]), min(sd["λ_L weighted"]), max(sd["λ_L weighted"])))
+EOF
   } > "$out/walker-noise.md"
   write_generated_block tuning/README.md "$script" walker-noise "$out/walker-noise.md"
 fi
@@ -69,6 +81,22 @@ lines.append("Tuned minus the best reference: " + "; ".join(
     "%s %+.3f against %s%s" % (t, -m, b, ", %d falls on fresh seeds" % f if f else "")
     for t, m, b, f in margins) + ".")
 open(dest, "w", encoding="utf-8").write("\n".join(lines) + "\n")
+# README.md's "Known limits": the outcome in one sentence.
+outcome = []
+for run in r["runs"]:
+    o, c = run["optimum"], run["cost"]
+    best = min(("tc", "ac10", "ac15", "ac20"), key=lambda k: c[k])
+    d = c["tuned"] - c[best]
+    outcome.append("on %s the tuned set (K_d %.2f N·m/deg, K %.3f, B_d %.3g N·m·s/deg) %s the best "
+                   "of the TC and the paper's AC10, AC15 and AC20, %s, by %.3f (cost %.3f against %.3f)" % (
+                       " + ".join("%s kN/m" % t for t in run["terrains"]), o["K_d_nm_per_deg"], o["K"],
+                       o["B_d_nms_per_deg"], "beats" if d < 0 else "loses to", best.upper(), abs(d),
+                       c["tuned"], c[best]))
+import textwrap
+text = "Fresh seeds %s: %s." % (", ".join(str(x) for x in r["runs"][0]["fresh_seeds"]), "; ".join(outcome))
+open(dest.replace("sim-tuning", "tuning-outcome"), "w", encoding="utf-8").write(
+    "\n".join(textwrap.wrap(text, 76, break_on_hyphens=False, break_long_words=False)) + "\n")
 EOF
   write_generated_block tuning/README.md "$script" sim-tuning "$out/sim-tuning.md"
+  write_generated_block README.md "$script" tuning-outcome "$out/tuning-outcome.md"
 fi
