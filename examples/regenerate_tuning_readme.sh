@@ -10,8 +10,10 @@
 #                        terrain (2 × 30 evaluations × 2 seeds + 3 fresh seeds ×
 #                        5 settings; about 11 min on two cores, 22 CPU minutes);
 #                        also README.md's block tuning-outcome (the same, one sentence)
-# Usage: examples/regenerate_tuning_readme.sh [OUT_DIR] [noise|tuning|both]
-#   (default out/tuning_readme, both). ANKLETUNE=path/to/ankletune (default:
+# Usage: examples/regenerate_tuning_readme.sh [OUT_DIR] [noise|tuning|both|pending]
+#   (default out/tuning_readme, both). `pending` runs nothing: it writes into
+#   the tuning blocks that they are not measured on this version (for a change
+#   that invalidates them when the 22 CPU minutes cannot be spent at once). ANKLETUNE=path/to/ankletune (default:
 #   the Release build); NOISE_BENCH (default build/bench/tuning_walker_noise_bench).
 # Run it after a change to sim/, gait/ or the cost and commit tuning/README.md.
 set -euo pipefail
@@ -22,6 +24,22 @@ what=${2:-both}
 bin=$(ankletune_binary)
 mkdir -p "$out"
 script=examples/regenerate_tuning_readme.sh
+
+if [ "$what" = pending ]; then
+  {
+    echo "Not measured on this version of the walker and the stride rule: run"
+    echo "\`examples/regenerate_tuning_readme.sh OUT tuning\` (about 22 CPU minutes) to"
+    echo "write the table here. The last table measured, on an earlier walker and"
+    echo "fixed fresh seeds, is in the git history of tuning/README.md."
+  } > "$out/sim-tuning.md"
+  {
+    echo "not measured on this version (\`examples/regenerate_tuning_readme.sh OUT"
+    echo "tuning\`, about 22 CPU minutes, writes the outcome here)."
+  } > "$out/tuning-outcome.md"
+  write_generated_block tuning/README.md "$script" sim-tuning "$out/sim-tuning.md"
+  write_generated_block README.md "$script" tuning-outcome "$out/tuning-outcome.md"
+  exit 0
+fi
 
 if [ "$what" = noise ] || [ "$what" = both ]; then
   bench=${NOISE_BENCH:-build/bench/tuning_walker_noise_bench}

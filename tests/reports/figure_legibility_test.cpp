@@ -15,13 +15,18 @@
 // direction and side, moment-angle overlays per terrain with three
 // marker symbols, divergence one panel per terrain with one colour per
 // controller across figures, a linear tuning-history axis, K_d on the
-// landscape's x axis with a colour bar, tables titled by terrain.
+// landscape's x axis with a colour bar, tables titled by terrain; the colour
+// bar's numbers read from the SVG (present, increasing, on one scale that
+// spans the costs it colours).
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <algorithm>
 #include <map>
+#include <regex>
 #include <set>
 #include <string>
+#include <vector>
 
 #include <unistd.h>
 
@@ -56,8 +61,21 @@ fs::path Root() {
   return root;
 }
 
-// result.json of a job with one run per terrain over K_d, K and B_d; costs
-// between 2.7 and 3.2 as the simulated demo's.
+// The tuning fixture's evaluations (K_d, K, B_d, cost): costs between 2.7
+// and 3.2 as the simulated demo's.
+struct Evaluation {
+  double kd, k, b, cost;
+};
+std::vector<Evaluation> TuningEvaluations() {
+  std::vector<Evaluation> v;
+  for (double kd : {10.0, 14.0, 18.0, 22.0})
+    for (double k : {0.3, 0.6})
+      for (double b : {0.0, 0.05})
+        v.push_back({kd, k, b, 2.7 + 0.5 * ((kd - 16) * (kd - 16) / 36.0 + (k - 0.45) * (k - 0.45) * 4 + b) / 1.6});
+  return v;
+}
+
+// result.json of a job with one run per terrain over K_d, K and B_d.
 fs::path WriteTwoTerrainTuning() {
   const fs::path d = Root() / "tune";
   fs::create_directories(d);
@@ -66,12 +84,8 @@ fs::path WriteTwoTerrainTuning() {
     json run;
     run["terrains"] = {terrain};
     int i = 0;
-    for (double kd : {10.0, 14.0, 18.0, 22.0})
-      for (double k : {0.3, 0.6})
-        for (double b : {0.0, 0.05}) {
-          const double j = 2.7 + 0.5 * ((kd - 16) * (kd - 16) / 36.0 + (k - 0.45) * (k - 0.45) * 4 + b) / 1.6;
-          run["history"].push_back({{"index", i++}, {"K_d_nm_per_deg", kd}, {"K", k}, {"B_d_nms_per_deg", b}, {"cost", j}, {"ok", true}});
-        }
+    for (const Evaluation& e : TuningEvaluations())
+      run["history"].push_back({{"index", i++}, {"K_d_nm_per_deg", e.kd}, {"K", e.k}, {"B_d_nms_per_deg", e.b}, {"cost", e.cost}, {"ok", true}});
     run["optimum"] = {{"K_d_nm_per_deg", 16.0}, {"K", 0.45}, {"B_d_nms_per_deg", 0.0}};
     run["cost"] = {{"tuned", 2.71}, {"tc", 3.05}, {"ac10", 2.93}};
     runs.push_back(run);
@@ -295,6 +309,84 @@ TEST(FigureLegibility, PaperLayout) {
   EXPECT_NE(r.md.find("Tuned optimum, 25 kN/m"), std::string::npos);
   EXPECT_EQ(r.md.find("run 1"), std::string::npos);
   EXPECT_NE(r.md.find("first min(25, n - 175)"), std::string::npos);
+}
+
+// The colour bar as drawn: gnuplot's SVG paints the bar as horizontal strips
+// (polygons sharing one x extent) and writes each number left-aligned right
+// of the bar, after the path of its tick mark. The numbers must be there
+// (at least three), increase up the bar, sit evenly (one linear scale), and
+// the scale they define must run over the whole range of the costs the
+// fixture wrote (TuningEvaluations, not the manifest) and not much beyond,
+// so the colours of the evaluated points differ.
+struct ColourBarTick {
+  double y_px, value;
+};
+
+TEST(FigureLegibility, CostLandscapeColourBarIsNumberedOverTheCostsItColours) {
+  const Report& r = TheReport();
+  double cost_lo = 1e300, cost_hi = -1e300;
+  for (const Evaluation& e : TuningEvaluations()) {
+    cost_lo = std::min(cost_lo, e.cost);
+    cost_hi = std::max(cost_hi, e.cost);
+  }
+  int figures = 0;
+  for (const auto& [name, m] : r.manifests) {
+    if (name.find("cost_landscape") == std::string::npos) continue;
+    ++figures;
+    SCOPED_TRACE(name);
+    const std::string svg = datasets::ReadFile(r.out / "figures" / (name + ".svg"));
+    // The bar: strips x0,y0 x1,y0 x1,y1 x0,y1.
+    static const std::regex strip(R"re(<polygon fill = 'rgb\([^']*\)'[^>]*points = '([\d.]+),([\d.]+) ([\d.]+),([\d.]+) ([\d.]+),([\d.]+) ([\d.]+),([\d.]+) '/>)re");
+    double bar_x0 = 0, bar_x1 = 0, bar_top = 1e300, bar_bottom = -1e300;
+    int strips = 0;
+    for (auto it = std::sregex_iterator(svg.begin(), svg.end(), strip); it != std::sregex_iterator(); ++it) {
+      const double x0 = std::stod((*it)[1]), x1 = std::stod((*it)[3]);
+      if (strips == 0) {
+        bar_x0 = x0;
+        bar_x1 = x1;
+      }
+      if (std::fabs(x0 - bar_x0) > 0.01 || std::fabs(x1 - bar_x1) > 0.01) continue;
+      ++strips;
+      for (int k : {2, 6}) {
+        bar_top = std::min(bar_top, std::stod((*it)[k]));
+        bar_bottom = std::max(bar_bottom, std::stod((*it)[k]));
+      }
+    }
+    ASSERT_GE(strips, 10) << "no colour gradient drawn";
+    // Its numbers: tick mark (last segment of the path), then the label right of the bar.
+    static const std::regex tick(
+        R"re(M([\d.]+),([\d.]+) L[\d.]+,[\d.]+\s*'/>\s*<g transform="translate\(([\d.]+),([\d.]+)\)"[^>]*text-anchor="start">\s*<text>([^<]*)</text>)re");
+    std::vector<ColourBarTick> ticks;
+    for (auto it = std::sregex_iterator(svg.begin(), svg.end(), tick); it != std::sregex_iterator(); ++it) {
+      const double label_x = std::stod((*it)[3]);
+      if (label_x < bar_x1 || label_x > bar_x1 + 40.0) continue;
+      const std::string text = (*it)[5];
+      char* end = nullptr;
+      const double v = std::strtod(text.c_str(), &end);
+      ASSERT_TRUE(end != text.c_str() && *end == '\0') << "colour bar label is not a number: '" << text << "'";
+      ticks.push_back({std::stod((*it)[2]), v});
+    }
+    ASSERT_GE(ticks.size(), 3u) << "the colour bar has fewer than three numbers";
+    std::sort(ticks.begin(), ticks.end(), [](const ColourBarTick& a, const ColourBarTick& b) { return a.y_px > b.y_px; });
+    for (size_t i = 1; i < ticks.size(); ++i)
+      EXPECT_GT(ticks[i].value, ticks[i - 1].value) << "colour bar numbers do not increase up the bar";
+    // One linear scale: value = a + b·y through the end ticks, the others on it.
+    const ColourBarTick &t0 = ticks.front(), &t1 = ticks.back();
+    const double per_px = (t1.value - t0.value) / (t1.y_px - t0.y_px);
+    for (const ColourBarTick& t : ticks)
+      EXPECT_NEAR(t.value, t0.value + per_px * (t.y_px - t0.y_px), 0.01 * (t1.value - t0.value)) << "uneven colour bar numbers";
+    const double v_bottom = t0.value + per_px * (bar_bottom - t0.y_px);
+    const double v_top = t0.value + per_px * (bar_top - t0.y_px);
+    EXPECT_LE(v_bottom, cost_lo + 1e-3 * (cost_hi - cost_lo)) << "the bar starts above the lowest cost " << cost_lo;
+    EXPECT_GE(v_top, cost_hi - 1e-3 * (cost_hi - cost_lo)) << "the bar ends below the highest cost " << cost_hi;
+    EXPECT_GE((cost_hi - cost_lo) / (v_top - v_bottom), 0.5)
+        << "costs " << cost_lo << "-" << cost_hi << " fill less than half of a bar " << v_bottom << "-" << v_top;
+    // The numbers themselves reach over the costs to within one step.
+    const double step = ticks[1].value - ticks[0].value;
+    EXPECT_LE(ticks.front().value, cost_lo + step);
+    EXPECT_GE(ticks.back().value, cost_hi - step);
+  }
+  EXPECT_EQ(figures, 2);
 }
 
 }  // namespace
