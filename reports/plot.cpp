@@ -169,7 +169,7 @@ json PlotManifest(const Plot& plot) {
   for (const Panel& p : plot.panels) {
     json j{{"title", p.title}, {"xlabel", p.xlabel}, {"ylabel", p.ylabel}, {"log_y", p.log_y},
            {"x_range", {p.xmin, p.xmax}}, {"y_range", {p.ymin, p.ymax}}, {"xtic_labels", json::array()},
-           {"legend", json::array()}, {"series", json::array()}};
+           {"legend", json::array()}, {"key", p.key}, {"series", json::array()}};
     if (!p.cblabel.empty()) j["colour_bar"] = {{"label", p.cblabel}, {"range", {p.cbmin, p.cbmax}}};
     for (const auto& t : p.xtics) j["xtic_labels"].push_back(t.first);
     for (const Series& s : p.series) {

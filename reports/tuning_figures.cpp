@@ -168,7 +168,11 @@ std::vector<Plot> TuningPlots(const TuningData& d, const std::function<std::stri
         panel.cbmin = lo;
         panel.cbmax = hi;
         panel.colour_box = v + 1 == r.variables.size();  // one bar for all panels: the same costs
-        panel.key = v == 1 ? "top right" : "";
+        // No key: inside the axes its sample cross sat on evaluated points
+        // in the corner and read as an optimum there, and below them it
+        // overprints the x label (the multiplot's margins are fixed). The
+        // caption says what the cross is, the colour bar what the colours are.
+        panel.key = "";
         Series ev, opt;
         ev.style = SeriesStyle::kPalettePoints;
         ev.point_size = 1.4;

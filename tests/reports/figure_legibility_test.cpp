@@ -11,6 +11,7 @@
 //     squashed flat — MOS_ML on MOS_AP's axis, costs 2.7-3.2 on a log axis
 //     from 1 to 10 — fails);
 //   - each tick label and legend entry is text in the drawn SVG;
+//   - no plotted point under a key drawn inside the axes;
 // and the paper's layout: Δλ one panel per terrain, MOS one panel per
 // direction and side, moment-angle overlays per terrain with three
 // marker symbols, divergence one panel per terrain with one colour per
@@ -216,6 +217,26 @@ TEST(FigureLegibility, LabelsUniqueLegendDistinctValuesInsideVisibleAxes) {
         const double visible = (Scale(hi, log) - Scale(lo, log)) / axis;
         EXPECT_GE(visible, kMinVisibleFraction) << where << ": series '" << s["label"].get<std::string>() << "' spans "
                                                 << lo << "-" << hi << " on an axis " << y0 << "-" << y1;
+      }
+      // A key drawn inside the axes ("top right", …) sits in that corner: no
+      // plotted point may lie in the corner's 30 % × 30 % of the axes, where
+      // the key's sample symbols would be read as data.
+      const std::string key = p.value("key", "");
+      const bool inside = !key.empty() && key.find("below") == std::string::npos &&
+                          key.find("above") == std::string::npos && key.find("outside") == std::string::npos;
+      if (inside) {
+        const bool right = key.find("right") != std::string::npos, top = key.find("top") != std::string::npos;
+        for (const json& s : p["series"]) {
+          if (s["style"] != "points" && s["style"] != "palette_points" && s["style"] != "error_points") continue;
+          for (size_t i = 0; i < s["y"].size(); ++i) {
+            if (s["y"][i].is_null() || s["x"][i].is_null()) continue;
+            const double fx = (s["x"][i].get<double>() - x0) / (x1 - x0);
+            const double fy = (Scale(s["y"][i].get<double>(), log) - Scale(y0, log)) / axis;
+            const bool in_x = right ? fx > 0.7 : fx < 0.3, in_y = top ? fy > 0.7 : fy < 0.3;
+            EXPECT_FALSE(in_x && in_y) << where << ": point (" << s["x"][i] << ", " << s["y"][i] << ") of '"
+                                       << s["label"].get<std::string>() << "' under the key (" << key << ")";
+          }
+        }
       }
       if (panel_hi > panel_lo) {
         EXPECT_GE((Scale(panel_hi, log) - Scale(panel_lo, log)) / axis, kMinPanelFraction)
