@@ -94,6 +94,9 @@ void PrintSummary(const nlohmann::json& result, const std::string& out) {
       }
     }
   }
+  // The rule every source's sessions are cut by (gait/stride_rule.h), as analyze and compare state it.
+  if (result.contains("stride_rule") && result["stride_rule"].contains("text"))
+    std::printf("strides: %s\n", result["stride_rule"]["text"].get<std::string>().c_str());
   std::printf("results in %s/result.json\n", out.c_str());
 }
 

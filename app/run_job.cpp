@@ -304,6 +304,8 @@ std::string Summary(const nlohmann::json& result) {
         "stable. Simulated source: every row re-measured on seeds the tuning never used. "
         "Logged source: the tuned row is the surrogate's prediction, TC and AC rows are the "
         "logged trials.\n";
+  if (result.contains("stride_rule") && result["stride_rule"].contains("text"))
+    os << "\nStrides: " << result["stride_rule"]["text"].get<std::string>() << ".\n";
   return os.str();
 }
 

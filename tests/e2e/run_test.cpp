@@ -127,6 +127,16 @@ TEST_F(RunJobTest, ChainsCachesAndRerunsOnlyDownstreamStages) {
   EXPECT_TRUE(Has(summary, "| 63 kN/m | tuned |")) << summary;
   EXPECT_TRUE(Has(summary, "| 63 kN/m | TC (baseline) |")) << summary;
   EXPECT_TRUE(Has(first.output, "| 63 kN/m | tuned |"));
+  // One stride rule (gait/README.md), stated in every stage's output that
+  // cuts sessions into strides: analyze, compare, tune (result.json and its
+  // stdout), report and summary.
+  const std::string rule = "first min(25, n - 175) of n detected strides dropped as transients "
+                           "(none when n <= 175), next 175 usable strides kept";
+  for (const fs::path& f : {out / "analyze" / "log.txt", out / "analyze" / "tc_63" / "analysis.json",
+                            out / "compare" / "out" / "comparison.md", out / "compare" / "out" / "comparison.json",
+                            out / "tune" / "out" / "result.json", out / "tune" / "log.txt",
+                            out / "report" / "out" / "report.md", out / "summary" / "summary.md"})
+    EXPECT_TRUE(Has(datasets::ReadFile(f), rule)) << f << " does not state the stride rule";
 
   // The exported image is the block sealed with its CRC-32, then the
   // 16-byte firmware-range trailer sealed with the CRC-32 of all before it;
