@@ -9,8 +9,6 @@
 // what `ankletune analyze` gives at that delay and dimension (its λ at
 // d-1, d, d+1); where it is not, λ_S must differ from the trial's own.
 // Skips when the binary has not been built.
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -24,31 +22,18 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/e2e/ankletune_cli.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-const fs::path kBinary = fs::path(ANKLETUNE_BINARY_DIR) / "app" / "ankletune";
+const fs::path kBinary = ankletune::test::AnkletuneBinary();
 const char* const kDirections[] = {"ml", "ap", "vt"};
 
-struct Result {
-  int exit_code = -1;
-  std::string output;
-};
-
-Result RunAnkletune(const std::string& args) {
-  Result r;
-  const std::string cmd = "'" + kBinary.string() + "' " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  std::array<char, 4096> buf{};
-  size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using Result = ankletune::test::CliResult;
+using ankletune::test::RunAnkletune;
 
 json ReadJson(const fs::path& p) {
   std::ifstream in(p);

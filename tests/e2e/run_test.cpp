@@ -3,8 +3,6 @@
 // and agree with each other, a re-run is fully cached, changing the export
 // settings re-runs only export and push, and a failing stage stops the job
 // keeping what completed. Runs the built binary (issue 12).
-#include <sys/wait.h>
-
 #include <array>
 #include <cstdint>
 #include <cstdio>
@@ -18,6 +16,7 @@
 
 #include "controllers/parameter_block.h"
 #include "datasets/atomic_file.h"
+#include "tests/e2e/ankletune_cli.h"
 
 namespace {
 
@@ -26,27 +25,12 @@ namespace datasets = ankletune::datasets;
 
 namespace fs = std::filesystem;
 
-const fs::path kBinary = fs::path(ANKLETUNE_BINARY_DIR) / "app" / "ankletune";
+const fs::path kBinary = ankletune::test::AnkletuneBinary();
 const std::vector<std::string> kStages = {"generate", "fit_lut", "analyze", "compare", "tune",
                                           "export",   "push",    "report",  "summary"};
 
-struct Result {
-  int exit_code = -1;
-  std::string output;
-};
-
-Result RunAnkletune(const std::string& args) {
-  Result r;
-  const std::string cmd = "'" + kBinary.string() + "' " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  std::array<char, 4096> buf{};
-  size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using Result = ankletune::test::CliResult;
+using ankletune::test::RunAnkletune;
 
 std::string Job(int generation) {
   std::ostringstream os;
