@@ -21,7 +21,7 @@ std::vector<Figure> LutFigures(const ResultDir& r, const std::function<std::stri
                                std::vector<std::string>* notes) {
   std::vector<Figure> figures;
   auto Skip = [&](const std::string& what, const std::string& why) { notes->push_back(what + " skipped: " + why); };
-  const std::string src = r.path.filename().string();
+  const std::string src = r.Label();
   // Axes are stored as {min, step, count} (ident/lut.h) or as node lists.
   auto axis = [](const json* a) {
     std::vector<double> v;

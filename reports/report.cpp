@@ -100,7 +100,7 @@ ReportContent BuildReport(const std::vector<ResultDir>& results, const ReportOpt
   std::vector<std::string> keys;
   Table rules{"Stride rule of each input (gait/stride_rule.h)", {"result", "kind", "stride rule", "strides detected / dropped / kept"}, {}};
   for (const ResultDir& r : results) {
-    const std::string src = r.path.filename().string();
+    const std::string src = r.Label();
     if (r.Has(ResultKind::kAnalysis)) {
       trials.push_back(ReadTrial(r));
       const TrialData& t = trials.back();

@@ -29,6 +29,13 @@ nlohmann::json Load(const std::filesystem::path& file) {
 
 }  // namespace
 
+std::string ResultDir::Label() const {
+  const std::filesystem::path p = path.filename().empty() ? path.parent_path() : path;
+  const std::string name = p.filename().string();
+  if (name == "out" && !p.parent_path().filename().empty()) return p.parent_path().filename().string();
+  return name;
+}
+
 ResultDir DetectResults(const std::filesystem::path& dir) {
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) {

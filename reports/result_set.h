@@ -20,6 +20,10 @@ struct ResultDir {
   std::vector<ResultKind> kinds;
   nlohmann::json analysis, comparison, lut, fit_report, tuning;  // null when absent
   bool Has(ResultKind k) const;
+  // How captions and tables name this input: the directory's name, or its
+  // parent's when it is a stage's generic "out" (`ankletune run` writes
+  // DIR/tune/out, DIR/compare/out: "tune", "compare").
+  std::string Label() const;
 };
 
 // Throws datasets::InputError if `dir` is not a readable directory, holds

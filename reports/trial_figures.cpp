@@ -76,7 +76,7 @@ std::string TrialLabel(const TrialData& t, const std::vector<const TrialData*>& 
 TrialData ReadTrial(const ResultDir& r) {
   const json& a = r.analysis;
   TrialData t;
-  t.src = r.path.filename().string();
+  t.src = r.Label();
   t.subject = Text(a, {"session", "subject"}, "?");
   t.terrain = Text(a, {"session", "terrain_label"});
   if (t.terrain.empty()) {

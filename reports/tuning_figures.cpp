@@ -43,7 +43,7 @@ std::string TuningTerrainTitle(const std::vector<std::string>& terrains) {
 
 TuningData ReadTuning(const ResultDir& r) {
   TuningData d;
-  d.src = r.path.filename().string();
+  d.src = r.Label();
   d.stride_rule = Text(r.tuning, {"stride_rule", "text"});
   d.job_sha = Text(r.tuning, {"job_sha"});
   const json* runs = Path(r.tuning, {"runs"});

@@ -70,5 +70,19 @@ TEST(DetectResults, BadJsonNamesFileLineColumn) {
   EXPECT_NE(ErrorOf(w).find("'runs' missing"), std::string::npos);
 }
 
+// A stage's output is named by its stage, not by the generic "out" every
+// `ankletune run` stage writes into.
+TEST(ResultDirLabel, AStagesOutIsNamedByItsStage) {
+  ResultDir r;
+  r.path = "/data/demo/tune/out";
+  EXPECT_EQ(r.Label(), "tune");
+  r.path = "/data/demo/tune/out/";
+  EXPECT_EQ(r.Label(), "tune");
+  r.path = "/data/jobs/run7";
+  EXPECT_EQ(r.Label(), "run7");
+  r.path = "out";
+  EXPECT_EQ(r.Label(), "out");
+}
+
 }  // namespace
 }  // namespace ankletune::reports
