@@ -105,8 +105,8 @@ for run in r["runs"]:
     o, c = run["optimum"], run["cost"]
     best = min(("tc", "ac10", "ac15", "ac20"), key=lambda k: c[k])
     d = c["tuned"] - c[best]
-    outcome.append("on %s the tuned set (K_d %.2f N·m/deg, K %.3f, B_d %.3g N·m·s/deg) %s the best "
-                   "of the TC and the paper's AC10, AC15 and AC20, %s, by %.3f (cost %.3f against %.3f)" % (
+    outcome.append("on %s the tuned set (K_d %.2f N·m/deg, K %.3f, B_d %.3g N·m·s/deg) %s %s, the "
+                   "best of the TC and the paper's AC10, AC15 and AC20, by %.3f (cost %.3f against %.3f)" % (
                        " + ".join("%s kN/m" % t for t in run["terrains"]), o["K_d_nm_per_deg"], o["K"],
                        o["B_d_nms_per_deg"], "beats" if d < 0 else "loses to", best.upper(), abs(d),
                        c["tuned"], c[best]))
