@@ -3,8 +3,6 @@
 // and agree with each other, a re-run is fully cached, changing the export
 // settings re-runs only export and push, and a failing stage stops the job
 // keeping what completed. Runs the built binary (issue 12).
-#include <sys/wait.h>
-
 #include <array>
 #include <cstdint>
 #include <cstdio>
@@ -18,6 +16,7 @@
 
 #include "controllers/parameter_block.h"
 #include "datasets/atomic_file.h"
+#include "tests/e2e/ankletune_cli.h"
 
 namespace {
 
@@ -26,27 +25,12 @@ namespace datasets = ankletune::datasets;
 
 namespace fs = std::filesystem;
 
-const fs::path kBinary = fs::path(ANKLETUNE_BINARY_DIR) / "app" / "ankletune";
+const fs::path kBinary = ankletune::test::AnkletuneBinary();
 const std::vector<std::string> kStages = {"generate", "fit_lut", "analyze", "compare", "tune",
                                           "export",   "push",    "report",  "summary"};
 
-struct Result {
-  int exit_code = -1;
-  std::string output;
-};
-
-Result RunAnkletune(const std::string& args) {
-  Result r;
-  const std::string cmd = "'" + kBinary.string() + "' " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  std::array<char, 4096> buf{};
-  size_t n = 0;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using Result = ankletune::test::CliResult;
+using ankletune::test::RunAnkletune;
 
 std::string Job(int generation) {
   std::ostringstream os;
@@ -127,6 +111,16 @@ TEST_F(RunJobTest, ChainsCachesAndRerunsOnlyDownstreamStages) {
   EXPECT_TRUE(Has(summary, "| 63 kN/m | tuned |")) << summary;
   EXPECT_TRUE(Has(summary, "| 63 kN/m | TC (baseline) |")) << summary;
   EXPECT_TRUE(Has(first.output, "| 63 kN/m | tuned |"));
+  // One stride rule (gait/README.md), stated in every stage's output that
+  // cuts sessions into strides: analyze, compare, tune (result.json and its
+  // stdout), report and summary.
+  const std::string rule = "first min(25, n - 175) of n detected strides dropped as transients "
+                           "(none when n <= 175), next 175 usable strides kept";
+  for (const fs::path& f : {out / "analyze" / "log.txt", out / "analyze" / "tc_63" / "analysis.json",
+                            out / "compare" / "out" / "comparison.md", out / "compare" / "out" / "comparison.json",
+                            out / "tune" / "out" / "result.json", out / "tune" / "log.txt",
+                            out / "report" / "out" / "report.md", out / "summary" / "summary.md"})
+    EXPECT_TRUE(Has(datasets::ReadFile(f), rule)) << f << " does not state the stride rule";
 
   // The exported image is the block sealed with its CRC-32, then the
   // 16-byte firmware-range trailer sealed with the CRC-32 of all before it;
