@@ -51,7 +51,9 @@ nlohmann::json ReportJson(const datasets::ImportReport& r, const ImportArgs& a) 
   for (const auto& c : r.contacts) {
     j["contacts"].push_back({{"plate", c.plate + 1}, {"start_s", c.start_s}, {"end_s", c.end_s},
                              {"frames", c.frames}, {"foot", c.foot},
-                             {"peak_force_n", c.peak_force_n}});
+                             {"peak_force_n", c.peak_force_n}, {"frames_left", c.frames_left},
+                             {"frames_right", c.frames_right},
+                             {"frames_dropped", c.frames_dropped}});
   }
   j["contacts_left_out"] = r.contacts_left_out;
   j["events"] = r.events;

@@ -248,12 +248,17 @@ std::string ImportReport::Summary() const {
   }
   size_t assigned = 0;
   for (const auto& c : contacts) {
-    if (c.foot == "left" || c.foot == "right") ++assigned;
+    if (c.foot == "left" || c.foot == "right" || c.foot == "split") ++assigned;
   }
   o << "plate contacts: " << contacts.size() << " (" << assigned << " assigned, "
     << contacts_left_out << " left out)\n";
   for (const auto& c : contacts) {
-    o << "  plate " << c.plate + 1 << " " << c.start_s << "-" << c.end_s << " s: " << c.foot << "\n";
+    o << "  plate " << c.plate + 1 << " " << c.start_s << "-" << c.end_s << " s: " << c.foot;
+    if (c.foot == "split") {
+      o << " (left " << c.frames_left << ", right " << c.frames_right << ", dropped "
+        << c.frames_dropped << " frames)";
+    }
+    o << "\n";
   }
   o << "events: " << events << "\n";
   o << "speed: " << speed_m_per_s << " m/s (" << speed_source << ")\n";

@@ -21,8 +21,12 @@
 //     threshold) is assigned to the foot whose heel-toe segment is nearest
 //     to the CoP. A contact during which each foot is nearest for at least
 //     max(kBothFeetMinFrames, 10 % of the contact) frames was touched by
-//     both feet: it is left out (no CoP, force NaN for both feet) and
-//     reported. A map may fix a plate to a foot.
+//     both feet (a foot on both belts, or both feet on one belt, of a split
+//     treadmill): it is split frame by frame, each frame going to the one
+//     foot whose heel-toe segment the CoP lies under (within kUnderFoot_m);
+//     a frame whose CoP is under both feet or neither is dropped (no CoP,
+//     force NaN for both feet) and reported with its time and why. A map
+//     may fix a plate to a foot.
 //  4. CoP per foot at the point rate: the force-weighted mean of the plates
 //     assigned to it (a foot on two plates); NaN where unloaded.
 //  5. Events: the C3D EVENT group (Left/Right × Foot Strike/Foot Off), an
@@ -64,8 +68,10 @@ struct PlateContact {
   size_t plate = 0;           // 0-based
   double start_s = 0.0, end_s = 0.0;
   size_t frames = 0;
-  std::string foot;           // "left", "right", "both (left out)", "none"
+  std::string foot;           // "left", "right", "split", "both (left out)", "none"
   double peak_force_n = 0.0;
+  // Frames given to each foot and dropped for both (sum: frames).
+  size_t frames_left = 0, frames_right = 0, frames_dropped = 0;
 };
 
 struct ImportReport {

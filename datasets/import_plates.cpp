@@ -18,6 +18,50 @@ struct Contact {
   int foot = -1;             // 0 left, 1 right, -1 none, 2 both
 };
 
+// A CoP within this of a foot's heel-toe segment lies under that foot (half
+// a foot's width; on the treadmill file a foot alone on a belt keeps its CoP
+// within 12 mm of the segment, a CoP shared by both feet lies 40-200 mm off).
+constexpr double kUnderFoot_m = 0.04;
+
+// The foot (0 left, 1 right) whose heel-toe segment alone has the CoP
+// under it at frame i; -1 when both or neither do.
+int FrameOwner(const Vec3& p, const MarkerTrajectory* const heel[2],
+               const MarkerTrajectory* const toe[2], size_t i) {
+  bool under[2] = {false, false};
+  for (int f = 0; f < 2; ++f) {
+    if (!heel[f]) continue;
+    const double d =
+        DistanceToSegment(p.x, p.y, heel[f]->position_m[i], toe[f] ? toe[f]->position_m[i] : Vec3{});
+    under[f] = d <= kUnderFoot_m;  // NaN (heel occluded): not under
+  }
+  if (under[0] == under[1]) return -1;
+  return under[0] ? 0 : 1;
+}
+
+void Add(double f, const Vec3& p, size_t i, std::vector<double>* sum_f, std::vector<double>* sum_x,
+         std::vector<double>* sum_y) {
+  (*sum_f)[i] += f;
+  (*sum_x)[i] += f * p.x;
+  (*sum_y)[i] += f * p.y;
+}
+
+// "2.79-2.90 s, 3.01 s" for sorted frame times one step apart within a run.
+std::string FrameRuns(const std::vector<double>& t, double step_s) {
+  std::ostringstream o;
+  o.setf(std::ios::fixed);
+  o.precision(2);
+  for (size_t a = 0; a < t.size();) {
+    size_t b = a;
+    while (b + 1 < t.size() && t[b + 1] - t[b] < 1.5 * step_s) ++b;
+    if (a > 0) o << ", ";
+    o << t[a];
+    if (b > a) o << "-" << t[b];
+    a = b + 1;
+  }
+  o << " s";
+  return o.str();
+}
+
 }  // namespace
 
 // Fills the session's CoP track from per-plate tracks already in session
@@ -90,27 +134,48 @@ void BuildCop(const std::vector<std::vector<Vec3>>& cop, const std::vector<std::
     pc.end_s = time[c.end - 1];
     pc.frames = c.end - c.begin;
     for (size_t i = c.begin; i < c.end; ++i) pc.peak_force_n = std::max(pc.peak_force_n, fz[c.plate][i]);
-    pc.foot = c.foot == 0 ? "left" : c.foot == 1 ? "right" : c.foot == 2 ? "both (left out)" : "none";
-    if (c.foot == 2 || c.foot == -1) {
+    std::ostringstream msg;
+    msg.setf(std::ios::fixed);
+    msg.precision(2);
+    msg << "plate " << c.plate + 1 << " contact " << pc.start_s << "-" << pc.end_s << " s: ";
+    if (c.foot == -1) {
       ++report->contacts_left_out;
-      std::ostringstream msg;
-      msg.setf(std::ios::fixed);
-      msg.precision(2);
-      msg << "plate " << c.plate + 1 << " contact " << pc.start_s << "-" << pc.end_s << " s: "
-          << (c.foot == 2 ? "touched by both feet (left " + std::to_string(nearest[0]) +
-                                " frames, right " + std::to_string(nearest[1]) + ")"
-                          : std::string("no foot near the CoP"))
-          << ", left out";
+      pc.foot = "none";
+      pc.frames_dropped = pc.frames;
+      msg << "no foot near the CoP, left out";
       report->notes.push_back(msg.str());
-      if (c.foot == 2) {
-        for (size_t i = c.begin; i < c.end; ++i) unknown[i] = 1;
-      }
-    } else {
+    } else if (c.foot == 2) {
+      // Touched by both feet: each frame goes to the one foot whose heel-toe
+      // segment the plate's CoP lies under; a frame whose CoP is under both
+      // or neither (both feet loading the belt) cannot be split and is
+      // dropped for both feet, whatever the other plates carry then.
+      std::vector<double> dropped_s;
       for (size_t i = c.begin; i < c.end; ++i) {
-        const double f = fz[c.plate][i];
-        sum_f[c.foot][i] += f;
-        sum_x[c.foot][i] += f * cop[c.plate][i].x;
-        sum_y[c.foot][i] += f * cop[c.plate][i].y;
+        const int owner = FrameOwner(cop[c.plate][i], heel, toe, i);
+        if (owner < 0) {
+          unknown[i] = 1;
+          dropped_s.push_back(time[i]);
+          continue;
+        }
+        (owner == 0 ? pc.frames_left : pc.frames_right) += 1;
+        Add(fz[c.plate][i], cop[c.plate][i], i, &sum_f[owner], &sum_x[owner], &sum_y[owner]);
+      }
+      pc.frames_dropped = dropped_s.size();
+      pc.foot = pc.frames_dropped == pc.frames ? "both (left out)" : "split";
+      if (pc.frames_dropped == pc.frames) ++report->contacts_left_out;
+      msg << "touched by both feet, split by the markers: left " << pc.frames_left
+          << " frames, right " << pc.frames_right << " frames";
+      if (!dropped_s.empty()) {
+        msg << ", " << pc.frames_dropped << " frames dropped for both feet ("
+            << FrameRuns(dropped_s, time[1] - time[0])
+            << ": the CoP lies under neither foot alone, both feet load the plate)";
+      }
+      report->notes.push_back(msg.str());
+    } else {
+      pc.foot = c.foot == 0 ? "left" : "right";
+      (c.foot == 0 ? pc.frames_left : pc.frames_right) = pc.frames;
+      for (size_t i = c.begin; i < c.end; ++i) {
+        Add(fz[c.plate][i], cop[c.plate][i], i, &sum_f[c.foot], &sum_x[c.foot], &sum_y[c.foot]);
       }
     }
     report->contacts.push_back(pc);
@@ -125,9 +190,9 @@ void BuildCop(const std::vector<std::vector<Vec3>>& cop, const std::vector<std::
     }
     if (!treadmill) {
       // Overground, a foot off every plate is in swing just before and after
-      // a plate contact; elsewhere its load is unknown (NaN).
+      // a plate contact of its own; elsewhere its load is unknown (NaN).
       for (const auto& c : contacts) {
-        if (c.foot != f) continue;
+        if (c.foot != f) continue;  // split contacts: only the frames assigned
         for (size_t k = 1; k <= kSwingMarginFrames; ++k) {
           if (c.begin >= k && std::isnan(feet[f]->force_vt_n[c.begin - k])) feet[f]->force_vt_n[c.begin - k] = 0.0;
           if (c.end - 1 + k < n && std::isnan(feet[f]->force_vt_n[c.end - 1 + k])) feet[f]->force_vt_n[c.end - 1 + k] = 0.0;

@@ -42,7 +42,9 @@ size_t RampFoot(const std::vector<double>& load, size_t i, int step) {
 // and the first loaded sample. A sample below the threshold may already carry
 // load (0, 25.5, 76.1 N at 65 Hz: the onset lies half a step before the
 // 25.5 N sample). Offsets symmetrically, forward. Contacts and gaps shorter
-// than min_phase_s are dropped / merged.
+// than min_phase_s are dropped / merged. A NaN sample is unknown load: no
+// onset is taken right after it (the load may have risen inside it), and a
+// contact it interrupts has no offset.
 void LoadEvents(const std::vector<double>& t, const std::vector<double>& load, double on,
                 double off, double min_phase_s, std::vector<double>* onsets,
                 std::vector<double>* offsets) {
@@ -56,7 +58,17 @@ void LoadEvents(const std::vector<double>& t, const std::vector<double>& load, d
   double on_s = std::nan("");
   for (size_t i = 0; i < n; ++i) {
     const double f = load[i];
-    if (!std::isfinite(f)) continue;
+    if (!std::isfinite(f)) {
+      // Unknown load (a frame the import could not give to one foot): an
+      // onset or offset inside it cannot be placed. A contact in progress
+      // ends without an offset, and the next onset needs an unloaded sample
+      // first, as at the start of the record.
+      if (loaded && std::isfinite(on_s)) contacts.push_back({on_s, std::nan("")});
+      loaded = false;
+      armed = false;
+      on_s = std::nan("");
+      continue;
+    }
     if (!loaded) {
       if (f < off) {
         armed = true;

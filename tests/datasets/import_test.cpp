@@ -1,18 +1,20 @@
 // Tests of datasets/import: a synthetic overground C3D walk written byte by
 // byte (walking along lab -x, so the axes must be detected as ml=+y ap=-x
 // vt=+z; two single-foot plate contacts and one contact touched by both
-// feet), a CSV table with mm/deg columns and the opposite sign convention,
+// feet), a two-belt treadmill whose belts are shared by the feet, a CSV table with mm/deg columns and the opposite sign convention,
 // and the three real recordings (import, write, read back).
 #include "datasets/import.h"
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "datasets/atomic_file.h"
+#include "datasets/force_plate.h"
 #include "datasets/input_error.h"
 #include "datasets/session_io.h"
 #include "datasets/units.h"
@@ -60,11 +62,11 @@ struct Walk {
   // Expected CoP (lab mm) of each plate per frame, NaN when unloaded.
 };
 
-// Left foot flat at lab x = -1000 mm (heel) during frames 50-109 on plate 1;
-// right foot at x = -1700 mm during frames 100-159 on plate 2; frames
-// 170-189 both feet stand on plate 3, the CoP under the left foot first,
-// then under the right foot.
-std::string BuildWalk() {
+// Eight markers (LASI ... RTOE) at kRate and type-2 plates centred at
+// `centres` (lab mm, PlateCorners), analog channels 6 per plate in order;
+// `groups` beyond POINT, ANALOG, FORCE_PLATFORM are the caller's.
+C3dSpec PlatesSpec(const std::vector<std::array<double, 2>>& centres) {
+  const int plates = static_cast<int>(centres.size());
   C3dSpec s;
   s.proc = C3dProc::kIntel;
   s.float_storage = true;
@@ -72,30 +74,40 @@ std::string BuildWalk() {
   s.rate_hz = static_cast<float>(kRate);
   s.first_frame = 1;
   s.points = 8;
-  s.analog_channels = 18;
+  s.analog_channels = 6 * plates;
   s.analog_per_frame = 1;
-  s.groups = {{1, "POINT", ""}, {2, "ANALOG", ""}, {3, "FORCE_PLATFORM", ""}, {4, "EVENT", ""}};
+  s.groups = {{1, "POINT", ""}, {2, "ANALOG", ""}, {3, "FORCE_PLATFORM", ""}};
   s.params.push_back(Num(1, "USED", 2, {}, {8}));
   s.params.push_back(Num(1, "SCALE", 4, {}, {-0.1}));
   s.params.push_back(Num(1, "RATE", 4, {}, {kRate}));
   s.params.push_back(Chars(1, "LABELS", 4, {"LASI", "RASI", "LPSI", "RPSI", "LHEE", "RHEE", "LTOE", "RTOE"}));
-  s.params.push_back(Num(2, "USED", 2, {}, {18}));
+  s.params.push_back(Num(2, "USED", 2, {}, {6.0 * plates}));
   std::vector<std::string> units;
-  for (int p = 0; p < 3; ++p) units.insert(units.end(), {"N", "N", "N", "Nmm", "Nmm", "Nmm"});
+  for (int p = 0; p < plates; ++p) units.insert(units.end(), {"N", "N", "N", "Nmm", "Nmm", "Nmm"});
   s.params.push_back(Chars(2, "UNITS", 3, units));
-  s.params.push_back(Num(3, "USED", 2, {}, {3}));
-  s.params.push_back(Num(3, "TYPE", 2, {3}, {2, 2, 2}));
-  const double plate_c[3][2] = {{-1100, -100}, {-1800, 100}, {-2600, 0}};
-  std::vector<double> corners;
-  for (const auto& c : plate_c) {
+  s.params.push_back(Num(3, "USED", 2, {}, {1.0 * plates}));
+  s.params.push_back(Num(3, "TYPE", 2, {plates}, std::vector<double>(plates, 2.0)));
+  std::vector<double> corners, origin;
+  for (const auto& c : centres) {
     const auto k = PlateCorners(c[0], c[1]);
     corners.insert(corners.end(), k.begin(), k.end());
+    origin.insert(origin.end(), {0, 0, 40});
   }
-  s.params.push_back(Num(3, "CORNERS", 4, {3, 4, 3}, corners));
-  s.params.push_back(Num(3, "ORIGIN", 4, {3, 3}, {0, 0, 40, 0, 0, 40, 0, 0, 40}));
+  s.params.push_back(Num(3, "CORNERS", 4, {3, 4, plates}, corners));
+  s.params.push_back(Num(3, "ORIGIN", 4, {3, plates}, origin));
   std::vector<double> ch;
-  for (int c = 1; c <= 18; ++c) ch.push_back(c);
-  s.params.push_back(Num(3, "CHANNEL", 2, {6, 3}, ch));
+  for (int c = 1; c <= 6 * plates; ++c) ch.push_back(c);
+  s.params.push_back(Num(3, "CHANNEL", 2, {6, plates}, ch));
+  return s;
+}
+
+// Left foot flat at lab x = -1000 mm (heel) during frames 50-109 on plate 1;
+// right foot at x = -1700 mm during frames 100-159 on plate 2; frames
+// 170-189 both feet stand on plate 3, the CoP under the left foot first,
+// then under the right foot.
+std::string BuildWalk() {
+  C3dSpec s = PlatesSpec({{-1100, -100}, {-1800, 100}, {-2600, 0}});
+  s.groups.push_back({4, "EVENT", ""});
   s.params.push_back(Num(4, "USED", 2, {}, {2}));
   s.params.push_back(Chars(4, "CONTEXTS", 5, {"Left", "Right"}));
   s.params.push_back(Chars(4, "LABELS", 11, {"Foot Strike", "Foot Strike"}));
@@ -129,7 +141,7 @@ std::string BuildWalk() {
   return s.Build();
 }
 
-TEST(ImportC3d, DetectsAxesAssignsContactsAndLeavesOutBothFeet) {
+TEST(ImportC3d, DetectsAxesAssignsContactsAndSplitsBothFeet) {
   const c3d::File file = c3d::ParseC3d(BuildWalk(), "walk.c3d");
   ImportMap map;  // everything detected
   ImportReport report;
@@ -149,8 +161,10 @@ TEST(ImportC3d, DetectsAxesAssignsContactsAndLeavesOutBothFeet) {
   ASSERT_EQ(report.contacts.size(), 3u);
   EXPECT_EQ(report.contacts[0].foot, "left");
   EXPECT_EQ(report.contacts[1].foot, "right");
-  EXPECT_EQ(report.contacts[2].foot, "both (left out)");
-  EXPECT_EQ(report.contacts_left_out, 1u);
+  EXPECT_EQ(report.contacts[2].foot, "split");
+  EXPECT_EQ(report.contacts[2].frames_left, 10u);
+  EXPECT_EQ(report.contacts[2].frames_right, 10u);
+  EXPECT_EQ(report.contacts_left_out, 0u);
   ASSERT_EQ(s.cop.size(), static_cast<size_t>(kFrames));
   // Left stance on plate 1: CoP from the heel (AP 1.0 m) forward 2 mm/frame.
   EXPECT_NEAR(s.cop.left.force_vt_n[60], 700.0, kForceTolerance_n);
@@ -164,11 +178,17 @@ TEST(ImportC3d, DetectsAxesAssignsContactsAndLeavesOutBothFeet) {
   EXPECT_DOUBLE_EQ(s.cop.left.force_vt_n[47], 0.0);
   EXPECT_TRUE(std::isnan(s.cop.left.force_vt_n[20]));
   EXPECT_TRUE(std::isnan(s.cop.left.cop_ml_m[20]));
-  // The both-feet contact: no CoP, no force for either foot.
-  EXPECT_TRUE(std::isnan(s.cop.left.force_vt_n[175]));
-  EXPECT_TRUE(std::isnan(s.cop.right.cop_ap_m[185]));
+  // The plate both feet stand on: the CoP under the left foot (ML -0.1 m)
+  // first is the left foot's, then under the right foot (ML +0.1 m) the
+  // right's; AP 2.55 m, between heel and toe.
+  EXPECT_NEAR(s.cop.left.force_vt_n[175], 600.0, kForceTolerance_n);
+  EXPECT_NEAR(s.cop.left.cop_ml_m[175], -0.100, kPositionTolerance_m);
+  EXPECT_NEAR(s.cop.left.cop_ap_m[175], 2.550, kPositionTolerance_m);
+  EXPECT_NEAR(s.cop.right.force_vt_n[185], 600.0, kForceTolerance_n);
+  EXPECT_NEAR(s.cop.right.cop_ml_m[185], 0.100, kPositionTolerance_m);
+  EXPECT_TRUE(std::isnan(s.cop.right.force_vt_n[175]));  // overground, not its frame: unknown
   bool reported = false;
-  for (const auto& n : report.notes) reported |= n.find("touched by both feet") != std::string::npos;
+  for (const auto& n : report.notes) reported |= n.find("touched by both feet, split") != std::string::npos;
   EXPECT_TRUE(reported);
 
   ASSERT_EQ(s.recorded_events.size(), 2u);
@@ -178,6 +198,91 @@ TEST(ImportC3d, DetectsAxesAssignsContactsAndLeavesOutBothFeet) {
   EXPECT_EQ(s.recorded_events[1].side, Side::kRight);
   EXPECT_EQ(s.meta.source, "imported");
   EXPECT_EQ(s.meta.controller.kind, ControllerKind::kNone);
+}
+
+// A split-belt treadmill (plate 1 the left belt, centred at lab x = -200 mm,
+// plate 2 the right belt at x = +200 mm; the subject walks towards +y):
+//  frames 10-39: the left foot alone (heel (-20, -100), toe (-20, +100) mm)
+//    stands on both belts: 420 N at (-40, 20) on plate 1, 280 N at (10, -30)
+//    on plate 2; the right foot swings far ahead.
+//  frames 40-49: double support on the right belt: plate 1 keeps 300 N of
+//    the left foot at (-40, 20); plate 2 carries 100 N of the left foot at
+//    (10, -30) and 300 N of the right foot (heel (200, -100), toe
+//    (200, +100)) at (200, 0), a CoP under neither foot.
+//  frames 50-79: the right foot alone on plate 2, 700 N at (200, -20).
+// Closed form: left 700 N at ((420 * -40 + 280 * 10) / 700, (420 * 20 +
+// 280 * -30) / 700) = (-20, 0) mm over 10-39; right 700 N at (200, -20) mm
+// over 50-79; 40-49 cannot be split (both feet on plate 2) and is dropped.
+// Plate 2's one contact is touched by both feet, so before the split the
+// whole contact was left out for both feet.
+std::string BuildTwoBeltTreadmill() {
+  C3dSpec s = PlatesSpec({{-200, 0}, {200, 0}});
+  for (int f = 0; f < 100; ++f) {
+    const bool left_down = f >= 10 && f < 50, right_down = f >= 40 && f < 80;
+    // A foot in swing: 150 mm up, 500 mm ahead, off the belts' CoPs.
+    auto foot = [](bool down, double x) {
+      return down ? std::vector<double>{x, -100, 50, x, 100, 30} : std::vector<double>{x, 400, 150, x, 600, 130};
+    };
+    const auto l = foot(left_down, -20), r = foot(right_down, 200);
+    std::vector<double> row = {-120, 50, 950, 0, 120, 50, 950, 0, -60, -100, 960, 0, 60, -100, 960, 0};
+    row.insert(row.end(), {l[0], l[1], l[2], 0, r[0], r[1], r[2], 0, l[3], l[4], l[5], 0, r[3], r[4], r[5], 0});
+    std::vector<double> a1(6, 0.0), a2(6, 0.0);
+    if (f >= 10 && f < 40) {
+      a1 = PlateChannels(-200, 0, -40, 20, 420);
+      a2 = PlateChannels(200, 0, 10, -30, 280);
+    } else if (f >= 40 && f < 50) {
+      a1 = PlateChannels(-200, 0, -40, 20, 300);
+      // plate 2: the two feet's loads summed (force and moment are linear).
+      const auto a = PlateChannels(200, 0, 10, -30, 100), b = PlateChannels(200, 0, 200, 0, 300);
+      for (size_t c = 0; c < 6; ++c) a2[c] = a[c] + b[c];
+    } else if (f >= 50 && f < 80) {
+      a2 = PlateChannels(200, 0, 200, -20, 700);
+    }
+    row.insert(row.end(), a1.begin(), a1.end());
+    row.insert(row.end(), a2.begin(), a2.end());
+    s.frames.push_back(row);
+  }
+  return s.Build();
+}
+
+TEST(ImportC3d, TwoBeltTreadmillSplitsTheCopByFoot) {
+  const c3d::File file = c3d::ParseC3d(BuildTwoBeltTreadmill(), "belts.c3d");
+  const ImportMap map = ParseImportMap(
+      "speed_m_per_s = 1.0\n[axes]\nml = \"+x\"\nap = \"+y\"\nvt = \"+z\"\n", "m.toml");
+  ImportReport report;
+  const Session s = ImportC3d(file, map, &report);
+  ASSERT_EQ(report.contacts.size(), 2u);
+  EXPECT_EQ(report.contacts[0].foot, "left");
+  EXPECT_EQ(report.contacts[1].foot, "split");
+  EXPECT_EQ(report.contacts[1].frames_left, 30u);
+  EXPECT_EQ(report.contacts[1].frames_right, 30u);
+  EXPECT_EQ(report.contacts[1].frames_dropped, 10u);
+  EXPECT_EQ(report.contacts_left_out, 0u);
+  for (size_t i = 10; i < 40; ++i) {
+    EXPECT_NEAR(s.cop.left.force_vt_n[i], 700.0, kForceTolerance_n) << i;
+    EXPECT_NEAR(s.cop.left.cop_ml_m[i], -0.020, kPositionTolerance_m) << i;
+    EXPECT_NEAR(s.cop.left.cop_ap_m[i], 0.000, kPositionTolerance_m) << i;
+    EXPECT_DOUBLE_EQ(s.cop.right.force_vt_n[i], 0.0) << i;  // treadmill: off the belts, unloaded
+  }
+  for (size_t i = 40; i < 50; ++i) {
+    EXPECT_TRUE(std::isnan(s.cop.left.force_vt_n[i])) << i;
+    EXPECT_TRUE(std::isnan(s.cop.right.force_vt_n[i])) << i;
+    EXPECT_TRUE(std::isnan(s.cop.right.cop_ap_m[i])) << i;
+  }
+  for (size_t i = 50; i < 80; ++i) {
+    EXPECT_NEAR(s.cop.right.force_vt_n[i], 700.0, kForceTolerance_n) << i;
+    EXPECT_NEAR(s.cop.right.cop_ml_m[i], 0.200, kPositionTolerance_m) << i;
+    EXPECT_NEAR(s.cop.right.cop_ap_m[i], -0.020, kPositionTolerance_m) << i;
+    EXPECT_DOUBLE_EQ(s.cop.left.force_vt_n[i], 0.0) << i;
+  }
+  // What was dropped, when and why, in the import's notes.
+  bool said = false;
+  for (const auto& n : report.notes) {
+    said |= n.find("plate 2 contact 0.10-0.79 s") != std::string::npos &&
+            n.find("10 frames dropped for both feet (0.40-0.49 s") != std::string::npos &&
+            n.find("both feet load the plate") != std::string::npos;
+  }
+  EXPECT_TRUE(said) << report.Summary();
 }
 
 TEST(ImportC3d, MapAxesAndFixedPlateFeetOverrideDetection) {
@@ -338,18 +443,49 @@ TEST(ImportRealData, PlugInGaitOvergroundRoundTrip) {
   EXPECT_EQ(back.meta.marker_map.at("LASI"), "LASI");
 }
 
-TEST(ImportRealData, TreadmillBothFeetContactsLeftOut) {
+// Both feet sometimes on one belt (README of the recording): the 8 contacts
+// they share are split by foot, none left out whole; only the frames where
+// both feet load one belt (double support, ~0.1 s a step) are dropped.
+TEST(ImportRealData, TreadmillSharedBeltContactsSplitByFoot) {
   const auto path = Real("gaitalytics_treadmill_events.c3d");
   ANKLETUNE_REQUIRE_REALDATA(path);
   ImportReport report;
-  const Session s = ImportRecording(path, ReadImportMap(Map("gaitalytics_treadmill.toml")), &report);
+  const ImportMap map = ReadImportMap(Map("gaitalytics_treadmill.toml"));
+  const Session s = ImportRecording(path, map, &report);
   // The subject walks towards lab -y on the belts.
   EXPECT_EQ(report.axes, "ml=-x ap=-y vt=+z");
   EXPECT_EQ(s.recorded_events.size(), 43u);
-  EXPECT_GT(report.contacts_left_out, 0u);  // the README: both feet sometimes on one belt
-  size_t assigned = 0;
-  for (const auto& c : report.contacts) assigned += c.foot == "left" || c.foot == "right";
-  EXPECT_GE(assigned, 8u);
+  EXPECT_EQ(report.contacts_left_out, 0u);
+  size_t single = 0, split = 0;
+  for (const auto& c : report.contacts) {
+    single += c.foot == "left" || c.foot == "right";
+    if (c.foot != "split") continue;
+    ++split;
+    EXPECT_EQ(c.frames_left + c.frames_right + c.frames_dropped, c.frames);
+    EXPECT_GT(c.frames_left, 0u);
+    EXPECT_GT(c.frames_right, 0u);
+    EXPECT_LE(c.frames_dropped, 20u);  // one double support: 0.1-0.2 s
+  }
+  EXPECT_EQ(split, 8u);
+  EXPECT_EQ(single + split, report.contacts.size());
+  // Conservation, against the plates read independently of the import:
+  // where neither foot is dropped, the feet carry what the belts carry.
+  ForcePlateOptions po;
+  po.min_vertical_force_n = map.min_vertical_force_n;
+  const auto plates = ComputeForcePlates(c3d::ReadC3d(path), po);
+  ASSERT_EQ(plates.size(), 2u);
+  size_t checked = 0;
+  for (size_t i = 0; i < s.cop.size(); ++i) {
+    const double l = s.cop.left.force_vt_n[i], r = s.cop.right.force_vt_n[i];
+    if (std::isnan(l) || std::isnan(r)) continue;
+    double belts = 0.0;
+    for (const auto& p : plates) {
+      if (!std::isnan(p.cop_m[i].x)) belts += p.vertical_force_n[i];
+    }
+    EXPECT_NEAR(l + r, belts, 0.5) << s.cop.time_s[i];
+    ++checked;
+  }
+  EXPECT_GT(checked, s.cop.size() * 9 / 10);
   // Left foot on the left belt: ML negative (left of the midline).
   const MarkerTrajectory* lhee = s.MarkerForRole("LHEE");
   ASSERT_NE(lhee, nullptr);

@@ -139,6 +139,24 @@ TEST(Events, FlatForceFindsNoEventsAndSaysSo) {
   EXPECT_THROW(DetectEvents(g.session, EventMethod::kForceMat), datasets::InputError);
 }
 
+// Force-mat events of a left-foot load sampled at rate_hz (right unloaded).
+GaitEvents LeftLoadEvents(const std::vector<double>& load, double rate_hz) {
+  datasets::Session s;
+  for (size_t i = 0; i < load.size(); ++i) {
+    s.cop.time_s.push_back(static_cast<double>(i) / rate_hz);
+    s.cop.left.force_vt_n.push_back(load[i]);
+    s.cop.right.force_vt_n.push_back(0.0);
+    for (datasets::FootCop* f : {&s.cop.left, &s.cop.right}) {
+      f->cop_ml_m.push_back(0.0);
+      f->cop_ap_m.push_back(0.0);
+    }
+  }
+  PreprocessedSession pre;
+  pre.source = &s;
+  pre.has_force = true;
+  return DetectEvents(pre, EventMethod::kForceMat);
+}
+
 // Force-mat onsets and offsets on a 65 Hz ramp of 50.6 N per sample: the
 // sample below the 30 N threshold already carries 25.5 N, so the load left
 // zero 25.5 / 50.6 of a step before it (closed form), not at it (7.8 ms
@@ -151,24 +169,32 @@ TEST(ForceMatEvents, OnsetAndOffsetInterpolatedBetweenTheBracketingSamples) {
                                     300, 300, 300, 300, 300, 300, 300, 300, 300, 300,
                                     300, 300, 300, 260, 210, 160, 110, 60, 10, 0,
                                     0, 0, 0, 0, 0};
-  datasets::Session s;
-  for (size_t i = 0; i < load.size(); ++i) {
-    s.cop.time_s.push_back(static_cast<double>(i) / kRate);
-    s.cop.left.force_vt_n.push_back(load[i]);
-    s.cop.right.force_vt_n.push_back(0.0);
-    for (datasets::FootCop* f : {&s.cop.left, &s.cop.right}) {
-      f->cop_ml_m.push_back(0.0);
-      f->cop_ap_m.push_back(0.0);
-    }
-  }
-  PreprocessedSession pre;
-  pre.source = &s;
-  pre.has_force = true;
-  const GaitEvents ev = DetectEvents(pre, EventMethod::kForceMat);
+  const GaitEvents ev = LeftLoadEvents(load, kRate);
   ASSERT_EQ(ev.foot_strike_s[0].size(), 1u);
   ASSERT_EQ(ev.toe_off_s[0].size(), 1u);
   EXPECT_NEAR(ev.foot_strike_s[0][0], (4.0 - 25.5 / 50.6) / kRate, 1e-9);
   EXPECT_NEAR(ev.toe_off_s[0][0], (28.0 + 10.0 / 50.0) / kRate, 1e-9);
+}
+
+// A load the import could not give to one foot (a split-belt frame where
+// both feet load one belt) is NaN. A strike inside it cannot be placed: the
+// first loaded sample after it (here 12 steps into the stance) is no strike,
+// and a toe-off inside such a stretch is no toe-off. The next contact,
+// after known unloaded samples, keeps both events.
+TEST(ForceMatEvents, NoEventsTakenAtTheEdgeOfUnknownLoad) {
+  constexpr double kRate = 100.0;
+  const double nan = std::nan("");
+  std::vector<double> load(120, 0.0);
+  for (size_t i = 10; i < 40; ++i) load[i] = 400.0;  // loaded, onset inside NaN
+  for (size_t i = 5; i < 15; ++i) load[i] = nan;
+  for (size_t i = 35; i < 45; ++i) load[i] = nan;     // offset inside NaN
+  for (size_t i = 60; i < 100; ++i) load[i] = 400.0;  // a clean contact: steps 60-99
+  const GaitEvents ev = LeftLoadEvents(load, kRate);
+  ASSERT_EQ(ev.foot_strike_s[0].size(), 1u);
+  ASSERT_EQ(ev.toe_off_s[0].size(), 1u);
+  // A step load: the onset at the first loaded sample, the offset at the last.
+  EXPECT_NEAR(ev.foot_strike_s[0][0], 60.0 / kRate, 1e-9);
+  EXPECT_NEAR(ev.toe_off_s[0][0], 99.0 / kRate, 1e-9);
 }
 
 }  // namespace

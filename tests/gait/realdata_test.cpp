@@ -674,7 +674,10 @@ TEST(RealDataTreadmill, MarkerStrikesNearRecordedEvents) {
 
 // Feet crossing the belts leave the force mat few strikes: the analysis
 // takes the markers' events, says so, and still finds l and the margins of
-// the contacts that have a CoP.
+// the contacts. The import splits the belts' CoP by foot (both feet touch 8
+// of the 22 belt contacts): 17 of the 19 contacts keep margins (4 when such
+// contacts were left out whole); the two without lose their strike to the
+// double support on one belt, which cannot be split.
 TEST(RealDataTreadmill, AnalysisFallsBackToMarkerEvents) {
   SKIP_IF_ABSENT("gaitalytics_treadmill_events.c3d");
   const Imported im = Import("gaitalytics_treadmill_events.c3d", "gaitalytics_treadmill.toml");
@@ -699,7 +702,7 @@ TEST(RealDataTreadmill, AnalysisFallsBackToMarkerEvents) {
                          datasets::units::MmToM(c["cop_mm"][1].get<double>())))
         << c.dump();
   }
-  EXPECT_GE(with_margins, 2u);
+  EXPECT_GE(with_margins, 15u);
 }
 
 // The 60 s Moore trial with the command's defaults: no strides dropped (25
