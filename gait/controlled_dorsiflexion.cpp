@@ -42,9 +42,9 @@ json ControlledDorsiflexionJson(const PreprocessedSession& pre,
   std::vector<double> k, start_pct, end_pct;
   size_t skipped = 0;
   for (const auto& [strike_s, toe_off_s] : stances) {
-    const auto lo = std::lower_bound(t.begin(), t.end(), strike_s);
-    const auto hi = std::upper_bound(t.begin(), t.end(), toe_off_s);
-    const size_t i0 = static_cast<size_t>(lo - t.begin()), i1 = static_cast<size_t>(hi - t.begin());
+    // The stance's samples [i0, i1), its two events' own samples included
+    // when an event lands on a stamp up to a rounding step away.
+    const size_t i0 = FirstSampleAtOrAfter(t, strike_s), i1 = FirstSampleAfter(t, toe_off_s);
     if (i1 <= i0 + 2 * kMinPhaseSamples) {
       ++skipped;
       continue;

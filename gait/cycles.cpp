@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "datasets/input_error.h"
+#include "gait/signal.h"
 
 namespace ankletune::gait {
 namespace {
@@ -158,15 +159,26 @@ std::vector<double> NormaliseCycle(const std::vector<double>& t, const std::vect
                                    double start_s, double end_s, size_t n_points) {
   std::vector<double> y(n_points, std::nan(""));
   if (t.size() < 2 || t.size() != x.size() || n_points < 2) return y;
+  // A point within the tolerance of a stamp is that sample: an end event
+  // computed a rounding step past the last stamp (7.24 + 1.8 =
+  // 9.040000000000001 against 9.04) neither falls off the record nor mixes
+  // in the neighbour beyond it.
+  const double tol = SameSampleTolerance_s(t);
   auto it = std::upper_bound(t.begin(), t.end(), start_s);
   size_t j = it == t.begin() ? 0 : static_cast<size_t>(it - t.begin()) - 1;
   for (size_t p = 0; p < n_points; ++p) {
     const double tp = start_s + (end_s - start_s) * static_cast<double>(p) /
                                     static_cast<double>(n_points - 1);
-    if (tp < t.front() || tp > t.back()) continue;
-    while (j + 2 < t.size() && t[j + 1] < tp) ++j;
-    const double u = (tp - t[j]) / (t[j + 1] - t[j]);
-    y[p] = u <= 0.0 ? x[j] : (u >= 1.0 ? x[j + 1] : x[j] + u * (x[j + 1] - x[j]));
+    if (tp < t.front() - tol || tp > t.back() + tol) continue;
+    while (j + 2 < t.size() && t[j + 1] < tp - tol) ++j;
+    if (std::fabs(tp - t[j]) <= tol) {
+      y[p] = x[j];
+    } else if (std::fabs(tp - t[j + 1]) <= tol) {
+      y[p] = x[j + 1];
+    } else {
+      const double u = (tp - t[j]) / (t[j + 1] - t[j]);
+      y[p] = u <= 0.0 ? x[j] : (u >= 1.0 ? x[j + 1] : x[j] + u * (x[j + 1] - x[j]));
+    }
   }
   return y;
 }

@@ -86,7 +86,9 @@ std::vector<FootContact> FootContacts(const GaitEvents& events, datasets::Side s
 
 // x(t) linearly interpolated at n_points equally spaced times from start_s to
 // end_s inclusive (0 %, 1 %, ..., 100 % for 101). NaN where not covered or
-// where a neighbouring sample is NaN.
+// where a neighbouring sample is NaN. A point within SameSampleTolerance_s
+// (gait/signal.h) of a stamp takes that sample (covered, and no NaN from the
+// neighbour beyond it).
 std::vector<double> NormaliseCycle(const std::vector<double>& t, const std::vector<double>& x,
                                    double start_s, double end_s, size_t n_points = 101);
 

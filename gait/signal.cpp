@@ -83,6 +83,11 @@ size_t FirstSampleAtOrAfter(const std::vector<double>& t, double at_s) {
   return static_cast<size_t>(it - t.begin());
 }
 
+size_t FirstSampleAfter(const std::vector<double>& t, double at_s) {
+  const auto it = std::upper_bound(t.begin(), t.end(), at_s + SameSampleTolerance_s(t));
+  return static_cast<size_t>(it - t.begin());
+}
+
 std::vector<double> UniformTime(double t0_s, double t1_s, double rate_hz) {
   std::vector<double> t;
   if (!(rate_hz > 0.0) || !(t1_s >= t0_s)) return t;

@@ -31,6 +31,11 @@ double SameSampleTolerance_s(const std::vector<double>& t);
 // t.size() if none.
 size_t FirstSampleAtOrAfter(const std::vector<double>& t, double at_s);
 
+// Index of the first sample of t after `at_s` (a sample within
+// SameSampleTolerance_s after it counts as at it, so not after): the end of
+// the samples in [.., at_s]; t.size() if none.
+size_t FirstSampleAfter(const std::vector<double>& t, double at_s);
+
 // Linear interpolation of (t_in, x_in) at t_out. t_in strictly increasing;
 // outside [t_in.front(), t_in.back()] the result is NaN (no extrapolation);
 // a NaN neighbour gives NaN. A t_out within kSameSampleFraction of the

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -171,6 +173,31 @@ TEST(Cycles, NormaliseCycleSamplesLinearSignalsExactly) {
   const std::vector<double> out = NormaliseCycle(t, x, 4.5, 5.5, 11);
   EXPECT_FALSE(std::isnan(out[0]));
   EXPECT_TRUE(std::isnan(out[10]));
+}
+
+// Time stamps read from a file (decimal "8.95" ... "9.05") and a cycle end
+// computed from a grid, 7.24 + 1.8 = 9.040000000000001, one rounding step
+// past the 9.04 stamp (the CoP case). The cycle's last point is the
+// 9.04 sample: neither mixed with the empty 9.05 sample after it (NaN
+// before) nor lost when 9.04 is the last stamp of the record.
+TEST(Cycles, NormaliseCycleEndOneRoundingStepPastAStampIsThatSample) {
+  std::vector<double> t, x;
+  for (int i = 0; i <= 10; ++i) {
+    char stamp[16];
+    std::snprintf(stamp, sizeof stamp, "%.2f", 8.95 + 0.01 * i);
+    t.push_back(std::strtod(stamp, nullptr));
+    x.push_back(i < 10 ? 100.0 + i : std::nan(""));  // 9.05: unloaded, empty
+  }
+  const double end_s = 7.24 + 1.8;
+  ASSERT_GT(end_s, t[9]);  // the rounding step this test is about
+  const auto y = NormaliseCycle(t, x, t[0], end_s, 10);
+  EXPECT_DOUBLE_EQ(y.front(), 100.0);
+  EXPECT_DOUBLE_EQ(y.back(), 109.0);
+  for (size_t p = 0; p < y.size(); ++p) EXPECT_NEAR(y[p], 100.0 + static_cast<double>(p), 1e-9) << p;
+  t.pop_back();
+  x.pop_back();
+  const auto z = NormaliseCycle(t, x, t[0], end_s, 10);
+  EXPECT_DOUBLE_EQ(z.back(), 109.0);
 }
 
 TEST(Cycles, MeanAcrossIgnoresNaN) {
