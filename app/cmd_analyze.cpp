@@ -1,6 +1,6 @@
 // `ankletune analyze SESSION_DIR --out DIR [--events forcemat|markers|prosthesis]
 //  [--drop-first auto|N] [--keep N] [--bootstrap N] [--no-stability]
-//  [--lyapunov-normalisation run|stride]`: gait events, strides,
+//  [--lyapunov-normalisation run|stride] [--mos-ap paper|treadmill]`: gait events, strides,
 // prosthetic-ankle mean curves, quasi-stiffness, phase portraits and the
 // stability measures of one session (gait/analysis.h, ident/quasi_stiffness.h).
 // Writes DIR/analysis.json (fields in gait/README.md) and the CSVs through an
@@ -41,6 +41,7 @@ struct AnalyzeArgs {
   bool no_stability = false;
   bool force = false;
   std::string lyapunov_normalisation = "run";
+  std::string mos_ap;  // empty = the session's
 };
 
 void Run(const AnalyzeArgs& a) {
@@ -62,6 +63,7 @@ void Run(const AnalyzeArgs& a) {
   options.lyapunov_dimension_sensitivity = true;
   options.lyapunov_time_normalisation =
       gait::ParseTimeNormalisation(a.lyapunov_normalisation, "--lyapunov-normalisation");
+  if (!a.mos_ap.empty()) options.xcom_ap_form = gait::ParseXcomApForm(a.mos_ap, "--mos-ap");
   std::string why;
   if (!options.IsValid(&why)) throw datasets::InputError(why);
 
@@ -80,7 +82,8 @@ void Run(const AnalyzeArgs& a) {
                          {"keep", a.keep},
                          {"bootstrap", a.bootstrap},
                          {"stability", !a.no_stability},
-                         {"lyapunov_normalisation", a.lyapunov_normalisation}};
+                         {"lyapunov_normalisation", a.lyapunov_normalisation},
+                         {"mos_ap", a.mos_ap.empty() ? "session" : a.mos_ap}};
 
   datasets::AtomicDirectory out(a.out);
   datasets::WriteFileAtomic(out.staging() / "analysis.json", analysis.dump(2) + "\n");
@@ -179,6 +182,11 @@ void Setup(CLI::App& root) {
                   "(the strides' whole span resampled uniformly, the paper's) or stride (every "
                   "stride to the same number of samples)")
       ->capture_default_str();
+  cmd->add_option("--mos-ap", args->mos_ap,
+                  "XcoM_AP of the margins of stability: paper (eq. 6 in the lab frame) or "
+                  "treadmill (Hof: the belt speed, session speed_m_per_s, added to the CoM "
+                  "velocity; a treadmill MOS_AP comparable with an overground one) (default: "
+                  "session.toml mos_ap, else paper)");
   cmd->add_flag("--force", args->force, "replace an existing output directory even if it holds files no ankletune command wrote");
   cmd->callback([args] { Run(*args); });
 }

@@ -180,7 +180,7 @@ ImportMap ParseImportMap(const std::string& toml_text, const std::string& name) 
   ImportMap m;
   m.path = name;
   p.OnlyKeys(root, "", {"format", "notes", "subject", "markers", "axes", "plates", "cop", "csv",
-                        "prosthesis", "events", "speed_m_per_s"});
+                        "prosthesis", "events", "speed_m_per_s", "mos_ap"});
   if (const toml::node* n = root.get("format")) {
     const std::string f = p.String(*n, "format");
     if (f == "c3d") m.format = RecordingFormat::kC3d;
@@ -188,6 +188,14 @@ ImportMap ParseImportMap(const std::string& toml_text, const std::string& name) 
     else p.Fail(n, "format", "'" + f + "', expected 'c3d' or 'csv'");
   }
   if (const toml::node* n = root.get("notes")) m.notes = p.String(*n, "notes");
+  if (const toml::node* n = root.get("mos_ap")) {
+    const std::string f = p.String(*n, "mos_ap");
+    if (f != "paper" && f != "treadmill") {
+      p.Fail(n, "mos_ap", "'" + f + "', expected 'paper' (eq. 6 in the lab frame) or 'treadmill' "
+                          "(Hof: the belt speed added to the CoM velocity)");
+    }
+    m.mos_ap = f;
+  }
   if (const toml::node* n = root.get("speed_m_per_s")) {
     const double v = p.Number(*n, "speed_m_per_s");
     if (!(v > 0.0 && v < 5.0)) p.Fail(n, "speed_m_per_s", CompactNumber(v) + ", expected in (0, 5) m/s");

@@ -33,6 +33,9 @@
 //   left_foot_strike = "lhs"; right_foot_strike = "rhs"
 //   left_toe_off = "lto"; right_toe_off = "rto"
 //   speed_m_per_s = 1.2             # top level, optional
+//   mos_ap = "treadmill"            # top level, optional: "paper" (default) |
+//                                   # "treadmill" (Hof's XcoM_AP, the belt speed
+//                                   # added); goes to session.toml mos_ap
 //
 // Units accepted: length m | mm; angle rad | deg; moment N.m | Nm | N·m |
 // Nmm; time s | ms. Signs: angles are stored dorsiflexion-positive and
@@ -115,6 +118,7 @@ struct ImportMap {
 
   std::optional<AxisMap> axes;  // absent: detected
   std::optional<double> speed_m_per_s;
+  std::optional<std::string> mos_ap;   // "paper" | "treadmill"
 
   double min_vertical_force_n = 20.0;
   std::vector<PlateFoot> plate_feet;   // per plate; missing entries = auto

@@ -108,6 +108,7 @@ void FinishMeta(Session* s, const ImportMap& map, double rate_hz, const ImportOp
   s->meta.marker_rate_hz = rate_hz;
   s->meta.cop_rate_hz = rate_hz;
   s->meta.prosthesis_rate_hz = rate_hz;
+  if (map.mos_ap) s->meta.mos_ap = *map.mos_ap;
   SubjectInfo& subj = s->meta.subject;
   if (map.subject_id_given) subj.id = map.subject.id;
   if (map.mass_given) subj.mass_kg = map.subject.mass_kg;

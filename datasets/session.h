@@ -67,6 +67,10 @@ struct SessionMeta {
   // "subject.leg_length_m", "subject.prosthetic_side", "speed_m_per_s"):
   // session.toml `assumed = [...]`, so a reader of the results can tell.
   std::vector<std::string> assumed;
+  // XcoM_AP of the margins of stability (gait/com.h XcomApForm): "paper"
+  // (eq. 6 in the lab frame, the default) or "treadmill" (Hof: the belt
+  // speed, speed_m_per_s, added to the CoM velocity).
+  std::string mos_ap = "paper";
 };
 
 // prosthesis.csv: time_s, ankle_angle_deg, motor_position_mm, ankle_moment_nm,

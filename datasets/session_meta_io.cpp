@@ -258,6 +258,7 @@ SessionMeta ParseSessionMeta(const std::string& toml_text, const std::string& na
     meta.source = *source;
   }
   if (const auto notes = root.String("notes", false)) meta.notes = *notes;
+  if (const auto mos_ap = root.String("mos_ap", false, {"paper", "treadmill"})) meta.mos_ap = *mos_ap;
   if (const toml::node* a = root.Find("assumed")) {
     const std::string expected = "an array of assumed keys among " + std::string(kAssumableKeys);
     const toml::array* arr = a->as_array();
@@ -271,7 +272,7 @@ SessionMeta ParseSessionMeta(const std::string& toml_text, const std::string& na
     }
   }
   root.RejectUnknown("subject, controller, terrain, rates, markers, speed_m_per_s, "
-                     "source, notes, assumed");
+                     "source, notes, assumed, mos_ap");
   return meta;
 }
 
@@ -292,6 +293,9 @@ std::string FormatSessionMeta(const SessionMeta& meta) {
   out << "speed_m_per_s = " << TomlNumber(meta.speed_m_per_s) << "\n";
   out << "source = " << TomlString(meta.source) << "\n";
   out << "notes = " << TomlString(meta.notes) << "\n";
+  if (meta.mos_ap != "paper") {
+    out << "mos_ap = " << TomlString(meta.mos_ap) << "  # XcoM_AP with the belt speed added (Hof)\n";
+  }
   if (!meta.assumed.empty()) {
     out << "assumed = [";
     for (size_t i = 0; i < meta.assumed.size(); ++i) out << (i ? ", " : "") << TomlString(meta.assumed[i]);

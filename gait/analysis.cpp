@@ -151,6 +151,9 @@ SessionAnalysis RunAnalysis(const datasets::Session& session, const AnalysisOpti
   if (!options.IsValid(&why)) throw InputError("analysis options: " + why);
   SessionAnalysis a;
   a.pre = Preprocess(session, options.pipeline);
+  a.xcom_ap_form = options.xcom_ap_form
+                       ? *options.xcom_ap_form
+                       : ParseXcomApForm(session.meta.mos_ap, "session.toml mos_ap");
   a.method = options.events ? *options.events : AutoMethod(a.pre);
   a.events = DetectEvents(a.pre, a.method, options.event_options);
 
@@ -181,7 +184,8 @@ SessionAnalysis RunAnalysis(const datasets::Session& session, const AnalysisOpti
     if (usable && m.report[ps].kept > a.report[ps].kept) {
       a.method_note = "events from markers: the force mat gives " + std::to_string(a.report[ps].kept) +
                       " kept " + SideName(ps) + " strides (" + std::to_string(a.report[ps].total) +
-                      " detected; plate contacts without a single foot have no force), the markers " +
+                      " detected; no strike is placed where the import could not give the load "
+                      "to one foot), the markers " +
                       std::to_string(m.report[ps].kept);
       a.method = m.method;
       a.events = m.events;
@@ -451,14 +455,30 @@ json AnalyzeSession(const datasets::Session& session, const AnalysisOptions& opt
   const Steps steps = ComputeSteps(a, strikes);
   std::string side_notes[2];
   out["steps"] = StepsJson(steps, basis, &out["warnings"], side_notes);
+  // Which XcoM_AP the margins (per cycle and per step) are made of.
+  const auto ap_form = [&](json* o) {
+    if (!o->contains("mos") || !(*o)["mos"].is_object()) return;
+    json& m = (*o)["mos"];
+    m["ap_form"] = XcomApFormName(a.xcom_ap_form);
+    if (a.xcom_ap_form == XcomApForm::kTreadmill) {
+      m["belt_speed_m_per_s"] = session.meta.speed_m_per_s;
+      m["ap_form_note"] = "Hof's treadmill form: XcoM_AP = p + (v + v_belt) / ω₀, the belt speed "
+                          "(session speed_m_per_s) added to the lab-frame CoM velocity";
+    } else {
+      m["ap_form_note"] = "the paper's eq. 6 in the lab frame: XcoM_AP = p + v / ω₀; a treadmill "
+                          "MOS_AP in this form is not comparable with an overground one";
+    }
+  };
   if (short_trial) {
     AppendShortTrialStability(a, steps, side_notes, &out);
+    ap_form(&out);
     return out;
   }
   StabilityOptions stability;
   stability.time_normalisation = options.lyapunov_time_normalisation;
   stability.dimension_sensitivity = options.lyapunov_dimension_sensitivity;
   AppendStability(a, &out, stability);
+  ap_form(&out);
   // Say per side when a foot's margins are missing or thin, next to them.
   for (int side = 0; side < 2; ++side) {
     if (side_notes[side].empty() || !out["mos"].contains(SideName(side))) continue;

@@ -49,6 +49,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "datasets/session.h"
+#include "gait/com.h"
 #include "gait/cycles.h"
 #include "gait/events.h"
 #include "gait/pipeline.h"
@@ -98,6 +99,9 @@ struct AnalysisOptions {
   // λ at d − 1 and d + 1 as well (lyapunov.<dir>.dimension_sensitivity,
   // gait/stability.h); `ankletune analyze` asks for it.
   bool lyapunov_dimension_sensitivity = false;
+  // XcoM_AP of the margins (gait/com.h); unset = the session's
+  // (session.toml mos_ap), else the paper's.
+  std::optional<XcomApForm> xcom_ap_form;
   bool IsValid(std::string* error) const;
 };
 
@@ -118,6 +122,9 @@ struct SessionAnalysis {
   // min_kept_strides kept strides through: why the stride-based parts are
   // not available ("1 kept stride on the left ... at least 5 needed").
   std::string short_trial;
+  // The XcoM_AP the margins use (options, else the session's, else paper);
+  // kTreadmill adds session.meta.speed_m_per_s as the belt speed.
+  XcomApForm xcom_ap_form = XcomApForm::kPaper;
 };
 
 // Preprocess, detect events, segment strides. Throws datasets::InputError

@@ -106,7 +106,8 @@ Steps ComputeSteps(const SessionAnalysis& a, const std::vector<double>& strikes_
       return ResampleLinear(pre.marker_time_s, x, tc);
     };
     const std::vector<double> xml = on_cop(ExtrapolatedCom(com.position_m[0], com.velocity_m_per_s[0], st.l->l_m));
-    const std::vector<double> xap = on_cop(ExtrapolatedCom(com.position_m[1], com.velocity_m_per_s[1], st.l->l_m));
+    const std::vector<double> xap = on_cop(ExtrapolatedComAp(com.position_m[1], com.velocity_m_per_s[1], st.l->l_m,
+                                                             a.xcom_ap_form, session.meta.speed_m_per_s));
     const std::vector<double> cml = on_cop(com.position_m[0]);
     const std::vector<double> cap = on_cop(com.position_m[1]);
     for (int side = 0; side < 2; ++side) {

@@ -120,4 +120,29 @@ std::vector<double> ExtrapolatedCom(const std::vector<double>& position_m,
   return out;
 }
 
+const char* XcomApFormName(XcomApForm form) {
+  return form == XcomApForm::kTreadmill ? "treadmill" : "paper";
+}
+
+XcomApForm ParseXcomApForm(const std::string& name, const std::string& where) {
+  if (name == "paper") return XcomApForm::kPaper;
+  if (name == "treadmill") return XcomApForm::kTreadmill;
+  throw InputError(where + ": '" + name +
+                   "', expected 'paper' (eq. 6 in the lab frame) or 'treadmill' (Hof: the belt "
+                   "speed added to the CoM velocity)");
+}
+
+std::vector<double> ExtrapolatedComAp(const std::vector<double>& position_m,
+                                      const std::vector<double>& velocity_m_per_s, double l_m,
+                                      XcomApForm form, double belt_speed_m_per_s) {
+  if (form == XcomApForm::kPaper) return ExtrapolatedCom(position_m, velocity_m_per_s, l_m);
+  if (!(belt_speed_m_per_s > 0.0) || !std::isfinite(belt_speed_m_per_s)) {
+    throw InputError("XcoM_AP (treadmill form): belt speed " + std::to_string(belt_speed_m_per_s) +
+                     " m/s, expected > 0 (session.toml speed_m_per_s)");
+  }
+  std::vector<double> relative(velocity_m_per_s);
+  for (double& v : relative) v += belt_speed_m_per_s;
+  return ExtrapolatedCom(position_m, relative, l_m);
+}
+
 }  // namespace ankletune::gait

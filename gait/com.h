@@ -6,6 +6,11 @@
 //   eq. 2  ṗ_CoM(t) = Δp_CoM(t) / Δt,  Δt = 0.01 s (forward difference at the
 //          marker rate, the last sample repeating the previous one)
 //   eq. 6  XcoM(t) = p_CoM(t) + ṗ_CoM(t) / ω₀,  ω₀ = √(g / l)   (Hof 2005)
+// and, as an option for treadmill walking, Hof's treadmill form of its AP
+// component (Hof 2008; Hof, Gazendam & Sinke 2005): the inverted pendulum
+// moves relative to the belt, so the belt speed v_belt is added to the
+// lab-frame CoM velocity,
+//          XcoM_AP(t) = p_CoM,AP(t) + (ṗ_CoM,AP(t) + v_belt) / ω₀,
 // with l the mean Euclidean distance between the CoM and the prosthetic
 // heel marker at the prosthetic side's foot strikes (paper: 0.97 ± 0.04 m).
 // A sample where any pelvis marker is missing is NaN in the CoM.
@@ -70,5 +75,22 @@ PendulumLength PendulumLengthAtStrikes(const ComTrack& com, const datasets::Mark
 // eq. 6 for one axis: XcoM = p + v / √(g / l).
 std::vector<double> ExtrapolatedCom(const std::vector<double>& position_m,
                                     const std::vector<double>& velocity_m_per_s, double l_m);
+
+// Which XcoM_AP the margins use. kPaper (the default): eq. 6 in the lab
+// frame, the paper's. kTreadmill: Hof's treadmill form, the belt speed
+// added to the velocity. On a treadmill the lab-frame CoM hardly moves, so
+// the paper's XcoM_AP stays near the CoM and its MOS_AP (~200 mm) is not
+// comparable with an overground MOS_AP (~690 mm, where the XcoM runs
+// v·√(l/g) ahead); the treadmill form restores that lead.
+enum class XcomApForm { kPaper, kTreadmill };
+const char* XcomApFormName(XcomApForm form);  // "paper", "treadmill"
+// Throws InputError naming `where` and the allowed values.
+XcomApForm ParseXcomApForm(const std::string& name, const std::string& where);
+
+// XcoM_AP in the given form; `belt_speed_m_per_s` (> 0, the walking speed on
+// the treadmill) is used by kTreadmill only.
+std::vector<double> ExtrapolatedComAp(const std::vector<double>& position_m,
+                                      const std::vector<double>& velocity_m_per_s, double l_m,
+                                      XcomApForm form, double belt_speed_m_per_s);
 
 }  // namespace ankletune::gait

@@ -59,7 +59,8 @@ void ComputeMosPart(const SessionAnalysis& a, StabilityResult* r) {
     return;
   }
   const std::vector<double> xml = ExtrapolatedCom(com.position_m[0], com.velocity_m_per_s[0], l.l_m);
-  const std::vector<double> xap = ExtrapolatedCom(com.position_m[1], com.velocity_m_per_s[1], l.l_m);
+  const std::vector<double> xap = ExtrapolatedComAp(com.position_m[1], com.velocity_m_per_s[1], l.l_m,
+                                                    a.xcom_ap_form, session.meta.speed_m_per_s);
   // The force mat was resampled to the marker rate; put the XcoM on its clock.
   const std::vector<double> xml_c = ResampleLinear(pre.marker_time_s, xml, pre.cop_time_s);
   const std::vector<double> xap_c = ResampleLinear(pre.marker_time_s, xap, pre.cop_time_s);

@@ -84,6 +84,29 @@ TEST(ImportUsability, MissingMassIsAssumedSaidAndTakenFromTheFlag) {
   EXPECT_FALSE(Assumed(s2, "subject.mass_kg"));
 }
 
+// The map chooses Hof's treadmill XcoM_AP for the lab's treadmill (top-level
+// mos_ap); it reaches session.toml, which analyze reads. A bad value names
+// the map's line and key.
+TEST(ImportUsability, MapChoosesTheTreadmillMosApForm) {
+  ANKLETUNE_REQUIRE_REALDATA(kMoore);
+  ImportReport r;
+  EXPECT_EQ(ImportMoore(MooreMapText(), &r).meta.mos_ap, "paper");
+  const Session s = ImportMoore("mos_ap = \"treadmill\"\n" + MooreMapText(), &r);
+  EXPECT_EQ(s.meta.mos_ap, "treadmill");
+  const auto dir = std::filesystem::temp_directory_path() / "ankletune_import_usability_mos_ap";
+  std::filesystem::remove_all(dir);
+  WriteSession(dir, s);
+  EXPECT_EQ(ReadSession(dir).meta.mos_ap, "treadmill");
+  std::filesystem::remove_all(dir);
+  try {
+    ParseImportMap("mos_ap = \"hof\"\n", "m.toml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("m.toml:1:"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("mos_ap: 'hof', expected 'paper'"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ImportUsability, TimeStampGapsReportedWithTheirLengths) {
   ANKLETUNE_REQUIRE_REALDATA(kMoore);
   ImportReport r;

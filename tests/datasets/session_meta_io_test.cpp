@@ -88,6 +88,18 @@ TEST(SessionMetaTest, FormatThenParseIsTheSameMeta) {
   EXPECT_EQ(back.controller.kind, m.controller.kind);
 }
 
+// The XcoM_AP form of the margins (gait/com.h): absent = "paper", and
+// written only when it is not.
+TEST(SessionMetaTest, MosApFormRoundTripsAndIsChecked) {
+  SessionMeta m = ParseSessionMeta(kValid, "a.toml");
+  EXPECT_EQ(m.mos_ap, "paper");
+  EXPECT_EQ(FormatSessionMeta(m).find("mos_ap"), std::string::npos);
+  m.mos_ap = "treadmill";
+  EXPECT_EQ(ParseSessionMeta(FormatSessionMeta(m), "b.toml").mos_ap, "treadmill");
+  EXPECT_INPUT_ERROR(ParseSessionMeta(Edit("source =", "mos_ap = \"hof\"\nsource ="), "s.toml"),
+                     "mos_ap: \"hof\", expected one of \"paper\", \"treadmill\"");
+}
+
 TEST(SessionMetaTest, UnknownKeyIsAnErrorNamingIt) {
   EXPECT_INPUT_ERROR(ParseSessionMeta(Edit("mass_kg = 71.5", "mass_kg = 71.5\nmass = 3"), "s.toml"),
                      "s.toml:8:1: unknown key [subject] mass", "known: id, mass_kg");

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "datasets/input_error.h"
+#include "gait/com.h"
 
 namespace ankletune::gait {
 namespace {
@@ -153,6 +154,50 @@ TEST(Mos, PerStepMarginsAndWhatTheyAreMadeOf) {
 // rounding step before it (8.37 + i/100 lies below the stamp for 132 of
 // 300 samples):
 // CoM and XcoM at strike are that sample's, not the next one's.
+// Hof's treadmill MOS_AP by hand. A treadmill stance: CoM still at AP
+// 0.10 m (v = 0 in the lab), l = 0.981 m so ω₀ = √(9.81 / 0.981) = √10, belt
+// 1.0 m/s, CoP from 0.30 m (heel) back to 0.00 m (toe-off, the belt carries
+// the foot back). The paper's XcoM_AP = 0.10 m: MOS_AP = max |CoP − XcoM| =
+// 0.20 m at the strike. Hof's: XcoM_AP = 0.10 + 1.0 / √10 = 0.41623 m, and
+// MOS_AP = 0.41623 m at toe-off.
+TEST(MarginsPerStep, HofTreadmillFormAddsTheBeltSpeed) {
+  std::vector<double> t, cop_ml, cop_ap, com_ml, com_ap, v_ap;
+  for (int i = 0; i <= 30; ++i) {
+    t.push_back(0.01 * i);
+    cop_ml.push_back(-0.1);
+    cop_ap.push_back(0.30 - 0.01 * i);
+    com_ml.push_back(0.0);
+    com_ap.push_back(0.10);
+    v_ap.push_back(0.0);
+  }
+  const std::vector<double> x_ml = com_ml;
+  const double l_m = 0.981, belt_m_per_s = 1.0;
+  const std::vector<FootContact> contact = {{datasets::Side::kLeft, 0.0, 0.30}};
+  const auto paper = MarginsPerStep(t, cop_ml, cop_ap, com_ml, com_ap, x_ml,
+                                    ExtrapolatedComAp(com_ap, v_ap, l_m, XcomApForm::kPaper, belt_m_per_s),
+                                    contact);
+  const auto hof = MarginsPerStep(t, cop_ml, cop_ap, com_ml, com_ap, x_ml,
+                                  ExtrapolatedComAp(com_ap, v_ap, l_m, XcomApForm::kTreadmill, belt_m_per_s),
+                                  contact);
+  ASSERT_EQ(paper.size(), 1u);
+  ASSERT_EQ(hof.size(), 1u);
+  EXPECT_NEAR(paper[0].ap_m, 0.20, 1e-12);
+  EXPECT_NEAR(hof[0].ap_m, 0.10 + 1.0 / std::sqrt(10.0), 1e-12);
+  EXPECT_NEAR(hof[0].xcom_m[1], 0.41622776601683794, 1e-12);
+  // The ML margin does not depend on the AP form.
+  EXPECT_DOUBLE_EQ(hof[0].ml_m, paper[0].ml_m);
+  // A treadmill form needs a belt speed.
+  EXPECT_THROW(ExtrapolatedComAp(com_ap, v_ap, l_m, XcomApForm::kTreadmill, 0.0), datasets::InputError);
+  EXPECT_EQ(ParseXcomApForm("treadmill", "--mos-ap"), XcomApForm::kTreadmill);
+  EXPECT_EQ(std::string(XcomApFormName(ParseXcomApForm("paper", "x"))), "paper");
+  try {
+    ParseXcomApForm("hof", "--mos-ap");
+    FAIL();
+  } catch (const datasets::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--mos-ap: 'hof', expected 'paper'"), std::string::npos) << e.what();
+  }
+}
+
 TEST(MarginsPerStep, StrikeOnAGridPointIsThatSample) {
   std::vector<double> t, cop_ml, cop_ap, com_ml, com_ap, x_ml, x_ap;
   for (int i = 0; i < 300; ++i) {

@@ -647,6 +647,44 @@ TEST(RealDataTreadmill, RecordedEventsDriveTheAnalysis) {
             gait::FromRecorded(im.session.recorded_events).foot_strike_s[0][0]);
 }
 
+// Hof's treadmill form on the treadmill file (--mos-ap treadmill, or
+// session.toml mos_ap = "treadmill"): at every contact the XcoM_AP at the
+// strike lies v_belt·√(l/g) further ahead than in the paper's form (by hand,
+// from the session's speed and the analysis' own l), and the AP margins
+// grow towards the overground ones.
+TEST(RealDataTreadmill, HofTreadmillMosApAddsTheBeltSpeed) {
+  SKIP_IF_ABSENT("gaitalytics_treadmill_events.c3d");
+  Imported im = Import("gaitalytics_treadmill_events.c3d", "gaitalytics_treadmill.toml");
+  const nlohmann::json paper = gait::AnalyzeSession(im.session, CommandLineOptions());
+  EXPECT_EQ(paper["mos"]["ap_form"], "paper");
+  im.session.meta.mos_ap = "treadmill";  // the map / session.toml key
+  const nlohmann::json hof = gait::AnalyzeSession(im.session, CommandLineOptions());
+  EXPECT_EQ(hof["mos"]["ap_form"], "treadmill");
+  gait::AnalysisOptions o = CommandLineOptions();
+  o.xcom_ap_form = gait::XcomApForm::kPaper;  // the flag overrides the session
+  EXPECT_EQ(gait::AnalyzeSession(im.session, o)["mos"]["ap_form"], "paper");
+
+  const double l = paper["com"]["l_m"].get<double>();
+  const double lead_mm = 1e3 * im.session.meta.speed_m_per_s *
+                         std::sqrt(l / datasets::units::kGravity_m_per_s2);
+  const auto& a = paper["steps"]["contacts"];
+  const auto& b = hof["steps"]["contacts"];
+  ASSERT_EQ(a.size(), b.size());
+  size_t compared = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (!a[i].contains("mos_ap_mm")) continue;
+    EXPECT_NEAR(b[i]["xcom_mm"][1].get<double>() - a[i]["xcom_mm"][1].get<double>(), lead_mm, 1e-6);
+    EXPECT_DOUBLE_EQ(b[i]["mos_ml_mm"].get<double>(), a[i]["mos_ml_mm"].get<double>());
+    EXPECT_GT(b[i]["mos_ap_mm"].get<double>(), a[i]["mos_ap_mm"].get<double>());
+    ++compared;
+  }
+  EXPECT_GE(compared, 15u);
+  for (const char* side : {"left", "right"}) {
+    EXPECT_GT(hof["mos"][side]["ap_mm"]["mean"].get<double>(), 400.0) << side;
+    EXPECT_LT(paper["mos"][side]["ap_mm"]["mean"].get<double>(), 300.0) << side;
+  }
+}
+
 // Marker-method strikes: each one near a recorded strike of its foot.
 size_t ExpectMarkerStrikesNearRecorded(const Session& s) {
   const gait::GaitEvents ev = gait::DetectEvents(s, gait::EventMethod::kMarkers);
