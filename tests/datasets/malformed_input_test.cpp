@@ -78,6 +78,14 @@ TEST(MalformedInputTest, NexusExportDamaged) {
       ",,mm,mm,mm,mm,mm,mm\n1,0,1,2,3,4,5,6\n2,0,1,2,3,,,\n3,0,1,2,3,4,5,6\n";
   ExpectOnlyInputErrors(nexus, [](const std::string& t) { ParseNexusTrajectories(t, "n.csv"); },
                         "nexus");
+  const std::string full =
+      "Devices\n200\n,,FP1 - Force,,,FP1 - Moment,,,FP1 - CoP,,,EMG - Voltage\n"
+      "Frame,Sub Frame,Fx,Fy,Fz,Mx,My,Mz,Cx,Cy,Cz,TA\n,,N,N,N,N.mm,N.mm,N.mm,mm,mm,mm,V\n"
+      "1,0,1,2,-600,5,6,7,8,9,0,1\n1,1,1,2,-601,5,6,7,8,9,0,1\n2,0,1,2,-602,5,6,7,8,9,0,1\n"
+      "2,1,1,2,-603,5,6,7,8,9,0,1\n\nModel Outputs\n100\n,,P:LAnkleAngles,,\n"
+      "Frame,Sub Frame,X,Y,Z\n,,deg,deg,deg\n1,0,1,2,3\n2,0,1,,3\n\n" + nexus;
+  ASSERT_EQ(ParseNexusCsv(full, "n.csv").devices->sub_frames, 2u);  // the unmutated file reads
+  ExpectOnlyInputErrors(full, [](const std::string& t) { ParseNexusCsv(t, "n.csv"); }, "nexus full");
 }
 
 }  // namespace
