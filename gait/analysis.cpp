@@ -168,8 +168,10 @@ SessionAnalysis RunAnalysis(const datasets::Session& session, const AnalysisOpti
   };
   segment(&a);
   const int ps = static_cast<int>(session.meta.subject.prosthetic_side);
-  // A treadmill whose feet cross the belts: the import leaves shared
-  // contacts out, so the force mat misses strikes the markers still see.
+  // A treadmill whose feet cross the belts: the import cannot give the load
+  // of a double support on one belt to either foot (NaN), and no force-mat
+  // strike is placed inside it, so the force mat misses strikes the markers
+  // still see.
   if (!options.events && a.method == EventMethod::kForceMat &&
       a.report[ps].kept < options.min_kept_strides && HasChannelsFor(a.pre, EventMethod::kMarkers)) {
     SessionAnalysis m;

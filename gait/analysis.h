@@ -115,8 +115,9 @@ struct SessionAnalysis {
   StrideReport report[2];
   StanceCurves stance;                // prosthetic side
   // Non-empty when the automatic event source changed: the force mat gave
-  // fewer than min_kept_strides kept strides (plate contacts the import left
-  // out have no force) and the markers gave more.
+  // fewer than min_kept_strides kept strides (frames whose load the import
+  // could not give to one foot are NaN, and no strike is placed in them) and
+  // the markers gave more.
   std::string method_note;
   // Non-empty when allow_short_trial let a trial with fewer than
   // min_kept_strides kept strides through: why the stride-based parts are

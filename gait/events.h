@@ -1,7 +1,9 @@
 // Gait events (foot strike, toe-off) per foot from three independent sources:
 //   kForceMat       vertical force of each foot's belt crossing a threshold
 //                   with hysteresis; the crossing is extrapolated back (or
-//                   forward) to the force onset along the local slope.
+//                   forward) to the force onset along the local slope. A
+//                   NaN force (load the import could not give to one foot)
+//                   is unknown: no onset right after it, no offset inside it.
 //   kMarkers        coordinate-based (Zeni, Richards & Higginson 2008, Gait
 //                   Posture 27:710): foot strike at the maximum of the heel's
 //                   AP position relative to the pelvis centroid, toe-off at
