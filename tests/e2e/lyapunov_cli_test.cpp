@@ -31,7 +31,10 @@ class LyapunovCli : public ::testing::Test {
  protected:
   void SetUp() override {
     if (!fs::exists(AnkletuneBinary())) GTEST_SKIP() << "ankletune binary not built: " << AnkletuneBinary();
-    dir_ = fs::path(ANKLETUNE_BINARY_DIR) / "e2e_lyapunov_cli";
+    // One folder per test: ctest runs the tests of this file in parallel.
+    dir_ = fs::path(ANKLETUNE_BINARY_DIR) /
+           ("e2e_lyapunov_cli_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     series_ = dir_ / "series.csv";
