@@ -108,6 +108,7 @@ void FinishMeta(Session* s, const ImportMap& map, double rate_hz, const ImportOp
   s->meta.marker_rate_hz = rate_hz;
   s->meta.cop_rate_hz = rate_hz;
   s->meta.prosthesis_rate_hz = rate_hz;
+  if (map.mos_ap) s->meta.mos_ap = *map.mos_ap;
   SubjectInfo& subj = s->meta.subject;
   if (map.subject_id_given) subj.id = map.subject.id;
   if (map.mass_given) subj.mass_kg = map.subject.mass_kg;
@@ -248,12 +249,17 @@ std::string ImportReport::Summary() const {
   }
   size_t assigned = 0;
   for (const auto& c : contacts) {
-    if (c.foot == "left" || c.foot == "right") ++assigned;
+    if (c.foot == "left" || c.foot == "right" || c.foot == "split") ++assigned;
   }
   o << "plate contacts: " << contacts.size() << " (" << assigned << " assigned, "
     << contacts_left_out << " left out)\n";
   for (const auto& c : contacts) {
-    o << "  plate " << c.plate + 1 << " " << c.start_s << "-" << c.end_s << " s: " << c.foot << "\n";
+    o << "  plate " << c.plate + 1 << " " << c.start_s << "-" << c.end_s << " s: " << c.foot;
+    if (c.foot == "split") {
+      o << " (left " << c.frames_left << ", right " << c.frames_right << ", dropped "
+        << c.frames_dropped << " frames)";
+    }
+    o << "\n";
   }
   o << "events: " << events << "\n";
   o << "speed: " << speed_m_per_s << " m/s (" << speed_source << ")\n";

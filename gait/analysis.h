@@ -49,6 +49,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "datasets/session.h"
+#include "gait/com.h"
 #include "gait/cycles.h"
 #include "gait/events.h"
 #include "gait/pipeline.h"
@@ -98,6 +99,9 @@ struct AnalysisOptions {
   // λ at d − 1 and d + 1 as well (lyapunov.<dir>.dimension_sensitivity,
   // gait/stability.h); `ankletune analyze` asks for it.
   bool lyapunov_dimension_sensitivity = false;
+  // XcoM_AP of the margins (gait/com.h); unset = the session's
+  // (session.toml mos_ap), else the paper's.
+  std::optional<XcomApForm> xcom_ap_form;
   bool IsValid(std::string* error) const;
 };
 
@@ -111,13 +115,17 @@ struct SessionAnalysis {
   StrideReport report[2];
   StanceCurves stance;                // prosthetic side
   // Non-empty when the automatic event source changed: the force mat gave
-  // fewer than min_kept_strides kept strides (plate contacts the import left
-  // out have no force) and the markers gave more.
+  // fewer than min_kept_strides kept strides (frames whose load the import
+  // could not give to one foot are NaN, and no strike is placed in them) and
+  // the markers gave more.
   std::string method_note;
   // Non-empty when allow_short_trial let a trial with fewer than
   // min_kept_strides kept strides through: why the stride-based parts are
   // not available ("1 kept stride on the left ... at least 5 needed").
   std::string short_trial;
+  // The XcoM_AP the margins use (options, else the session's, else paper);
+  // kTreadmill adds session.meta.speed_m_per_s as the belt speed.
+  XcomApForm xcom_ap_form = XcomApForm::kPaper;
 };
 
 // Preprocess, detect events, segment strides. Throws datasets::InputError
