@@ -48,3 +48,5 @@ endif()
 if(ANKLETUNE_BUILD_BENCH AND EXISTS ${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
+# Small programs whose output sim/README.md quotes.
+add_subdirectory(examples)

@@ -12,6 +12,7 @@
 //   [controller] kind = "tibia" | "admittance", k_d_nm_per_deg = 15.0,
 //                feedback_gain_k = 0.45, b_d_nms_per_deg = 0.0,
 //                equilibrium_offset_deg = 0.0,
+//                gait_reference = "walker" | "healthy" (subject_calibration.h),
 //                parameter_image = "fitted.bin"  (a sealed parameter block,
 //                                                 e.g. from deploy/, for LUTs)
 //   [trial]      strides = 200, seed = 1, warmup_strides = 5

@@ -174,6 +174,15 @@ SimulationConfig LoadSimulationConfig(const std::filesystem::path& path) {
       controller.Number("b_d_nms_per_deg", u::NmsPerRadToNmsPerDeg(c.b_d_nms_per_rad)));
   c.equilibrium_offset_rad = u::DegToRad(
       controller.Number("equilibrium_offset_deg", u::RadToDeg(c.equilibrium_offset_rad)));
+  const std::string reference = controller.String("gait_reference", "walker");
+  if (reference == "walker") {
+    c.calibration.reference = GaitReference::kWalkerStance;
+  } else if (reference == "healthy") {
+    c.calibration.reference = GaitReference::kHealthyPhaseMapped;
+  } else {
+    throw InputError(At(file, *controller.Node("gait_reference")) + ": controller.gait_reference = \"" +
+                     reference + "\": expected \"walker\" or \"healthy\"");
+  }
   const std::string image = controller.String("parameter_image", "");
   controller.RejectUnknown();
   if (!image.empty()) {

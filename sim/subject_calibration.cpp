@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "controllers/tibia_controller.h"
+
 namespace ankletune::sim {
 namespace {
 
@@ -25,10 +27,43 @@ double ReferenceDeg(const SubjectCalibration& c, double percent) {
               (percent - kSwingEndPercent) / (100.0 - kSwingEndPercent));
 }
 
+void FillHealthyPhaseMappedLut(const SubjectCalibration& c, controllers::Lut2d* lut) {
+  controllers::Lut2d healthy;
+  controllers::FillDefaultGaitLut(&healthy);
+  *lut = healthy;
+  for (int ix = 0; ix < lut->x.count; ++ix) {
+    const float stride = static_cast<float>(
+        StridePercentAtEstimate(c, static_cast<double>(controllers::AxisNode(lut->x, ix))));
+    for (int iy = 0; iy < lut->y.count; ++iy) {
+      controllers::At(*lut, ix, iy) =
+          controllers::Evaluate(healthy, stride, controllers::AxisNode(lut->y, iy)).value;
+    }
+  }
+}
+
 }  // namespace
+
+double StridePercentAtEstimate(const SubjectCalibration& c, double p) {
+  const PhaseMapKnot* k = c.phase_map;
+  const int n = c.phase_map_knots;
+  double stride = p <= k[0].estimated_percent ? k[0].stride_percent : k[n - 1].stride_percent;
+  for (int i = 0; i + 1 < n; ++i) {
+    if (p > k[i].estimated_percent && p <= k[i + 1].estimated_percent) {
+      const double s = (p - k[i].estimated_percent) / (k[i + 1].estimated_percent - k[i].estimated_percent);
+      stride = k[i].stride_percent + (k[i + 1].stride_percent - k[i].stride_percent) * s;
+      break;
+    }
+  }
+  stride = std::fmod(stride, 100.0);
+  return stride < 0.0 ? stride + 100.0 : stride;
+}
 
 void FillCalibratedGaitLut(const SubjectCalibration& c, controllers::Lut2d* lut) {
   using controllers::kLutMaxNodes;
+  if (c.reference == GaitReference::kHealthyPhaseMapped) {
+    FillHealthyPhaseMappedLut(c, lut);
+    return;
+  }
   *lut = controllers::Lut2d{};
   lut->x = controllers::LutAxis{
       0.0f, controllers::kGaitLutPercentMax / static_cast<float>(kLutMaxNodes - 1),

@@ -19,6 +19,18 @@
 // landing. L_n is normalised by this walker's own L_s at its pace, so the
 // stride-length blend (eq. (3)) is near a = 0 in steady walking.
 //
+// The healthy reference, re-indexed (`reference = kHealthyPhaseMapped`,
+// `[controller] gait_reference = "healthy"`): the default table's healthy
+// trajectory (heel-strike plantarflexion, +10 deg stance dorsiflexion,
+// -15 deg push-off at toe-off, swing return, excursions scaled by L_n),
+// its gait-percent axis re-indexed through this walker's measured phase map
+// (`phase_map`, printed by examples/sim_status): the entry at estimated
+// percent p is the healthy angle at the stride percent the walker is at
+// when the estimate reads p, so push-off falls in the walker's double
+// support as in a person's. The shape is the default table's; only the
+// phase axis is fitted. It is not the default: on this walker it falls
+// within 200 strides (sim/README.md, "Status against issue 21").
+//
 // The calibration is applied by SimulationConfig::MakeParameterBlock() when
 // no parameter image is given; an image (e.g. from deploy/) is run as is.
 #pragma once
@@ -27,7 +39,21 @@
 
 namespace ankletune::sim {
 
+// One knot of the phase map: when the TC's estimate reads
+// estimated_percent, the walker is at stride_percent of its stride (from
+// the prosthetic heel strike; values outside 0-100 wrap).
+struct PhaseMapKnot {
+  double estimated_percent;
+  double stride_percent;
+};
+
+enum class GaitReference {
+  kWalkerStance,        // the flat stance / swing reference below
+  kHealthyPhaseMapped,  // the default healthy table on the walker's phase map
+};
+
 struct SubjectCalibration {
+  GaitReference reference = GaitReference::kWalkerStance;
   // Reference angle (deg, dorsiflexion positive) of the calibrated gait LUT.
   double stance_angle_deg = 4.0;    // from heel strike to stance_end_percent
   double swing_angle_deg = 4.0;     // from swing_start_percent to 92 %
@@ -36,11 +62,27 @@ struct SubjectCalibration {
   // The estimator's L_s (eq. (4)) at this walker's 0.65 m/s pace.
   double ssp_stride_length_m = 1.5;
   double phase_offset_rad = 0.0;
+  // kHealthyPhaseMapped: the walker's phase map, piecewise linear between
+  // knots, estimated percent rising from 0 to 100 (stride percent rising,
+  // wrapping at 100). Measured with examples/sim_status (TC, rigid, seed 1,
+  // healthy reference): the estimate reads about 4 % at heel strike, 35 %
+  // near the stance dorsiflexion peak, 42 % at toe-off.
+  static constexpr int kMaxKnots = 16;
+  PhaseMapKnot phase_map[kMaxKnots] = {{0.0, -3.0},  {5.0, 8.0},   {9.0, 20.0},  {15.0, 30.0},
+                                       {22.0, 35.0}, {31.0, 40.0}, {35.0, 45.0}, {38.0, 52.0},
+                                       {42.0, 61.0}, {48.0, 70.0}, {58.0, 80.0}, {79.0, 90.0},
+                                       {89.0, 95.0}, {100.0, 97.0}};
+  int phase_map_knots = 14;
 };
 
+// The stride percent (in [0, 100)) at estimated percent p on the
+// calibration's phase map (clamped to the first and last knot).
+double StridePercentAtEstimate(const SubjectCalibration& calibration, double estimated_percent);
+
 // Writes the calibrated reference into the gait LUT (same axes as the
-// default table: gait percent 0..100, L_n 0..1.5; the reference does not
-// depend on L_n).
+// default table: gait percent 0..100, L_n 0..1.5). kWalkerStance does not
+// depend on L_n; kHealthyPhaseMapped's entry (p, L_n) is the default
+// table's at (StridePercentAtEstimate(p), L_n).
 void FillCalibratedGaitLut(const SubjectCalibration& calibration, controllers::Lut2d* gait_lut);
 
 // Applies the calibration to a block's tibia config and gait LUT (the

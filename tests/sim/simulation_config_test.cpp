@@ -73,6 +73,18 @@ warmup_strides = 2
   EXPECT_NEAR(static_cast<double>(block.admittance.k_d_nm_per_rad), 20.0 / kRadPerDeg, 1e-3);
 }
 
+TEST(SimulationConfig, ReadsTheGaitReferenceAndRefusesAnUnknownOne) {
+  EXPECT_EQ(LoadSimulationConfig(Write("walker.toml", "[controller]\nkind = \"tibia\"\n")).calibration.reference,
+            GaitReference::kWalkerStance);
+  EXPECT_EQ(LoadSimulationConfig(Write("healthy.toml", "[controller]\ngait_reference = \"healthy\"\n"))
+                .calibration.reference,
+            GaitReference::kHealthyPhaseMapped);
+  const std::string e = ErrorOf(Write("reference.toml", "[controller]\ngait_reference = \"human\"\n"));
+  EXPECT_NE(e.find("reference.toml:2:"), std::string::npos) << e;
+  EXPECT_NE(e.find("controller.gait_reference = \"human\""), std::string::npos) << e;
+  EXPECT_NE(e.find("\"walker\" or \"healthy\""), std::string::npos) << e;
+}
+
 TEST(SimulationConfig, UnknownKeyNamesTheKeyAndLine) {
   const std::string e = ErrorOf(Write("unknown.toml", "[terrain]\nleft_kn_per_m = 63\nlfet = 2\n"));
   EXPECT_NE(e.find("unknown key 'terrain.lfet'"), std::string::npos) << e;

@@ -1,0 +1,113 @@
+// Runs the simulated walker in each asked cell (controller x terrain, one
+// seed) and prints the figures sim/README.md quotes: no fall, speed, stride
+// time, belt sink against W/k, unloaded and crossing stances, vertical GRF
+// peaks and valley, net prosthetic ankle work (J and J/kg), peak ankle and
+// motor power, CoM excursion, the TC's gait percent at toe-off, the mean
+// prosthetic ankle angle at toe-off and its minimum over the stride.
+//
+//   sim_status [strides] [seed] [--healthy] [cells...]
+//     cells: TC AC10 AC15 AC20 x rigid 63 25, e.g. TC:rigid AC15:25 (default
+//     all 12); --healthy runs the healthy gait reference on the walker's
+//     phase map (sim/subject_calibration.h) instead of the default one.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "sim/simulate.h"
+
+namespace {
+
+using ankletune::sim::SimulationConfig;
+
+struct Cell {
+  std::string controller;
+  std::string terrain;
+};
+
+SimulationConfig MakeConfig(const Cell& cell, int strides, std::uint64_t seed, bool healthy) {
+  SimulationConfig config;
+  if (healthy) config.calibration.reference = ankletune::sim::GaitReference::kHealthyPhaseMapped;
+  config.strides = strides;
+  config.seed = seed;
+  if (cell.controller != "TC") {
+    config.controller = ankletune::datasets::ControllerKind::kAdmittance;
+    config.k_d_nm_per_rad = std::atof(cell.controller.c_str() + 2) * 57.29577951308232;
+  }
+  if (cell.terrain != "rigid")
+    config.k_left_n_per_m = config.k_right_n_per_m = std::atof(cell.terrain.c_str()) * 1e3;
+  return config;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int strides = argc > 1 ? std::atoi(argv[1]) : 200;
+  const std::uint64_t seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
+  std::vector<Cell> cells;
+  bool healthy = false;
+  for (int i = 3; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--healthy") {
+      healthy = true;
+      continue;
+    }
+    const auto colon = arg.find(':');
+    if (colon == std::string::npos) {
+      std::fprintf(stderr, "sim_status: cell '%s' is not CONTROLLER:TERRAIN\n", arg.c_str());
+      return 2;
+    }
+    cells.push_back({arg.substr(0, colon), arg.substr(colon + 1)});
+  }
+  if (cells.empty()) {
+    for (const char* terrain : {"rigid", "63", "25"})
+      for (const char* controller : {"TC", "AC10", "AC15", "AC20"}) cells.push_back({controller, terrain});
+  }
+  std::printf(
+      "| cell | fell | strides | speed m/s | stride s | sink L/R (W/k) | unloaded | crossing | "
+      "vGRF peak/valley/peak BW | work J | work J/kg | peak ankle W | peak motor W | CoM mm | "
+      "TC %% at toe-off | ankle deg at toe-off / min |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::vector<std::string> maps;
+  for (const Cell& cell : cells) {
+    const SimulationConfig config = MakeConfig(cell, strides, seed, healthy);
+    const auto result = ankletune::sim::Simulate(config);
+    const auto& s = result.summary;
+    const auto& c = s.checks;
+    const double weight_n = config.subject.mass_kg * 9.81;
+    char sink[64] = "-";
+    if (std::isfinite(config.k_left_n_per_m))
+      std::snprintf(sink, sizeof sink, "%.2f / %.2f", s.peak_deflection_left_m * config.k_left_n_per_m / weight_n,
+                    s.peak_deflection_right_m * config.k_right_n_per_m / weight_n);
+    // The prosthetic ankle's mean stride curve at the mean toe-off and its minimum.
+    const auto& ankle = c.curves.ankle_rad[0];
+    double toe_off_deg = std::nan(""), min_deg = std::nan("");
+    if (!ankle.empty()) {
+      const auto i = static_cast<size_t>(std::clamp(c.mean_stance_percent, 0.0, 100.0) + 0.5);
+      toe_off_deg = ankle[std::min(i, ankle.size() - 1)] * 57.29577951308232;
+      min_deg = *std::min_element(ankle.begin(), ankle.end()) * 57.29577951308232;
+    }
+    int crossing[2] = {0, 0};
+    for (const auto& st : c.stances)
+      if (st.crossed_lane) ++crossing[st.side];
+    std::printf(
+        "| %s %s | %s | %d | %.3f | %.2f | %s | %d of %zu | %d / %d | %.2f / %.2f / %.2f | %.1f | %.3f | %.0f "
+        "| %.0f | %.0f | %.0f | %.1f / %.1f |\n",
+        cell.controller.c_str(), cell.terrain.c_str(),
+        s.fell ? (s.fall_reason + " @" + std::to_string(static_cast<int>(s.fall_time_s)) + "s").c_str() : "no",
+        s.strides, s.mean_speed_m_per_s, s.mean_stride_time_s, sink, c.unloaded_stances, c.stances.size(),
+        crossing[0], crossing[1], c.mean_first_peak_bw, c.mean_valley_bw, c.mean_second_peak_bw,
+        c.mean_net_ankle_work_j, c.mean_net_ankle_work_j / config.subject.mass_kg, c.mean_peak_ankle_power_w,
+        s.peak_motor_power_w, c.mean_com_excursion_m * 1e3, c.mean_toe_off_gait_percent,
+        toe_off_deg, min_deg);
+    std::fflush(stdout);
+    maps.push_back(cell.controller + " " + cell.terrain + ": stance ends at " +
+                   std::to_string(static_cast<int>(c.mean_stance_percent + 0.5)) + " % of the stride; TC %");
+    for (double p : c.tc_percent_at_stride_percent) maps.back() += " " + std::to_string(static_cast<int>(p + 0.5));
+  }
+  std::printf("\nThe TC's gait percent at 0, 5, ..., 95 %% of the stride (its phase map):\n");
+  for (const std::string& m : maps) std::printf("- %s\n", m.c_str());
+  return 0;
+}
