@@ -66,10 +66,10 @@ int main(int argc, char** argv) {
       for (const char* controller : {"TC", "AC10", "AC15", "AC20"}) cells.push_back({controller, terrain});
   }
   std::printf(
-      "| cell | fell | strides | speed m/s | stride s | sink L/R (W/k) | unloaded | crossing | "
+      "| cell | fell | strides | speed m/s | stride s | sink L/R (W/k) | unloaded | > 1.5 BW | crossing | "
       "vGRF peak/valley/peak BW | work J | work J/kg | peak ankle W | peak motor W | CoM mm | "
       "TC %% at toe-off | ankle deg at toe-off / min |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::vector<std::string> maps;
   for (const Cell& cell : cells) {
     const SimulationConfig config = MakeConfig(cell, strides, seed, healthy);
@@ -89,16 +89,18 @@ int main(int argc, char** argv) {
       toe_off_deg = ankle[std::min(i, ankle.size() - 1)] * 57.29577951308232;
       min_deg = *std::min_element(ankle.begin(), ankle.end()) * 57.29577951308232;
     }
-    int crossing[2] = {0, 0};
-    for (const auto& st : c.stances)
+    int crossing[2] = {0, 0}, impacts = 0;
+    for (const auto& st : c.stances) {
       if (st.crossed_lane) ++crossing[st.side];
+      if (st.max_bw > 1.5) ++impacts;  // 5 Hz vertical GRF above 1.5 body weights
+    }
     std::printf(
-        "| %s %s | %s | %d | %.3f | %.2f | %s | %d of %zu | %d / %d | %.2f / %.2f / %.2f | %.1f | %.3f | %.0f "
+        "| %s %s | %s | %d | %.3f | %.2f | %s | %d of %zu | %d | %d / %d | %.2f / %.2f / %.2f | %.1f | %.3f | %.0f "
         "| %.0f | %.0f | %.0f | %.1f / %.1f |\n",
         cell.controller.c_str(), cell.terrain.c_str(),
         s.fell ? (s.fall_reason + " @" + std::to_string(static_cast<int>(s.fall_time_s)) + "s").c_str() : "no",
         s.strides, s.mean_speed_m_per_s, s.mean_stride_time_s, sink, c.unloaded_stances, c.stances.size(),
-        crossing[0], crossing[1], c.mean_first_peak_bw, c.mean_valley_bw, c.mean_second_peak_bw,
+        impacts, crossing[0], crossing[1], c.mean_first_peak_bw, c.mean_valley_bw, c.mean_second_peak_bw,
         c.mean_net_ankle_work_j, c.mean_net_ankle_work_j / config.subject.mass_kg, c.mean_peak_ankle_power_w,
         s.peak_motor_power_w, c.mean_com_excursion_m * 1e3, c.mean_toe_off_gait_percent,
         toe_off_deg, min_deg);

@@ -322,6 +322,26 @@ TEST(Simulate, EquilibriumOffsetMovesTheSwingAngleByItself) {
   EXPECT_NE(error.find("equilibrium_offset_deg"), std::string::npos) << error;
 }
 
+// The healthy gait reference (controller.gait_reference = "healthy") reaches
+// the device: the prosthetic ankle follows the healthy table's push-off
+// toward -15 deg (it plantarflexes below -4 deg in the mean stride), where
+// the default flat +4 deg reference never takes it below 0 deg.
+TEST(Simulate, HealthyGaitReferencePlantarflexesTheProstheticAnkle) {
+  SimulationConfig c;
+  c.strides = 10;
+  const auto min_ankle_deg = [](const SimulationResult& r) {
+    const std::vector<double>& ankle = r.summary.checks.curves.ankle_rad[0];
+    return ankle.empty() ? std::nan("") : *std::min_element(ankle.begin(), ankle.end()) / kRadPerDeg;
+  };
+  const SimulationResult flat = Simulate(c);
+  ASSERT_FALSE(flat.summary.fell) << flat.summary.fall_reason;
+  EXPECT_GT(min_ankle_deg(flat), 0.0);
+  c.calibration.reference = GaitReference::kHealthyPhaseMapped;
+  const SimulationResult healthy = Simulate(c);
+  ASSERT_FALSE(healthy.summary.fell) << healthy.summary.fall_reason;
+  EXPECT_LT(min_ankle_deg(healthy), -4.0);
+}
+
 // The simulation examples a user runs first (examples/sim_*.toml): every one
 // walks its whole trial at the belt speed.
 TEST(SimulateExamples, EveryExampleWalksItsWholeTrial) {
