@@ -185,7 +185,8 @@ ImportMap ParseImportMap(const std::string& toml_text, const std::string& name) 
     const std::string f = p.String(*n, "format");
     if (f == "c3d") m.format = RecordingFormat::kC3d;
     else if (f == "csv") m.format = RecordingFormat::kCsv;
-    else p.Fail(n, "format", "'" + f + "', expected 'c3d' or 'csv'");
+    else if (f == "nexus") m.format = RecordingFormat::kNexus;
+    else p.Fail(n, "format", "'" + f + "', expected 'c3d', 'csv' or 'nexus'");
   }
   if (const toml::node* n = root.get("notes")) m.notes = p.String(*n, "notes");
   if (const toml::node* n = root.get("mos_ap")) {

@@ -2,7 +2,8 @@
 // session (datasets/session.h). One TOML file per lab setup; examples for
 // the public recordings live in datasets/example/maps/.
 //
-//   format = "c3d"                  # "c3d" | "csv"; default: file extension
+//   format = "c3d"                  # "c3d" | "csv" | "nexus" (Vicon Nexus CSV
+//                                   # export); default: file extension
 //   notes = "Plug-in-Gait overground, 3 AMTI plates"
 //   [subject]                       # all optional
 //   id = "S1"; mass_kg = 70.0; leg_length_m = 0.92; prosthetic_side = "left"
@@ -55,7 +56,7 @@
 
 namespace ankletune::datasets {
 
-enum class RecordingFormat { kAuto, kC3d, kCsv };
+enum class RecordingFormat { kAuto, kC3d, kCsv, kNexus };
 enum class EventSource { kRecorded, kCsv, kDetect, kNone };
 enum class PlateFoot { kAuto, kLeft, kRight, kNone };
 

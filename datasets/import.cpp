@@ -39,6 +39,35 @@ std::vector<std::string> Candidates(const std::string& role) {
   return {role};
 }
 
+RoleMap FindRoles(const ImportMap& map, const std::function<bool(const std::string&)>& has,
+                  const std::string& file, const std::string& where, ImportReport* report) {
+  RoleMap roles;
+  for (const char* role : kMarkerRoles) {
+    const auto it = map.marker_names.find(role);
+    if (it != map.marker_names.end()) {
+      if (!has(it->second)) {
+        throw InputError(file + ": marker '" + it->second + "' (map " + map.path + ", markers." +
+                         role + ") is not in " + where);
+      }
+      roles[role] = it->second;
+      continue;
+    }
+    for (const auto& nm : Candidates(role)) {
+      if (has(nm)) {
+        roles[role] = nm;
+        break;
+      }
+    }
+    if (!roles.count(role)) report->missing_roles.push_back(role);
+  }
+  report->markers = roles;
+  if (roles.empty()) {
+    throw InputError(file + ": none of the marker roles LASI RASI LPSI RPSI LHEE RHEE LTOE "
+                     "RTOE was found; name them in the map's [markers]");
+  }
+  return roles;
+}
+
 // Pelvis centroid of one frame (mean of the pelvis markers present).
 Vec3 PelvisCentroid(const MarkerSet& m, const std::map<std::string, std::string>& roles, size_t i) {
   double x = 0, y = 0, z = 0;
@@ -339,13 +368,14 @@ Session ImportRecording(const std::filesystem::path& path, const ImportMap& map,
   if (f == RecordingFormat::kAuto) {
     const std::string ext = Lower(path.extension().string());
     if (ext == ".c3d") f = RecordingFormat::kC3d;
-    else if (ext == ".csv" || ext == ".txt") f = RecordingFormat::kCsv;
+    else if (ext == ".csv" || ext == ".txt") f = IsNexusExport(path) ? RecordingFormat::kNexus : RecordingFormat::kCsv;
     else {
       throw InputError(path.string() + ": cannot tell the format from the extension '" + ext +
-                       "': set format = \"c3d\" or \"csv\" in the map");
+                       "': set format = \"c3d\", \"csv\" or \"nexus\" in the map");
     }
   }
   if (f == RecordingFormat::kC3d) return ImportC3d(c3d::ReadC3d(path), map, report, options);
+  if (f == RecordingFormat::kNexus) return ImportNexus(ReadNexusCsv(path), path.string(), map, report, options);
   return ImportCsvTable(ReadCsv(path), map, path.parent_path(), report, options);
 }
 

@@ -58,6 +58,7 @@
 #include "datasets/c3d_reader.h"
 #include "datasets/column_map.h"
 #include "datasets/csv_table.h"
+#include "datasets/nexus_csv.h"
 #include "datasets/session.h"
 
 namespace ankletune::datasets {
@@ -109,7 +110,13 @@ Session ImportC3d(const c3d::File& file, const ImportMap& map, ImportReport* rep
 Session ImportCsvTable(const CsvTable& table, const ImportMap& map,
                        const std::filesystem::path& data_dir, ImportReport* report = nullptr,
                        const ImportOptions& options = {});
-// Dispatches on map.format, else on the file extension (.c3d / .csv).
+// A Vicon Nexus CSV export (datasets/nexus_csv.h) read from `path`: markers
+// from Trajectories, plates from Devices (see import_nexus.cpp).
+Session ImportNexus(const NexusExport& file, const std::string& path, const ImportMap& map,
+                    ImportReport* report = nullptr, const ImportOptions& options = {});
+// Dispatches on map.format, else on the file extension (.c3d / .csv); a
+// .csv whose first line is a Nexus block name (Trajectories, Model Outputs,
+// Devices) is a Nexus export, any other .csv a CSV table.
 Session ImportRecording(const std::filesystem::path& path, const ImportMap& map,
                         ImportReport* report = nullptr, const ImportOptions& options = {});
 

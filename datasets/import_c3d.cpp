@@ -30,39 +30,20 @@ Session ImportC3d(const c3d::File& file, const ImportMap& map, ImportReport* rep
   MarkerSet lab;
   lab.time_s.resize(n);
   for (size_t i = 0; i < n; ++i) lab.time_s[i] = file.FrameTime(i);
-  std::map<std::string, std::string> roles;
+  const RoleMap roles = FindRoles(
+      map, [&](const std::string& nm) { return file.PointIndex(nm) >= 0; }, file.path,
+      "POINT:LABELS", report);
   for (const char* role : kMarkerRoles) {
-    std::vector<std::string> names;
-    const auto it = map.marker_names.find(role);
-    if (it != map.marker_names.end()) names.push_back(it->second);
-    else names = Candidates(role);
-    int idx = -1;
-    for (const auto& nm : names) {
-      idx = file.PointIndex(nm);
-      if (idx >= 0) {
-        roles[role] = nm;
-        break;
-      }
-    }
-    if (idx < 0) {
-      if (it != map.marker_names.end()) {
-        throw InputError(file.path + ": marker '" + it->second + "' (map " + map.path +
-                         ", markers." + role + ") is not in POINT:LABELS");
-      }
-      report->missing_roles.push_back(role);
-      continue;
-    }
-    if (lab.Find(roles[role])) continue;  // one label serving two roles
+    const auto it = roles.find(role);
+    if (it == roles.end()) continue;
+    const std::string& name = it->second;
+    if (lab.Find(name)) continue;  // one label serving two roles
+    const size_t idx = static_cast<size_t>(file.PointIndex(name));
     MarkerTrajectory t;
-    t.name = roles[role];
+    t.name = name;
     t.position_m.resize(n);
-    for (size_t i = 0; i < n; ++i) t.position_m[i] = file.Point(i, static_cast<size_t>(idx));
+    for (size_t i = 0; i < n; ++i) t.position_m[i] = file.Point(i, idx);
     lab.markers.push_back(std::move(t));
-  }
-  report->markers = roles;
-  if (lab.markers.empty()) {
-    throw InputError(file.path + ": none of the marker roles LASI RASI LPSI RPSI LHEE RHEE LTOE "
-                     "RTOE was found; name them in the map's [markers]");
   }
 
   // 2. axes.

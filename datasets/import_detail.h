@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -31,6 +32,13 @@ const MarkerTrajectory* RoleMarker(const MarkerSet& m, const RoleMap& roles, con
 // Horizontal distance from p to segment a-b (b may be invalid: point a).
 double DistanceToSegment(double px, double py, const Vec3& a, const Vec3& b);
 
+// Step 1 of import.h: each role's name in the recording, the map's name
+// (which must be found: else an InputError naming the map key and
+// `where`, the recording's list of names) or else the first of Candidates
+// that `has`; roles without one go to report->missing_roles. Sets
+// report->markers; throws when no role was found.
+RoleMap FindRoles(const ImportMap& map, const std::function<bool(const std::string&)>& has,
+                  const std::string& file, const std::string& where, ImportReport* report);
 // Lab-frame markers converted to session axes.
 void MarkersToSession(const MarkerSet& lab, const AxisMap& axes, MarkerSet* out);
 // Step 3-4 of import.h: plate contacts -> CoP per foot (C3D).

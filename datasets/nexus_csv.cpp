@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <limits>
 #include <vector>
 
@@ -516,6 +517,15 @@ NexusTrajectories ParseNexusTrajectories(std::string_view content, const std::st
   }
   throw InputError(name + ": no 'Trajectories' line (expected a Vicon Nexus trajectory "
                           "CSV export)");
+}
+
+bool IsNexusExport(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string first;
+  if (!in || !std::getline(in, first)) return false;
+  if (first.compare(0, 3, "\xEF\xBB\xBF") == 0) first.erase(0, 3);  // UTF-8 BOM
+  const std::string block = BlockName(first);
+  return block == "Trajectories" || block == "Model Outputs" || block == "Devices";
 }
 
 NexusTrajectories ReadNexusTrajectories(const std::filesystem::path& path,

@@ -117,6 +117,11 @@ NexusExport ParseNexusCsv(std::string_view content, const std::string& name,
 NexusExport ReadNexusCsv(const std::filesystem::path& path,
                          const std::map<std::string, std::string>& marker_map = {});
 
+// Whether the file's first line is a block name (Trajectories, Model
+// Outputs, Devices): how `ankletune import` tells a Nexus export from a flat
+// CSV table with the same .csv extension.
+bool IsNexusExport(const std::filesystem::path& path);
+
 NexusTrajectories ReadNexusTrajectories(
     const std::filesystem::path& path,
     const std::map<std::string, std::string>& marker_map = {});

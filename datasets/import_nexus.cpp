@@ -1,0 +1,153 @@
+// The Vicon Nexus CSV path of datasets/import.h: markers from the
+// Trajectories block, force plates from the Devices block (datasets/
+// nexus_csv.h), then the plate contacts, events, subject and speed of the
+// C3D path.
+//
+// A Devices plate becomes one value per camera frame, as ComputeForcePlates
+// does for a C3D file: the S sub-frame rows of frame f (device samples
+// k = f·S .. f·S + S - 1) give the mean vertical reaction
+//   Fz_f = (1/S) Σ_k Fz_k
+// and the force-weighted CoP  c_f = Σ_k Fz_k c_k / Σ_k Fz_k  (the CoP of the
+// mean wrench when the plate's surface is flat), NaN while Fz_f is below the
+// map's plates.min_vertical_force_n. Nexus exports the load on the plate;
+// the reaction on the subject is its negative (a plate whose vertical force
+// is negative overall as exported already carries the reaction and is kept,
+// with a note).
+#include <cmath>
+#include <string>
+
+#include "datasets/import.h"
+#include "datasets/import_detail.h"
+#include "datasets/input_error.h"
+#include "datasets/nexus_csv.h"
+
+namespace ankletune::datasets {
+namespace {
+
+using namespace import_detail;
+
+// "Pat01:LASI" -> "LASI": the reader strips the prefix from the file's names.
+std::string StripSubject(const std::string& name) {
+  const size_t colon = name.rfind(':');
+  return colon == std::string::npos ? name : name.substr(colon + 1);
+}
+
+}  // namespace
+
+Session ImportNexus(const NexusExport& file, const std::string& path, const ImportMap& map,
+                    ImportReport* report_out, const ImportOptions& options) {
+  ImportReport local;
+  ImportReport* report = report_out ? report_out : &local;
+  *report = ImportReport{};
+  if (!file.trajectories) throw InputError(path + ": no 'Trajectories' block (markers are required)");
+  const NexusTrajectories& traj = *file.trajectories;
+  const size_t n = traj.markers.time_s.size();
+  if (n < 2) throw InputError(path + ": " + std::to_string(n) + " Trajectories frames, expected at least 2");
+  Session s;
+
+  // 1. markers for the roles, in lab coordinates first, under the names the
+  // reader gives them (prefix stripped), the map's names stripped alike.
+  ImportMap stripped = map;
+  for (auto& [role, name] : stripped.marker_names) name = StripSubject(name);
+  const RoleMap roles = FindRoles(
+      stripped, [&](const std::string& nm) { return traj.markers.Find(nm) != nullptr; }, path,
+      "the Trajectories block", report);
+  MarkerSet lab;
+  lab.time_s = traj.markers.time_s;
+  for (const char* role : kMarkerRoles) {
+    const auto it = roles.find(role);
+    if (it == roles.end() || lab.Find(it->second)) continue;  // one marker serving two roles
+    lab.markers.push_back(*traj.markers.Find(it->second));
+  }
+
+  // 2. axes (Nexus' lab frame has +z up).
+  AxisMap axes;
+  if (map.axes) {
+    axes = *map.axes;
+  } else {
+    axes = DetectAxes(lab, roles, SignedAxis{2, 1.0}, &report->axes_reason);
+    report->axes_detected = true;
+  }
+  report->axes = axes.ToString();
+  MarkersToSession(lab, axes, &s.markers);
+  s.meta.marker_map = roles;
+  const bool treadmill = IsTreadmill(s.markers, roles);
+
+  // 3-4. Devices plates at the camera rate -> CoP per foot.
+  s.cop.time_s = lab.time_s;
+  std::vector<std::vector<Vec3>> cop;
+  std::vector<std::vector<double>> fz;
+  if (file.devices) {
+    const NexusDevices& dev = *file.devices;
+    const double first_frame = std::round(traj.markers.time_s[0] * traj.rate_hz);
+    for (size_t p = 0; p < dev.plates.size(); ++p) {
+      const NexusForcePlate& plate = dev.plates[p];
+      if (plate.force_n.empty() || plate.cop_m.empty()) {
+        report->notes.push_back("plate " + std::to_string(p + 1) + " (" + plate.name +
+                                "): no Force or CoP columns, left out");
+        continue;
+      }
+      const auto up = [&](const Vec3& f) { return axes.vt.sign * Component(f, axes.vt.lab_axis); };
+      double exported_up = 0.0;
+      for (const Vec3& f : plate.force_n) {
+        if (!std::isnan(f.x + f.y + f.z)) exported_up += up(f);
+      }
+      const double sign = exported_up > 0.0 ? 1.0 : -1.0;  // to the reaction
+      if (sign > 0.0) {
+        report->notes.push_back("plate " + std::to_string(p + 1) +
+                                ": Force carries the reaction on the subject; kept as exported");
+      }
+      std::vector<double> sum_f(n, 0.0), sum_w(n, 0.0);
+      std::vector<Vec3> sum_c(n, Vec3{0.0, 0.0, 0.0});
+      for (size_t k = 0; k < dev.time_s.size(); ++k) {
+        const double sample = std::round(dev.time_s[k] * dev.rate_hz);
+        const double frame = std::floor(sample / static_cast<double>(dev.sub_frames)) - first_frame;
+        if (frame < 0.0 || frame >= static_cast<double>(n)) continue;
+        const size_t i = static_cast<size_t>(frame);
+        const double f = sign * up(plate.force_n[k]);
+        if (std::isnan(f)) continue;
+        sum_f[i] += f;
+        const Vec3& c = plate.cop_m[k];
+        if (f > 0.0 && Valid(c)) {
+          sum_w[i] += f;
+          sum_c[i] = Vec3{sum_c[i].x + f * c.x, sum_c[i].y + f * c.y, sum_c[i].z + f * c.z};
+        }
+      }
+      fz.emplace_back(n, 0.0);
+      cop.emplace_back(n);
+      for (size_t i = 0; i < n; ++i) {
+        fz.back()[i] = sum_f[i] / static_cast<double>(dev.sub_frames);
+        if (fz.back()[i] >= map.min_vertical_force_n && sum_w[i] > 0.0) {
+          const Vec3 c{sum_c[i].x / sum_w[i], sum_c[i].y / sum_w[i], sum_c[i].z / sum_w[i]};
+          cop.back()[i] = ToSession(c, axes);
+        }
+      }
+    }
+  }
+  if (cop.empty()) {
+    report->notes.push_back("no force plate in a Devices block: cop.csv has no force data");
+    s.cop.time_s.clear();
+  } else {
+    BuildCop(cop, fz, map.plate_feet, s.markers, roles, treadmill, s.cop.time_s, &s, report);
+  }
+
+  // 5. events: a Nexus CSV export carries none.
+  if (map.events == EventSource::kRecorded) {
+    report->notes.push_back("events: a Nexus CSV export carries none; detected at analysis "
+                            "(gait/events.h), or give them with events.source = \"csv\"");
+  } else if (map.events == EventSource::kCsv) {
+    s.recorded_events = EventsFromCsv(std::filesystem::path(path).parent_path() / map.events_file, map);
+  } else if (map.events == EventSource::kDetect) {
+    report->notes.push_back("events: none recorded; detected at analysis (gait/events.h)");
+  }
+  report->events = s.recorded_events.size();
+
+  // 6-8. subject (map and flags only), speed, plausibility.
+  FinishMeta(&s, map, traj.rate_hz, options, FromRecording{}, report);
+  if (s.meta.notes.empty()) s.meta.notes = "imported from " + std::filesystem::path(path).filename().string();
+  FinishSpeed(&s, map, options, kNaN, roles, treadmill, report);
+  CheckPlausible(s, path);
+  return s;
+}
+
+}  // namespace ankletune::datasets

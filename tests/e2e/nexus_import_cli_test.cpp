@@ -1,0 +1,226 @@
+// `ankletune import` of a Vicon Nexus CSV export through the built binary.
+// The export is written here from the format's description
+// (datasets/nexus_csv.h) for a closed-form walk:
+//   - Trajectories, 100 Hz, frames 1..200 (t = (frame - 1) / 100 s): the
+//     pelvis (LASI/RASI/LPSI/RPSI) moves along lab +y at v = 1.2 m/s, height
+//     0.95 m; the left foot moves with it; the right foot stands still with
+//     its heel at (0.1, 1.0, 0.05) m and its toe 0.2 m ahead.
+//   - Devices, 1000 Hz (10 sub frames per frame), one plate under the right
+//     foot: the load on the plate is Fz = -F(t), a triangle rising from 0 at
+//     0.5 s to 1000 N at 0.8 s and back to 0 at 1.1 s, at the sample time
+//     t = k / 1000 s; the CoP moves from heel to toe, Cy = 1000 + 200 (t -
+//     0.5) / 0.6 mm, Cx = 100 mm.
+// The imported session's speed, contact times, peak and per-frame CoP are
+// checked against the closed form: a frame's force is the mean over its 10
+// samples, its CoP the force-weighted mean, the contact the run of frames
+// whose mean force is at least 20 N (computed here from F(t)).
+// Also: a flat CSV table with the same .csv extension still takes the CSV
+// map path; `format = "nexus"` reads a Nexus export of any extension; a
+// damaged export is refused naming file:line:column.
+// Skipped when the binary has not been built.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "datasets/session_io.h"
+#include "tests/e2e/ankletune_cli.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using ankletune::test::AnkletuneBinary;
+using ankletune::test::RunAnkletune;
+
+constexpr double kSpeed_m_per_s = 1.2;
+constexpr double kPeak_n = 1000.0;
+
+// The closed form of the plate: reaction F(t) in N and CoP AP in m.
+double Load(double t) {
+  if (t <= 0.5 || t >= 1.1) return 0.0;
+  return t <= 0.8 ? kPeak_n * (t - 0.5) / 0.3 : kPeak_n * (1.1 - t) / 0.3;
+}
+double CopY_m(double t) { return 1.0 + 0.2 * (t - 0.5) / 0.6; }
+
+std::string Row3(double x, double y, double z) {
+  char b[96];
+  std::snprintf(b, sizeof b, ",%.6f,%.6f,%.6f", x, y, z);
+  return b;
+}
+
+std::string NexusExport() {
+  std::string t = "Devices\r\n1000\r\n";
+  const std::string plate = "Imported AMTI OR6 Series Force Plate #1";
+  t += ",," + plate + " - Force,,," + plate + " - CoP,,\r\n";
+  t += "Frame,Sub Frame,Fx,Fy,Fz,Cx,Cy,Cz\r\n,,N,N,N,mm,mm,mm\r\n";
+  for (int frame = 1; frame <= 200; ++frame) {
+    for (int sub = 0; sub < 10; ++sub) {
+      const double ts = ((frame - 1) * 10 + sub) / 1000.0;
+      const double f = Load(ts);
+      t += std::to_string(frame) + "," + std::to_string(sub) + Row3(0.0, 0.0, -f) +
+           (f > 0.0 ? Row3(100.0, 1000.0 * CopY_m(ts), 0.0) : std::string(",0,0,0")) + "\r\n";
+    }
+  }
+  t += "\r\nTrajectories\r\n100\r\n";
+  const char* names[] = {"LASI", "RASI", "LPSI", "RPSI", "LHEE", "RHEE", "LTOE", "R_TOE"};
+  t += ",";
+  for (const char* n : names) t += std::string(",Pat01:") + n + ",,";
+  t += "\r\nFrame,Sub Frame";
+  for (int m = 0; m < 8; ++m) t += ",X,Y,Z";
+  t += "\r\n,";
+  for (int m = 0; m < 8; ++m) t += ",mm,mm,mm";
+  t += "\r\n";
+  for (int frame = 1; frame <= 200; ++frame) {
+    const double ts = (frame - 1) / 100.0, y = 1000.0 * (0.2 + kSpeed_m_per_s * ts);
+    t += std::to_string(frame) + ",0" + Row3(-120, y + 100, 950) + Row3(120, y + 100, 950) +
+         Row3(-80, y - 100, 950) + Row3(80, y - 100, 950) + Row3(-100, y - 100, 50) +
+         Row3(100, 1000, 50) + Row3(-100, y + 100, 50) + Row3(100, 1200, 50) + "\r\n";
+  }
+  return t;
+}
+
+const char* const kNexusMap =
+    "[subject]\nmass_kg = 70\nleg_length_m = 0.9\nprosthetic_side = \"left\"\n"
+    "[markers]\nRTOE = \"Pat01:R_TOE\"\n"
+    "[events]\nsource = \"detect\"\n";
+
+class NexusImportCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!fs::exists(AnkletuneBinary())) GTEST_SKIP() << "ankletune binary not built: " << AnkletuneBinary();
+    dir_ = fs::path(ANKLETUNE_BINARY_DIR) /
+           ("e2e_nexus_import_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  void Write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name, std::ios::binary) << text;
+  }
+  ankletune::test::CliResult Import(const std::string& input, const std::string& map) {
+    return RunAnkletune("import '" + (dir_ / input).string() + "' --map '" + (dir_ / map).string() +
+                        "' --out '" + (dir_ / "session").string() + "' --report '" +
+                        (dir_ / "report.json").string() + "'");
+  }
+  fs::path dir_;
+};
+
+TEST_F(NexusImportCli, ClosedFormWalkFromAnExportWithACsvExtension) {
+  Write("walk.csv", NexusExport());
+  Write("nexus.toml", kNexusMap);  // no format: told by the first line
+  const auto r = Import("walk.csv", "nexus.toml");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+
+  std::ifstream rj(dir_ / "report.json");
+  const auto report = nlohmann::json::parse(rj, nullptr, false);
+  ASSERT_FALSE(report.is_discarded());
+  EXPECT_EQ(report["axes"], "ml=+x ap=+y vt=+z");
+  EXPECT_EQ(report["markers"]["RTOE"], "R_TOE");  // the map's name, prefix stripped
+  EXPECT_EQ(report["markers"]["LASI"], "LASI");   // the file's, prefix stripped
+  EXPECT_NEAR(report["speed_m_per_s"].get<double>(), kSpeed_m_per_s, 1e-6);
+
+  // Frame i's force: the mean of F over its samples 10 i .. 10 i + 9.
+  const auto frame_force = [](int i) {
+    double sum = 0.0;
+    for (int k = 10 * i; k < 10 * i + 10; ++k) sum += Load(k / 1000.0);
+    return sum / 10.0;
+  };
+  int first = -1, last = -1;
+  double peak = 0.0;
+  for (int i = 0; i < 200; ++i) {
+    if (frame_force(i) >= 20.0) {
+      if (first < 0) first = i;
+      last = i;
+    }
+    peak = std::max(peak, frame_force(i));
+  }
+  ASSERT_EQ(first, 51);  // 48.3 N; frame 50 carries 15 N
+  ASSERT_EQ(last, 108);
+  ASSERT_EQ(report["contacts"].size(), 1u);
+  const auto& c = report["contacts"][0];
+  EXPECT_EQ(c["foot"], "right");
+  EXPECT_NEAR(c["start_s"].get<double>(), first / 100.0, 1e-9);
+  EXPECT_NEAR(c["end_s"].get<double>(), last / 100.0, 1e-9);
+  EXPECT_EQ(c["frames"].get<int>(), last - first + 1);
+  EXPECT_NEAR(c["peak_force_n"].get<double>(), peak, 1e-6);
+  EXPECT_NEAR(peak, 985.0, 1e-9);
+
+  const auto s = ankletune::datasets::ReadSession(dir_ / "session");
+  EXPECT_NEAR(s.meta.marker_rate_hz, 100.0, 1e-12);
+  EXPECT_NEAR(s.meta.speed_m_per_s, kSpeed_m_per_s, 1e-6);
+  ASSERT_EQ(s.cop.size(), 200u);
+  for (int i = first; i <= last; ++i) {
+    double sf = 0.0, sfc = 0.0;
+    for (int k = 10 * i; k < 10 * i + 10; ++k) {
+      sf += Load(k / 1000.0);
+      sfc += Load(k / 1000.0) * CopY_m(k / 1000.0);
+    }
+    EXPECT_NEAR(s.cop.right.force_vt_n[i], sf / 10.0, 0.006) << i;  // cop.csv: 0.01 N
+    EXPECT_NEAR(s.cop.right.cop_ap_m[i], sfc / sf, 1e-5) << i;
+    EXPECT_NEAR(s.cop.right.cop_ml_m[i], 0.1, 1e-5) << i;
+    EXPECT_TRUE(std::isnan(s.cop.left.cop_ap_m[i])) << i;
+  }
+  EXPECT_TRUE(std::isnan(s.cop.right.cop_ap_m[first - 1]));
+  EXPECT_TRUE(std::isnan(s.cop.right.cop_ap_m[last + 1]));
+  // Markers: session axes = lab axes here; the left heel moves at v.
+  const auto* lhee = s.markers.Find("LHEE");
+  ASSERT_NE(lhee, nullptr);
+  EXPECT_NEAR(lhee->position_m[150].y - lhee->position_m[50].y, kSpeed_m_per_s, 1e-6);
+}
+
+TEST_F(NexusImportCli, FormatNexusReadsAnyExtensionAndErrorsNameLineAndColumn) {
+  Write("walk.txt", NexusExport());
+  Write("nexus.toml", std::string("format = \"nexus\"\n") + kNexusMap);
+  const auto ok = Import("walk.txt", "nexus.toml");
+  ASSERT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_EQ(ankletune::datasets::ReadSession(dir_ / "session").cop.size(), 200u);
+  fs::remove_all(dir_ / "session");
+
+  // Frame 3 of Trajectories: line 5 + 2000 + 1 (blank) + 5 + 3; LASI Y in column 4.
+  std::string bad = NexusExport();
+  const std::string row = "\r\n3,0,-120.000000,";
+  const size_t at = bad.find(row);
+  ASSERT_NE(at, std::string::npos);
+  bad.replace(at + row.size(), 1, "x");
+  Write("bad.csv", bad);
+  Write("auto.toml", kNexusMap);
+  const auto r = Import("bad.csv", "auto.toml");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("bad.csv:2014:4:"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "session")) << "nothing written on bad input";
+}
+
+// A flat CSV table (one header row, time and marker columns) with a .csv
+// extension goes the CSV map path, as before.
+TEST_F(NexusImportCli, FlatCsvStillTakesTheCsvPath) {
+  std::string csv = "t,LASI_x,LASI_y,LASI_z,LHEE_x,LHEE_y,LHEE_z,LTOE_x,LTOE_y,LTOE_z\n";
+  for (int i = 0; i < 200; ++i) {
+    const double t = i / 100.0, y = kSpeed_m_per_s * t;
+    char b[200];
+    std::snprintf(b, sizeof b, "%.4f,0.1,%.6f,1.0,0.1,%.6f,0.05,0.1,%.6f,0.05\n", t, y, y - 0.1, y + 0.1);
+    csv += b;
+  }
+  Write("flat.csv", csv);
+  Write("flat.toml",
+        "[subject]\nmass_kg = 70\nleg_length_m = 0.9\nprosthetic_side = \"left\"\n"
+        "[axes]\nml = \"+x\"\nap = \"+y\"\nvt = \"+z\"\n[csv]\ntime_column = \"t\"\n"
+        "[markers.LASI]\nx = \"LASI_x\"\ny = \"LASI_y\"\nz = \"LASI_z\"\nunit = \"m\"\n"
+        "[markers.LHEE]\nx = \"LHEE_x\"\ny = \"LHEE_y\"\nz = \"LHEE_z\"\nunit = \"m\"\n"
+        "[markers.LTOE]\nx = \"LTOE_x\"\ny = \"LTOE_y\"\nz = \"LTOE_z\"\nunit = \"m\"\n"
+        "[events]\nsource = \"detect\"\n");
+  const auto r = Import("flat.csv", "flat.toml");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto s = ankletune::datasets::ReadSession(dir_ / "session");
+  const auto* lasi = s.markers.Find("LASI");
+  ASSERT_NE(lasi, nullptr);
+  EXPECT_NEAR(lasi->position_m[100].y, kSpeed_m_per_s * 1.0, 1e-6);
+  EXPECT_NEAR(s.meta.speed_m_per_s, kSpeed_m_per_s, 1e-6);
+}
+
+}  // namespace
