@@ -67,8 +67,8 @@ nlohmann::json ReportJson(const datasets::ImportReport& r, const ImportArgs& a) 
 void Setup(CLI::App& root) {
   auto args = std::make_shared<ImportArgs>();
   CLI::App* cmd = root.add_subcommand(
-      "import", "Import a lab recording (C3D, or a CSV table) into a session directory");
-  cmd->add_option("input", args->input, "recording: .c3d or .csv")->required()->check(CLI::ExistingFile);
+      "import", "Import a lab recording (C3D, a CSV table or a Vicon Nexus CSV export) into a session directory");
+  cmd->add_option("input", args->input, "recording: .c3d, or .csv (a CSV table, or a Vicon Nexus export: first line Trajectories / Model Outputs / Devices)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--map", args->map, "import map (TOML; examples in datasets/example/maps/)")
       ->required()
       ->check(CLI::ExistingFile);

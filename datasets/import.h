@@ -1,6 +1,7 @@
 // Importing lab recordings into sessions: a C3D file (datasets/c3d_reader.h,
-// datasets/force_plate.h) or a CSV table, through an import map
-// (datasets/column_map.h).
+// datasets/force_plate.h), a Vicon Nexus CSV export (datasets/nexus_csv.h;
+// its Devices plates averaged per camera frame as a C3D plate) or a CSV
+// table, through an import map (datasets/column_map.h).
 //
 //   ImportMap map = ReadImportMap("maps/pig.toml");
 //   ImportReport report;
