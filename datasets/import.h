@@ -1,6 +1,7 @@
 // Importing lab recordings into sessions: a C3D file (datasets/c3d_reader.h,
-// datasets/force_plate.h) or a CSV table, through an import map
-// (datasets/column_map.h).
+// datasets/force_plate.h), a Vicon Nexus CSV export (datasets/nexus_csv.h;
+// its Devices plates averaged per camera frame as a C3D plate) or a CSV
+// table, through an import map (datasets/column_map.h).
 //
 //   ImportMap map = ReadImportMap("maps/pig.toml");
 //   ImportReport report;
@@ -58,6 +59,7 @@
 #include "datasets/c3d_reader.h"
 #include "datasets/column_map.h"
 #include "datasets/csv_table.h"
+#include "datasets/nexus_csv.h"
 #include "datasets/session.h"
 
 namespace ankletune::datasets {
@@ -109,7 +111,13 @@ Session ImportC3d(const c3d::File& file, const ImportMap& map, ImportReport* rep
 Session ImportCsvTable(const CsvTable& table, const ImportMap& map,
                        const std::filesystem::path& data_dir, ImportReport* report = nullptr,
                        const ImportOptions& options = {});
-// Dispatches on map.format, else on the file extension (.c3d / .csv).
+// A Vicon Nexus CSV export (datasets/nexus_csv.h) read from `path`: markers
+// from Trajectories, plates from Devices (see import_nexus.cpp).
+Session ImportNexus(const NexusExport& file, const std::string& path, const ImportMap& map,
+                    ImportReport* report = nullptr, const ImportOptions& options = {});
+// Dispatches on map.format, else on the file extension (.c3d / .csv); a
+// .csv whose first line is a Nexus block name (Trajectories, Model Outputs,
+// Devices) is a Nexus export, any other .csv a CSV table.
 Session ImportRecording(const std::filesystem::path& path, const ImportMap& map,
                         ImportReport* report = nullptr, const ImportOptions& options = {});
 
