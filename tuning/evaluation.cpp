@@ -35,6 +35,7 @@ json ToJson(const Evaluation& e) {
   j["infeasible"] = e.infeasible;
   j["error"] = e.error;
   j["index"] = e.index;
+  if (!e.seed_costs.empty()) j["seed_costs"] = e.seed_costs;
   return j;
 }
 
@@ -48,6 +49,7 @@ Evaluation FromJson(const json& j) {
   e.infeasible = j.value("infeasible", false);  // absent in records of earlier versions
   e.error = j.at("error").get<std::string>();
   e.index = j.at("index").get<int>();
+  if (j.contains("seed_costs")) e.seed_costs = j.at("seed_costs").get<std::vector<double>>();
   return e;
 }
 

@@ -38,6 +38,9 @@ struct Evaluation {
   // the penalty for the record, but no model is fitted through the cliff.
   bool infeasible = false;
   std::string error;                      // why it failed
+  // The cost of each rollout seed alone (same order as the seeds it ran),
+  // when the cost is computed seed by seed (noise-adaptive seeds pair them).
+  std::vector<double> seed_costs;
   int index = -1;                         // order in which the optimiser asked
 };
 

@@ -158,7 +158,10 @@ std::string MpiDescription() {
 
 MpiSession::MpiSession(bool activate) {
   if (!activate) return;
-  MPI_Init(nullptr, nullptr);
+  // Rank 0 runs one search thread per terrain (shared_pool.h); only the
+  // main thread calls MPI.
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
   active_ = true;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);

@@ -6,6 +6,20 @@
 //
 // The combination reads the outcomes in task order, never in finishing
 // order, so the result is the same bit for bit on any pool.
+//
+// Noise-adaptive seeds (RolloutPlan::adaptive) are decided on the paired
+// difference to the incumbent I (the best evaluation of earlier batches; in
+// the first batch, its first point): a candidate C over the n seeds both
+// have gets `step` more seeds while
+//
+//   SE(d) = sd(d_1 … d_n) / √n  >  difference_se,   d_k = cost_k(C) − cost_k(I)
+//
+// and n < max, and I is topped up to the same seeds, so the pair stays
+// paired (common random numbers cancel what the two share; only the noise
+// of the difference is averaged away). Decisions are taken between rounds,
+// on complete evaluations only, and depend only on the first n per-seed
+// costs of I: any pool, and a resumed run, takes the same. An adaptive
+// batch is recorded at its end, in the order of `xs`.
 #pragma once
 
 #include <functional>
@@ -26,15 +40,19 @@ struct RolloutPlan {
                                          const std::vector<uint64_t>& seeds)>
       tasks;
   // Its Evaluation from the outcomes of those tasks (same order); called
-  // only when no task failed.
+  // only when no task failed. It sets seed_costs (one cost per seed, each a
+  // function of that seed's outcomes only).
   std::function<Evaluation(const std::vector<double>& x, const std::vector<uint64_t>& seeds,
                            const std::vector<RolloutOutcome>& outcomes)>
       combine;
-  // Noise-adaptive seeds: given a combined evaluation, the seeds to add
-  // (none: it is final). A function of the evaluation only, so every pool
-  // adds the same seeds.
-  std::function<std::vector<uint64_t>(const Evaluation& e, const std::vector<uint64_t>& seeds)>
-      more_seeds;
+  // Noise-adaptive seeds (off while step == 0).
+  struct AdaptiveSeeds {
+    int step = 0;                 // seeds added per round
+    int max = 0;                  // most seeds an evaluation takes
+    double difference_se = 0.0;   // threshold on SE(d)
+    // The `count` rollout seeds after the first `have` (continuing `seeds`).
+    std::function<std::vector<uint64_t>(size_t have, size_t count)> next_seeds;
+  } adaptive;
 };
 
 using EvaluationDone = std::function<void(const Evaluation&)>;
@@ -43,11 +61,24 @@ using EvaluationDone = std::function<void(const Evaluation&)>;
 // recorded as they complete, results in the order of `xs`; a failed rollout
 // makes a failed evaluation carrying its message). `done` is called once
 // per evaluation computed here, after it is recorded.
+// `incumbent` (adaptive seeds only; may be null): in, the best evaluation
+// of earlier batches (none: empty seed_costs); its seed_costs are extended
+// here when a candidate needs more common seeds (never recorded: a resumed
+// run recomputes the same values). UpdateIncumbent moves it on.
 std::vector<Evaluation> EvaluateRolloutBatch(const std::vector<std::vector<double>>& xs,
                                              const std::vector<uint64_t>& seeds,
                                              const RolloutPlan& plan, RolloutPool& pool,
                                              EvaluationStore* store, int* reused,
-                                             const EvaluationDone& done = {});
+                                             const EvaluationDone& done = {},
+                                             Evaluation* incumbent = nullptr);
+
+// The incumbent after a batch: the lowest cost among it and the batch's
+// feasible evaluations that carry per-seed costs (ties keep the earlier).
+void UpdateIncumbent(const std::vector<Evaluation>& batch, Evaluation* incumbent);
+
+// SE of the paired difference a_k − b_k over the first min(|a|, |b|)
+// entries; +inf below two.
+double PairedDifferenceSe(const std::vector<double>& a, const std::vector<double>& b);
 
 // Per-task metrics of `tasks` on the pool; throws std::runtime_error with
 // the first failed task's message.

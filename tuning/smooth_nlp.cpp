@@ -7,6 +7,7 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 
 namespace ankletune::tuning {
@@ -232,6 +233,11 @@ SmoothNlpResult MinimizeSmooth(const SmoothFunction& objective,
     x0[i] = std::clamp(x0[i], lower[i], upper[i]);
   }
 
+  // Ipopt's sequential MUMPS keeps Fortran state between calls: concurrent
+  // searches (one per terrain, shared_pool.h) take turns here; a solve is
+  // milliseconds.
+  static std::mutex solver_mutex;
+  std::lock_guard<std::mutex> solver_lock(solver_mutex);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetStringValue("sb", "yes");
   app->Options()->SetIntegerValue("print_level", options.print_level);

@@ -369,6 +369,19 @@ TrustRegionResult MinimizeNoisyCost(const ParameterSpace& space, const CostFunct
       if (!evaluated(p)) batch.push_back(p);
       if (mirrored && !evaluated(m)) batch.push_back(m);
     }
+    // With more than two points per iteration, those skipped above (a sign
+    // pattern repeated — there are 2^n —, or a candidate already asked) are
+    // drawn in the trust box instead, so that parallel_candidates points
+    // keep that many workers busy.
+    const size_t wanted = 1 + static_cast<size_t>(options.extra_points_per_iteration);
+    if (options.extra_points_per_iteration >= 2) {
+      std::uniform_real_distribution<double> uni(0.0, 1.0);
+      for (size_t tries = 0; batch.size() < wanted && tries < 8 * wanted; ++tries) {
+        Vec q(center.size());
+        for (size_t i = 0; i < q.size(); ++i) q[i] = lo[i] + uni(rng) * (hi[i] - lo[i]);
+        if (!evaluated(q)) batch.push_back(q);
+      }
+    }
     if (batch.empty()) {
       std::uniform_real_distribution<double> uni(0.0, 1.0);
       Vec p(center.size());

@@ -10,6 +10,7 @@
 #include <functional>
 #include <cmath>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <thread>
 
@@ -21,6 +22,7 @@
 #include "tuning/logged_surrogate.h"
 #include "tuning/rollout_evaluation.h"
 #include "tuning/rollout_pool.h"
+#include "tuning/shared_pool.h"
 #include "tuning/synthetic_cost.h"
 #include "tuning/tuning_seeds.h"
 
@@ -43,6 +45,10 @@ uint64_t FreshSeedKey(const TuneJob& job) {
 uint64_t TuningSeedKey(const TuneJob& job) {
   return job.seed_key_given ? job.seed_key : FreshSeedKey(job);
 }
+
+// Settings re-measured on the fresh seeds of a simulated job: tuned, TC,
+// AC10, AC15, AC20.
+constexpr int kReferenceCount = 5;
 
 json MetricsJson(const GaitMetrics& m) {
   json j = json::object();
@@ -166,14 +172,33 @@ std::vector<uint64_t> FreshSeedsOf(const TuneJob& job) {
   return DrawFreshSeeds(FreshSeedKey(job), job.fresh_seeds);
 }
 
-// One line per finished evaluation: the caller's callback and
-// DIR/progress.json.
+// What the runs of a job report, one line per finished evaluation: the
+// caller's callback and DIR/progress.json (the latest run's figures at the
+// top, every run's under "runs"). Runs on the shared pool report from their
+// own threads: one at a time.
+class ProgressBoard {
+ public:
+  explicit ProgressBoard(const TuneRunOptions& opt) : opt_(opt) {}
+  void Report(const TuneProgress& p, json j) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (opt_.progress) opt_.progress(p);
+    runs_[p.terrain] = j;
+    j["runs"] = runs_;
+    datasets::WriteFileAtomic(opt_.out_dir / "progress.json", j.dump(1));
+  }
+
+ private:
+  const TuneRunOptions& opt_;
+  std::mutex mutex_;
+  json runs_ = json::object();
+};
+
 class ProgressReporter {
  public:
   using Clock = std::chrono::steady_clock;
-  ProgressReporter(const TuneRunOptions& opt, std::string tag, int budget, int workers,
+  ProgressReporter(ProgressBoard& board, std::string tag, int budget, int workers,
                    Clock::time_point t0)
-      : opt_(opt), tag_(std::move(tag)), budget_(budget), workers_(workers), t0_(t0) {}
+      : board_(board), tag_(std::move(tag)), budget_(budget), workers_(workers), t0_(t0) {}
 
   void Computed(const Evaluation& e) {
     ++done_;
@@ -203,7 +228,6 @@ class ProgressReporter {
     p.search.current_x = best_x_;
     p.search.elapsed_s = std::chrono::duration<double>(Clock::now() - t0_).count();
     p.eta_s = p.search.elapsed_s / computed_ * std::max(0, budget_ - done_);
-    if (opt_.progress) opt_.progress(p);
     json j;
     j["run"] = tag_;
     j["evaluations_done"] = done_;
@@ -212,10 +236,10 @@ class ProgressReporter {
     j["elapsed_s"] = p.search.elapsed_s;
     j["eta_s"] = p.eta_s;
     j["workers"] = workers_;
-    datasets::WriteFileAtomic(opt_.out_dir / "progress.json", j.dump(1));
+    board_.Report(p, j);
   }
 
-  const TuneRunOptions& opt_;
+  ProgressBoard& board_;
   std::string tag_;
   int budget_, workers_;
   Clock::time_point t0_;
@@ -224,42 +248,45 @@ class ProgressReporter {
   std::vector<double> best_x_;
 };
 
-// The trust region's batches, rollout by rollout over the pool.
+// The trust region's batches, rollout by rollout over the pool; with
+// noise-adaptive seeds, paired with the incumbent carried from batch to
+// batch.
 BatchEvaluator PoolBatches(const RolloutPlan& plan, RolloutPool& pool, ProgressReporter& progress) {
-  return [&plan, &pool, &progress](const std::vector<std::vector<double>>& xs,
-                                   const std::vector<uint64_t>& seeds, EvaluationStore* store,
-                                   int* reused) {
+  auto incumbent = std::make_shared<Evaluation>();
+  return [&plan, &pool, &progress, incumbent](const std::vector<std::vector<double>>& xs,
+                                              const std::vector<uint64_t>& seeds,
+                                              EvaluationStore* store, int* reused) {
     std::vector<Evaluation> out = EvaluateRolloutBatch(
-        xs, seeds, plan, pool, store, reused, [&](const Evaluation& e) { progress.Computed(e); });
+        xs, seeds, plan, pool, store, reused, [&](const Evaluation& e) { progress.Computed(e); },
+        incumbent.get());
+    UpdateIncumbent(out, incumbent.get());
     progress.Reused(out, *reused);
     return out;
   };
 }
 
-// The evaluation's noise: the standard error of its per-seed costs, and how
-// many seeds it took (noise-adaptive seeds).
+// The evaluation's noise: its per-seed costs, the standard error of their
+// mean, and how many seeds it took (noise-adaptive seeds).
 void RecordSeedNoise(const std::vector<double>& per_seed_cost, Evaluation* e) {
+  e->seed_costs = per_seed_cost;
   e->metrics["seeds_used"] = static_cast<double>(per_seed_cost.size());
   const double se = MeanAndStandardError(per_seed_cost).se;
   if (std::isfinite(se)) e->metrics["cost_se"] = se;
 }
 
-// Noise-adaptive seeds: seeds_per_evaluation more, continuing the tuning
-// seeds, while the cost's standard error is above the job's target.
-std::function<std::vector<uint64_t>(const Evaluation&, const std::vector<uint64_t>&)> MoreSeeds(
-    const TuneJob& job) {
-  if (job.adaptive_seeds_max <= job.seeds_per_evaluation) return {};
-  const int step = job.seeds_per_evaluation, most = job.adaptive_seeds_max;
-  const double target = job.adaptive_cost_se;
+// Noise-adaptive seeds: seeds_per_evaluation more per round, continuing the
+// tuning seeds, while the paired difference to the incumbent is too noisy.
+RolloutPlan::AdaptiveSeeds AdaptiveOf(const TuneJob& job) {
+  RolloutPlan::AdaptiveSeeds a;
+  if (job.adaptive_seeds_max <= job.seeds_per_evaluation) return a;
+  a.step = job.seeds_per_evaluation;
+  a.max = job.adaptive_seeds_max;
+  a.difference_se = job.adaptive_difference_se;
   const uint64_t key = TuningSeedKey(job);
-  return [step, most, target, key](const Evaluation& e, const std::vector<uint64_t>& s) {
-    const auto se = e.metrics.find("cost_se");
-    const int have = static_cast<int>(s.size());
-    if (e.infeasible || have >= most || se == e.metrics.end() || se->second <= target) {
-      return std::vector<uint64_t>{};
-    }
-    return DrawTuningSeeds(key, std::min(step, most - have), have);
+  a.next_seeds = [key](size_t have, size_t count) {
+    return DrawTuningSeeds(key, static_cast<int>(count), static_cast<int>(have));
   };
+  return a;
 }
 
 // Never called: the search evaluates through TrustRegionOptions::batch.
@@ -313,9 +340,48 @@ json OptimumJson(const ParameterSpace& space, const std::vector<double>& x) {
   return j;
 }
 
+// The terrains of a synthetic job: "synthetic" alone unless the job lists
+// terrains.
+std::vector<std::string> SyntheticTerrains(const TuneJob& job) {
+  return job.terrains_given ? job.terrains : std::vector<std::string>{"synthetic"};
+}
+
+// A salt of a run's name, after the rollout seeds in the store's key, so
+// that runs never share records.
+uint64_t RunSalt(const std::string& tag) {
+  uint64_t salt = 0;
+  for (char ch : tag) salt = salt * 131 + static_cast<unsigned char>(ch);
+  return salt;
+}
+
+std::string GroupTag(const std::vector<std::string>& group) {
+  std::string tag;
+  for (const auto& t : group) tag += (tag.empty() ? "" : "+") + t;
+  return tag;
+}
+
+// The settings every tuned set is compared with on the fresh seeds: TC and
+// the paper's AC10, AC15, AC20 (K = 0.45, no damping, no offset).
+std::vector<std::pair<std::string, ControllerSetting>> References(const TuneJob& job,
+                                                                  const ParameterSpace& space) {
+  std::vector<std::pair<std::string, ControllerSetting>> refs;
+  ControllerSetting tcs;
+  tcs.admittance = false;
+  refs.push_back({"tc", tcs});
+  for (double kd : {10.0, 15.0, 20.0}) {
+    ControllerSetting ac = SettingFromVector(job, space.start);
+    ac.k_d_nm_per_deg = kd;
+    ac.feedback_gain_k = 0.45;
+    ac.b_d_nms_per_deg = 0.0;
+    ac.equilibrium_offset_deg = 0.0;
+    refs.push_back({"ac" + std::to_string(static_cast<int>(kd)), ac});
+  }
+  return refs;
+}
+
 // Simulated (or injected) rollouts: one optimisation per terrain, or one
 // shared across terrains, then re-measurement on fresh seeds.
-json RunRolloutJob(const TuneJob& job, const TuneRunOptions& opt, RolloutPool& pool,
+json RunRolloutJob(const TuneJob& job, const TuneRunOptions& opt, RolloutPool& job_pool,
                    std::chrono::steady_clock::time_point t0) {
   const ParameterSpace space = SpaceOf(job);
   const std::vector<uint64_t> seeds = DrawTuningSeeds(TuningSeedKey(job), job.seeds_per_evaluation);
@@ -329,10 +395,12 @@ json RunRolloutJob(const TuneJob& job, const TuneRunOptions& opt, RolloutPool& p
     for (const auto& t : job.terrains) groups.push_back({t});
   }
   EvaluationStore store(opt.out_dir, opt.resume);
-  json runs = json::array();
-  for (const auto& group : groups) {
-    std::string tag;
-    for (const auto& t : group) tag += (tag.empty() ? "" : "+") + t;
+  ProgressBoard board(opt);
+  std::map<std::string, std::vector<std::vector<GaitMetrics>>> reference_runs;
+  // One run per group; the runs share the pool, their rollouts interleaved
+  // (shared_pool.h). Each run is a function of its group alone.
+  auto run_group = [&](const std::vector<std::string>& group, RolloutPool& pool) {
+    const std::string tag = GroupTag(group);
     std::map<std::string, GaitMetrics> tc;
     for (const auto& t : group) tc[t] = Baseline(pool, opt, t, seeds, "tuning", job.weights);
     std::vector<MetricConstraint> constraints = ConstraintsOf(job, tc[group.front()]);
@@ -386,85 +454,173 @@ json RunRolloutJob(const TuneJob& job, const TuneRunOptions& opt, RolloutPool& p
       RecordSeedNoise(per_seed_cost, &e);
       return e;
     };
-    plan.more_seeds = MoreSeeds(job);
+    plan.adaptive = AdaptiveOf(job);
     std::vector<uint64_t> group_seeds = seeds;
-    uint64_t salt = 0;
-    for (char ch : tag) salt = salt * 131 + static_cast<unsigned char>(ch);
-    group_seeds.push_back(salt);
-    ProgressReporter progress(opt, tag, job.evaluations, pool.width(), t0);
+    group_seeds.push_back(RunSalt(tag));
+    ProgressReporter progress(board, tag, job.evaluations, pool.width(), t0);
     TrustRegionOptions tro = SearchOptions(job, opt);
     tro.batch = PoolBatches(plan, pool, progress);
     const TrustRegionResult r =
         MinimizeNoisyCost(space, kPoolOnly, group_seeds, constraints, tro, &store);
 
-    // Re-measure on fresh seeds: tuned, TC and the paper's AC settings, all
-    // at once on the pool.
-    std::vector<std::pair<std::string, ControllerSetting>> settings;
-    settings.push_back({"tuned", SettingFromVector(job, r.x)});
-    ControllerSetting tcs;
-    tcs.admittance = false;
-    settings.push_back({"tc", tcs});
-    for (double kd : {10.0, 15.0, 20.0}) {
-      ControllerSetting ac = SettingFromVector(job, space.start);
-      ac.k_d_nm_per_deg = kd;
-      ac.feedback_gain_k = 0.45;
-      ac.b_d_nms_per_deg = 0.0;
-      ac.equilibrium_offset_deg = 0.0;
-      settings.push_back({"ac" + std::to_string(static_cast<int>(kd)), ac});
-    }
+    // Re-measure on fresh seeds: the tuned set here, TC and the paper's AC
+    // settings in the background (they need no search: reference_runs).
+    std::vector<std::pair<std::string, ControllerSetting>> settings = {
+        {"tuned", SettingFromVector(job, r.x)}};
+    const auto refs = References(job, space);
+    settings.insert(settings.end(), refs.begin(), refs.end());
     std::vector<MeasureRequest> requests;
-    for (const auto& setting : settings) {
-      for (const auto& t : group) requests.push_back({setting.second, t});
-    }
-    const std::vector<std::vector<GaitMetrics>> measured = MeasurePerSeed(pool, requests, fresh);
-    std::map<std::string, GaitMetrics> tc_fresh;
-    for (size_t ti = 0; ti < group.size(); ++ti) tc_fresh[group[ti]] = AverageMetrics(measured[group.size() + ti]);
-    json costs, metrics, statistics;
-    std::map<std::string, std::vector<std::pair<std::string, std::vector<double>>>> per_seed_costs;
-    int tuned_falls = 0;
-    for (size_t si = 0; si < settings.size(); ++si) {
-      const auto& [name, setting] = settings[si];
-      const std::vector<double> xs = setting.admittance ? VectorOf(job, setting) : space.start;
-      double total = 0.0;
-      json per_terrain;
-      for (size_t ti = 0; ti < group.size(); ++ti) {
-        const std::string& t = group[ti];
-        const std::vector<GaitMetrics>& seed_runs = measured[si * group.size() + ti];
-        const GaitMetrics m = AverageMetrics(seed_runs);
-        const auto fell = m.find("fell");
-        if (name == "tuned" && fell != m.end()) {
-          tuned_falls += static_cast<int>(std::lround(fell->second * static_cast<double>(fresh.size())));
+    for (const auto& t : group) requests.push_back({settings.front().second, t});
+    std::vector<std::vector<GaitMetrics>> measured = MeasurePerSeed(pool, requests, fresh);
+    // The run's record once the references are measured too.
+    return std::function<json()>([=, &reference_runs]() mutable {
+      const std::vector<std::vector<GaitMetrics>>& ref_measured = reference_runs.at(tag);
+      measured.insert(measured.end(), ref_measured.begin(), ref_measured.end());
+      std::map<std::string, GaitMetrics> tc_fresh;
+      for (size_t ti = 0; ti < group.size(); ++ti) tc_fresh[group[ti]] = AverageMetrics(measured[group.size() + ti]);
+      json costs, metrics, statistics;
+      std::map<std::string, std::vector<std::pair<std::string, std::vector<double>>>> per_seed_costs;
+      int tuned_falls = 0;
+      for (size_t si = 0; si < settings.size(); ++si) {
+        const auto& [name, setting] = settings[si];
+        const std::vector<double> xs = setting.admittance ? VectorOf(job, setting) : space.start;
+        double total = 0.0;
+        json per_terrain;
+        for (size_t ti = 0; ti < group.size(); ++ti) {
+          const std::string& t = group[ti];
+          const std::vector<GaitMetrics>& seed_runs = measured[si * group.size() + ti];
+          const GaitMetrics m = AverageMetrics(seed_runs);
+          const auto fell = m.find("fell");
+          if (name == "tuned" && fell != m.end()) {
+            tuned_falls += static_cast<int>(std::lround(fell->second * static_cast<double>(fresh.size())));
+          }
+          total += StabilityCost(m, tc_fresh[t], job.weights, setting.k_d_nm_per_deg,
+                                 space.ToUnit(xs), u_start);
+          per_terrain[t] = MetricsJson(m);
+          // Seed by seed against the tuning seeds' TC baseline, so the TC is
+          // re-measured like every other setting.
+          std::vector<double> c;
+          for (const GaitMetrics& one : seed_runs) {
+            c.push_back(StabilityCost(one, tc.at(t), job.weights, setting.k_d_nm_per_deg,
+                                      space.ToUnit(xs), u_start));
+          }
+          per_seed_costs[t].push_back({name, c});
         }
-        total += StabilityCost(m, tc_fresh[t], job.weights, setting.k_d_nm_per_deg,
-                               space.ToUnit(xs), u_start);
-        per_terrain[t] = MetricsJson(m);
-        // Seed by seed against the tuning seeds' TC baseline, so the TC is
-        // re-measured like every other setting.
-        std::vector<double> c;
-        for (const GaitMetrics& one : seed_runs) {
-          c.push_back(StabilityCost(one, tc.at(t), job.weights, setting.k_d_nm_per_deg,
-                                    space.ToUnit(xs), u_start));
-        }
-        per_seed_costs[t].push_back({name, c});
+        costs[name] = total;
+        metrics[name] = per_terrain;
+        metrics[name]["setting"] = SettingJson(setting);
       }
-      costs[name] = total;
-      metrics[name] = per_terrain;
-      metrics[name]["setting"] = SettingJson(setting);
+      for (const auto& [t, c] : per_seed_costs) statistics[t] = FreshSeedStatisticsJson(c);
+      json run;
+      run["terrains"] = group;
+      run["optimum"] = OptimumJson(space, r.x);
+      run["predicted_cost"] = r.predicted_cost;
+      run["model_noise"] = r.model_noise;
+      run["cost"] = costs;
+      run["metrics"] = metrics;
+      run["fresh_seeds"] = fresh;
+      run["fresh_seed_statistics"] = statistics;
+      // Falls of the tuned set on the fresh seeds (summed over the group's
+      // terrains): a set that makes the walker fall is not exported.
+      run["tuned_falls_on_fresh_seeds"] = tuned_falls;
+      run["tuning_seeds"] = seeds;
+      run["ipopt_status"] = r.ipopt_status;
+      run["ipopt_converged"] = r.ipopt_converged;
+      run["converged"] = r.converged;
+      run["stop_reason"] = r.stop_reason;
+      run["evaluations"] = r.evaluations.size();
+      run["reused_evaluations"] = r.reused_evaluations;
+      run["history"] = HistoryJson(r, space);
+      return run;
+    });
+  };
+  std::vector<std::function<json()>> finish(groups.size());
+  std::vector<std::function<void(RolloutPool&)>> clients, background;
+  for (size_t g = 0; g < groups.size(); ++g) {
+    clients.push_back([&, g](RolloutPool& pool) { finish[g] = run_group(groups[g], pool); });
+  }
+  background.push_back([&](RolloutPool& pool) {
+    std::vector<MeasureRequest> requests;
+    for (const auto& group : groups) {
+      for (const auto& setting : References(job, space)) {
+        for (const auto& t : group) requests.push_back({setting.second, t});
+      }
     }
-    for (const auto& [t, c] : per_seed_costs) statistics[t] = FreshSeedStatisticsJson(c);
+    const std::vector<std::vector<GaitMetrics>> all = MeasurePerSeed(pool, requests, fresh);
+    std::map<std::string, std::vector<std::vector<GaitMetrics>>> by_tag;
+    size_t k = 0;
+    for (const auto& group : groups) {
+      std::vector<std::vector<GaitMetrics>>& mine = by_tag[GroupTag(group)];
+      for (size_t i = 0; i < kReferenceCount - 1; ++i) {
+        for (size_t ti = 0; ti < group.size(); ++ti) mine.push_back(all[k++]);
+      }
+    }
+    reference_runs = std::move(by_tag);
+  });
+  RunOnSharedPool(job_pool, clients, background);
+  std::vector<json> group_runs;
+  for (auto& f : finish) group_runs.push_back(f());
+  json result;
+  result["runs"] = group_runs;
+  return result;
+}
+
+json RunSyntheticJob(const TuneJob& job, const TuneRunOptions& opt, RolloutPool& job_pool,
+                     std::chrono::steady_clock::time_point t0) {
+  const ParameterSpace space = SpaceOf(job);
+  const std::vector<std::string> terrains = SyntheticTerrains(job);
+  const std::vector<uint64_t> seeds = DrawTuningSeeds(TuningSeedKey(job), job.seeds_per_evaluation);
+  const std::vector<uint64_t> fresh = FreshSeedsOf(job);
+  EvaluationStore store(opt.out_dir, opt.resume);
+  ProgressBoard board(opt);
+  auto run_terrain = [&](const std::string& terrain, RolloutPool& pool) {
+    // One task per seed; the evaluation is the mean of the per-seed costs.
+    RolloutPlan plan;
+    plan.seeds = seeds;
+    plan.tasks = [&job, terrain](const std::vector<double>& x, const std::vector<uint64_t>& s) {
+      std::vector<RolloutTask> tasks;
+      for (uint64_t seed : s) tasks.push_back({SettingFromVector(job, x), terrain, seed});
+      return tasks;
+    };
+    plan.combine = [](const std::vector<double>&, const std::vector<uint64_t>&,
+                      const std::vector<RolloutOutcome>& outcomes) {
+      Evaluation e;
+      std::vector<GaitMetrics> per_seed;
+      std::vector<double> per_seed_cost;
+      for (const auto& o : outcomes) {
+        per_seed.push_back(o.metrics);
+        per_seed_cost.push_back(o.metrics.at("synthetic_cost"));
+      }
+      e.metrics = AverageMetrics(per_seed);
+      e.cost = e.metrics.at("synthetic_cost");
+      RecordSeedNoise(per_seed_cost, &e);
+      return e;
+    };
+    plan.adaptive = AdaptiveOf(job);
+    std::vector<uint64_t> key_seeds = seeds;
+    if (job.terrains_given) key_seeds.push_back(RunSalt(terrain));
+    ProgressReporter progress(board, job.terrains_given ? terrain : "synthetic", job.evaluations,
+                              pool.width(), t0);
+    TrustRegionOptions tro = SearchOptions(job, opt);
+    tro.batch = PoolBatches(plan, pool, progress);
+    const TrustRegionResult r = MinimizeNoisyCost(space, kPoolOnly, key_seeds, {}, tro, &store);
+    const std::vector<std::vector<GaitMetrics>> measured = MeasurePerSeed(
+        pool, {{SettingFromVector(job, r.x), terrain}, {SettingFromVector(job, space.start), terrain}},
+        fresh);
+    std::vector<std::pair<std::string, std::vector<double>>> per_seed = {{"tuned", {}}, {"start", {}}};
+    for (size_t k = 0; k < 2; ++k) {
+      for (const auto& m : measured[k]) per_seed[k].second.push_back(m.at("synthetic_cost"));
+    }
     json run;
-    run["terrains"] = group;
+    run["terrains"] = json::array({terrain});
     run["optimum"] = OptimumJson(space, r.x);
+    run["known_optimum"] = OptimumJson(space, job.synthetic_optimum);
     run["predicted_cost"] = r.predicted_cost;
-    run["model_noise"] = r.model_noise;
-    run["cost"] = costs;
-    run["metrics"] = metrics;
+    run["cost"]["tuned"] = AverageMetrics(measured[0]).at("synthetic_cost");
+    run["cost"]["start"] = AverageMetrics(measured[1]).at("synthetic_cost");
     run["fresh_seeds"] = fresh;
-    run["fresh_seed_statistics"] = statistics;
-    // Falls of the tuned set on the fresh seeds (summed over the group's
-    // terrains): a set that makes the walker fall is not exported.
-    run["tuned_falls_on_fresh_seeds"] = tuned_falls;
     run["tuning_seeds"] = seeds;
+    run["fresh_seed_statistics"][terrain] = FreshSeedStatisticsJson(per_seed);
     run["ipopt_status"] = r.ipopt_status;
     run["ipopt_converged"] = r.ipopt_converged;
     run["converged"] = r.converged;
@@ -472,72 +628,16 @@ json RunRolloutJob(const TuneJob& job, const TuneRunOptions& opt, RolloutPool& p
     run["evaluations"] = r.evaluations.size();
     run["reused_evaluations"] = r.reused_evaluations;
     run["history"] = HistoryJson(r, space);
-    runs.push_back(run);
+    return run;
+  };
+  std::vector<json> runs(terrains.size());
+  std::vector<std::function<void(RolloutPool&)>> clients;
+  for (size_t t = 0; t < terrains.size(); ++t) {
+    clients.push_back([&, t](RolloutPool& pool) { runs[t] = run_terrain(terrains[t], pool); });
   }
+  RunOnSharedPool(job_pool, clients);
   json result;
   result["runs"] = runs;
-  return result;
-}
-
-json RunSyntheticJob(const TuneJob& job, const TuneRunOptions& opt, RolloutPool& pool,
-                     std::chrono::steady_clock::time_point t0) {
-  const ParameterSpace space = SpaceOf(job);
-  // One task per seed; the evaluation is the mean of the per-seed costs.
-  RolloutPlan plan;
-  const std::vector<uint64_t> seeds = DrawTuningSeeds(TuningSeedKey(job), job.seeds_per_evaluation);
-  plan.seeds = seeds;
-  plan.tasks = [&job](const std::vector<double>& x, const std::vector<uint64_t>& s) {
-    std::vector<RolloutTask> tasks;
-    for (uint64_t seed : s) tasks.push_back({SettingFromVector(job, x), "synthetic", seed});
-    return tasks;
-  };
-  plan.combine = [](const std::vector<double>&, const std::vector<uint64_t>&,
-                    const std::vector<RolloutOutcome>& outcomes) {
-    Evaluation e;
-    std::vector<GaitMetrics> per_seed;
-    std::vector<double> per_seed_cost;
-    for (const auto& o : outcomes) {
-      per_seed.push_back(o.metrics);
-      per_seed_cost.push_back(o.metrics.at("synthetic_cost"));
-    }
-    e.metrics = AverageMetrics(per_seed);
-    e.cost = e.metrics.at("synthetic_cost");
-    RecordSeedNoise(per_seed_cost, &e);
-    return e;
-  };
-  plan.more_seeds = MoreSeeds(job);
-  EvaluationStore store(opt.out_dir, opt.resume);
-  ProgressReporter progress(opt, "synthetic", job.evaluations, pool.width(), t0);
-  TrustRegionOptions tro = SearchOptions(job, opt);
-  tro.batch = PoolBatches(plan, pool, progress);
-  const TrustRegionResult r = MinimizeNoisyCost(space, kPoolOnly, seeds, {}, tro, &store);
-  const std::vector<uint64_t> fresh = FreshSeedsOf(job);
-  const std::vector<std::vector<GaitMetrics>> measured = MeasurePerSeed(
-      pool, {{SettingFromVector(job, r.x), "synthetic"}, {SettingFromVector(job, space.start), "synthetic"}},
-      fresh);
-  std::vector<std::pair<std::string, std::vector<double>>> per_seed = {{"tuned", {}}, {"start", {}}};
-  for (size_t k = 0; k < 2; ++k) {
-    for (const auto& m : measured[k]) per_seed[k].second.push_back(m.at("synthetic_cost"));
-  }
-  json run;
-  run["terrains"] = json::array({"synthetic"});
-  run["optimum"] = OptimumJson(space, r.x);
-  run["known_optimum"] = OptimumJson(space, job.synthetic_optimum);
-  run["predicted_cost"] = r.predicted_cost;
-  run["cost"]["tuned"] = AverageMetrics(measured[0]).at("synthetic_cost");
-  run["cost"]["start"] = AverageMetrics(measured[1]).at("synthetic_cost");
-  run["fresh_seeds"] = fresh;
-  run["tuning_seeds"] = seeds;
-  run["fresh_seed_statistics"]["synthetic"] = FreshSeedStatisticsJson(per_seed);
-  run["ipopt_status"] = r.ipopt_status;
-  run["ipopt_converged"] = r.ipopt_converged;
-  run["converged"] = r.converged;
-  run["stop_reason"] = r.stop_reason;
-  run["evaluations"] = r.evaluations.size();
-  run["reused_evaluations"] = r.reused_evaluations;
-  run["history"] = HistoryJson(r, space);
-  json result;
-  result["runs"] = json::array({run});
   return result;
 }
 
@@ -554,11 +654,13 @@ RolloutFunction JobRollout(const TuneJob& job, const RolloutFunction& simulated)
   so.noise_sd = job.synthetic_noise_sd;
   so.noise_correlation = job.synthetic_noise_correlation;
   const CostFunction bowl = MakeSyntheticCost(so);
-  return [bowl, job](const ControllerSetting& s, const std::string&, uint64_t seed) {
+  return [bowl, job](const ControllerSetting& s, const std::string& terrain, uint64_t seed) {
     if (job.synthetic_delay_s > 0) {
       std::this_thread::sleep_for(std::chrono::duration<double>(job.synthetic_delay_s));
     }
-    const Evaluation e = bowl(VectorOf(job, s), {seed});
+    // Each listed terrain has noise of its own.
+    const uint64_t noise_seed = terrain == "synthetic" ? seed : seed ^ (RunSalt(terrain) << 20);
+    const Evaluation e = bowl(VectorOf(job, s), {noise_seed});
     GaitMetrics m = e.metrics;
     m["synthetic_cost"] = e.cost;
     return m;
@@ -616,7 +718,12 @@ void AddResultHeader(const TuneJob& job, json* out) {
                       {"min_radius", job.search_min_radius},
                       {"parallel_candidates", job.parallel_candidates}};
   if (job.adaptive_seeds_max > job.seeds_per_evaluation) {
-    result["adaptive_seeds"] = {{"max", job.adaptive_seeds_max}, {"cost_se", job.adaptive_cost_se}};
+    result["adaptive_seeds"] = {
+        {"max", job.adaptive_seeds_max},
+        {"step", job.seeds_per_evaluation},
+        {"difference_se", job.adaptive_difference_se},
+        {"criterion", "standard error of the paired cost difference to the incumbent (the best "
+                      "evaluation of earlier batches) over their common seeds"}};
   }
   result["fresh_seed_key"] = FreshSeedKey(job);
   result["seed_key"] = TuningSeedKey(job);
@@ -635,7 +742,20 @@ void AddResultHeader(const TuneJob& job, json* out) {
   }
 }
 
-json RunTuneJob(const TuneJob& job, const TuneRunOptions& opt) {
+std::string FreshSeedDefaultRule() {
+  return "3 on up to 2 workers, max(16, ceil(workers / rollouts per fresh seed)) on more";
+}
+
+FreshSeedCount FreshSeedCountFor(const TuneJob& job, int workers, int tasks_per_seed) {
+  if (job.fresh_seeds_given) return {job.fresh_seeds, "job key fresh_seeds"};
+  if (workers <= 2) return {3, "default on up to 2 workers"};
+  const int per = std::max(1, tasks_per_seed);
+  const int count = std::max(16, (workers + per - 1) / per);
+  return {count, "default on " + std::to_string(workers) + " workers (" + FreshSeedDefaultRule() +
+                     "; " + std::to_string(per) + " rollouts per fresh seed)"};
+}
+
+json RunTuneJob(const TuneJob& job_in, const TuneRunOptions& opt) {
   if (opt.out_dir.empty()) throw InputError("tune: --out directory is required");
   std::error_code ec;
   fs::create_directories(opt.out_dir, ec);
@@ -644,12 +764,23 @@ json RunTuneJob(const TuneJob& job, const TuneRunOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   std::unique_ptr<RolloutPool> own_pool;
   RolloutPool* pool = opt.pool;
-  if (job.source != GaitSourceKind::kLogged && pool == nullptr) {
-    if (job.source == GaitSourceKind::kSimulated && !opt.rollout) {
+  if (job_in.source != GaitSourceKind::kLogged && pool == nullptr) {
+    if (job_in.source == GaitSourceKind::kSimulated && !opt.rollout) {
       throw InputError("source = simulated needs the gait simulator (sim/), which is not available");
     }
-    own_pool = MakeThreadPool(JobRollout(job, opt.rollout), opt.threads);
+    own_pool = MakeThreadPool(JobRollout(job_in, opt.rollout), opt.threads);
     pool = own_pool.get();
+  }
+  // The fresh seeds scale with the pool: the re-measures tuned, TC, AC10/15/20
+  // (synthetic: tuned, start) on every terrain of the job.
+  TuneJob job = job_in;
+  FreshSeedCount fresh_count{job.fresh_seeds, "job key fresh_seeds"};
+  if (pool != nullptr) {
+    const int per_seed = job.source == GaitSourceKind::kSynthetic
+                             ? 2 * static_cast<int>(SyntheticTerrains(job).size())
+                             : kReferenceCount * static_cast<int>(job.terrains.size());
+    fresh_count = FreshSeedCountFor(job, pool->width(), per_seed);
+    job.fresh_seeds = fresh_count.count;
   }
   json result;
   switch (job.source) {
@@ -658,6 +789,9 @@ json RunTuneJob(const TuneJob& job, const TuneRunOptions& opt) {
     case GaitSourceKind::kLogged: result = RunLoggedJob(job, opt.out_dir); break;
   }
   AddResultHeader(job, &result);
+  if (pool != nullptr) {
+    result["fresh_seed_count"] = {{"count", fresh_count.count}, {"rule", fresh_count.rule}};
+  }
   // result.json is a function of the job alone, so a job killed and resumed
   // writes it byte for byte as an uninterrupted one; how much the checkpoints
   // saved goes beside it.

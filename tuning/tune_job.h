@@ -7,7 +7,8 @@
 //   wall_time_s = 1200            # stop (with the best point) after this
 //   seeds_per_evaluation = 3      # common random numbers across candidates
 //   fresh_seeds = 3               # re-measurement of the result on new seeds
-//                                 # (a cluster job: >= 16; fresh_seed_stats.h)
+//                                 # (default: FreshSeedCountFor — 3 on one
+//                                 # machine's <= 2 workers, >= 16 on more)
 //   fresh_seed_key = 12345        # draws the fresh seeds (default: the hash
 //                                 # of the job file's text)
 //   share_across_terrains = false # one parameter set for all terrains
@@ -27,18 +28,22 @@
 //               parallel_candidates (points evaluated per iteration: the
 //               model's candidate and geometry points; default 2, 1-256).
 //               The result depends on it, never on -j or the MPI ranks.
-//               adaptive_seeds_max, adaptive_cost_se (noise-adaptive seeds:
-//               an evaluation whose per-seed costs give a standard error of
-//               its mean above adaptive_cost_se gets seeds_per_evaluation more
-//               seeds, up to adaptive_seeds_max; history[].metrics records
-//               seeds_used and cost_se). Off unless both are given.
+//               adaptive_seeds_max, adaptive_difference_se (noise-adaptive
+//               seeds, rollout_evaluation.h: an evaluation whose paired cost
+//               difference to the incumbent has a standard error above
+//               adaptive_difference_se gets seeds_per_evaluation more seeds,
+//               and the incumbent with it, up to adaptive_seeds_max;
+//               history[].metrics records seeds_used, cost_se and
+//               difference_se). Off unless both are given.
 //               seed_key (integer >= 0): draws the tuning seeds (tuning_seeds.h;
 //               default: the key of the fresh seeds), recorded in result.json.
 //   [logged]    sessions = [dirs…]                  (source = logged)
 //   [synthetic] optimum = […], noise_sd, noise_correlation, evaluation_delay_s
 //               (source = synthetic: a noisy bowl with a known optimum, for checks
 //               and demos; noise_correlation > 0: smooth noise, synthetic_cost.h;
-//               the delay is per rollout, i.e. per seed)
+//               the delay is per rollout, i.e. per seed; with `terrains`
+//               given, one run per terrain, each with its own noise, all
+//               on the pool at once as simulated terrains are)
 //
 // Paths in the job are relative to the job file's directory.
 #pragma once
@@ -76,8 +81,13 @@ struct TuneJob {
   double wall_time_s = std::numeric_limits<double>::infinity();
   int seeds_per_evaluation = 3;
   int fresh_seeds = 3;
+  bool fresh_seeds_given = false;   // false: FreshSeedCountFor's default
   bool share_across_terrains = false;
   std::vector<std::string> terrains{"63", "25"};
+  // Synthetic jobs run one search per terrain only when the job lists them
+  // (the bowl's noise then depends on the terrain); otherwise one
+  // "synthetic" run.
+  bool terrains_given = false;
   std::string subject_id = "S1";
   double mass_kg = 59.0;
   double leg_length_m = 0.9;
@@ -103,13 +113,28 @@ struct TuneJob {
   double search_min_radius = TrustRegionOptions{}.min_radius;
   int parallel_candidates = 1 + TrustRegionOptions{}.extra_points_per_iteration;
   int adaptive_seeds_max = 0;       // 0: off
-  double adaptive_cost_se = 0.0;
+  double adaptive_difference_se = 0.0;
   uint64_t fresh_seed_key = 0;
   bool fresh_seed_key_given = false;
   // Draws the tuning seeds (tuning_seeds.h); default: the fresh seeds' key.
   uint64_t seed_key = 0;
   bool seed_key_given = false;
 };
+
+// How many fresh seeds a job re-measures on with `workers` rollout workers
+// and `tasks_per_seed` rollouts per fresh seed (references × terrains): the
+// job's fresh_seeds when given; otherwise 3 on up to 2 workers (one machine,
+// today's default) and max(16, ⌈workers / tasks_per_seed⌉) on more (a cluster:
+// p-values need the seeds, and the re-measurement then fills every worker).
+// `rule` says which, in words that do not name the worker count when it did
+// not matter, so -j 1 and -j 2 write the same result.json.
+struct FreshSeedCount {
+  int count = 0;
+  std::string rule;
+};
+FreshSeedCount FreshSeedCountFor(const TuneJob& job, int workers, int tasks_per_seed);
+// The default rule in words (error messages, result.json).
+std::string FreshSeedDefaultRule();
 
 // Reads and validates a job file; throws datasets::InputError naming the
 // file, the key and the allowed values.

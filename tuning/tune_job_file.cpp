@@ -138,7 +138,15 @@ TuneJob ParseTuneJob(const std::string& text, const fs::path& origin) {
   Get(root, "evaluations", &job.evaluations, origin, "");
   Get(root, "wall_time_s", &job.wall_time_s, origin, "");
   Get(root, "seeds_per_evaluation", &job.seeds_per_evaluation, origin, "");
-  Get(root, "fresh_seeds", &job.fresh_seeds, origin, "");
+  if (root.get("fresh_seeds")) {
+    Get(root, "fresh_seeds", &job.fresh_seeds, origin, "");
+    job.fresh_seeds_given = true;
+    if (job.fresh_seeds < 1 || job.fresh_seeds > 10000) {
+      throw InputError(Where(origin, "fresh_seeds") + ": must be in [1, 10000], got " +
+                       std::to_string(job.fresh_seeds) + " (leave it out for the default: " +
+                       FreshSeedDefaultRule() + ")");
+    }
+  }
   if (const toml::node* n = root.get("fresh_seed_key")) {
     const auto v = n->value<int64_t>();
     if (!v || *v < 0) throw InputError(Where(origin, "fresh_seed_key") + ": expected an integer >= 0");
@@ -151,9 +159,9 @@ TuneJob ParseTuneJob(const std::string& text, const fs::path& origin) {
                      std::to_string(job.evaluations));
   }
   if (!(job.wall_time_s > 0)) throw InputError(Where(origin, "wall_time_s") + ": must be > 0");
-  if (job.seeds_per_evaluation < 1 || job.fresh_seeds < 1 || job.seeds_per_evaluation > 10000 ||
-      job.fresh_seeds > 10000) {
-    throw InputError(Where(origin, "seeds_per_evaluation/fresh_seeds") + ": must be in [1, 10000]");
+  if (job.seeds_per_evaluation < 1 || job.seeds_per_evaluation > 10000) {
+    throw InputError(Where(origin, "seeds_per_evaluation") + ": must be in [1, 10000], got " +
+                     std::to_string(job.seeds_per_evaluation));
   }
   if (const toml::node* n = root.get("terrains")) {
     const toml::array* arr = n->as_array();
@@ -161,6 +169,7 @@ TuneJob ParseTuneJob(const std::string& text, const fs::path& origin) {
       throw InputError(Where(origin, "terrains") + ": expected a non-empty array of \"rigid\" or kN/m");
     }
     job.terrains.clear();
+    job.terrains_given = true;
     for (const auto& e : *arr) {
       if (auto s = e.value<std::string>()) {
         job.terrains.push_back(*s);
@@ -280,9 +289,15 @@ TuneJob ParseTuneJob(const std::string& text, const fs::path& origin) {
         gait::ParseTimeNormalisation(name, Where(origin, "analysis.lyapunov_normalisation"));
   }
   if (const toml::table* s = Table(root, "search", origin)) {
+    if (s->get("adaptive_cost_se")) {
+      throw InputError(Where(origin, "search.adaptive_cost_se") +
+                       ": renamed adaptive_difference_se (the threshold is now on the standard "
+                       "error of the paired cost difference to the incumbent, not of the "
+                       "evaluation's own cost)");
+    }
     CheckKeys(*s,
               {"initial_radius", "min_radius", "parallel_candidates", "adaptive_seeds_max",
-               "adaptive_cost_se", "seed_key"},
+               "adaptive_difference_se", "seed_key"},
               origin, "search");
     if (const toml::node* n = s->get("seed_key")) {
       const auto v = n->value<int64_t>();
@@ -291,10 +306,10 @@ TuneJob ParseTuneJob(const std::string& text, const fs::path& origin) {
       job.seed_key_given = true;
     }
     Get(*s, "adaptive_seeds_max", &job.adaptive_seeds_max, origin, "search.");
-    Get(*s, "adaptive_cost_se", &job.adaptive_cost_se, origin, "search.");
-    if (s->get("adaptive_seeds_max") || s->get("adaptive_cost_se")) {
-      if (!s->get("adaptive_seeds_max") || !s->get("adaptive_cost_se")) {
-        throw InputError(Where(origin, "search.adaptive_seeds_max/adaptive_cost_se") +
+    Get(*s, "adaptive_difference_se", &job.adaptive_difference_se, origin, "search.");
+    if (s->get("adaptive_seeds_max") || s->get("adaptive_difference_se")) {
+      if (!s->get("adaptive_seeds_max") || !s->get("adaptive_difference_se")) {
+        throw InputError(Where(origin, "search.adaptive_seeds_max/adaptive_difference_se") +
                          ": noise-adaptive seeds need both keys");
       }
       if (job.adaptive_seeds_max < job.seeds_per_evaluation || job.adaptive_seeds_max > 10000) {
@@ -302,8 +317,8 @@ TuneJob ParseTuneJob(const std::string& text, const fs::path& origin) {
                          ": must be in [seeds_per_evaluation, 10000], got " +
                          std::to_string(job.adaptive_seeds_max));
       }
-      if (!(job.adaptive_cost_se > 0) || !std::isfinite(job.adaptive_cost_se)) {
-        throw InputError(Where(origin, "search.adaptive_cost_se") + ": must be a number > 0");
+      if (!(job.adaptive_difference_se > 0) || !std::isfinite(job.adaptive_difference_se)) {
+        throw InputError(Where(origin, "search.adaptive_difference_se") + ": must be a number > 0");
       }
     }
     Get(*s, "initial_radius", &job.search_initial_radius, origin, "search.");

@@ -2,6 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <string>
+
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -74,6 +81,54 @@ TEST(FreshSeedStatsTest, FreshSeedsComeFromTheJobKeyNotAFixedList) {
   EXPECT_EQ(k.fresh_seed_key, 42u);
   EXPECT_THROW(ParseTuneJob("fresh_seed_key = -1\n" + job, "d.toml"), std::exception);
   EXPECT_THROW(ParseTuneJob(job + "[search]\nparallel_candidates = 0\n", "e.toml"), std::exception);
+}
+
+
+// Fresh seeds scale with the workers: 3 on one machine's 2, at least 16 on
+// a cluster, enough to fill it once; a job's fresh_seeds overrides.
+TEST(FreshSeedStatsTest, FreshSeedCountScalesWithTheWorkers) {
+  const std::string job = "source = \"synthetic\"\n[variables.K]\nlower = 0.1\nupper = 0.9\n"
+                          "[synthetic]\noptimum = [0.3]\n";
+  const TuneJob d = ParseTuneJob(job, "a.toml");
+  EXPECT_FALSE(d.fresh_seeds_given);
+  EXPECT_EQ(FreshSeedCountFor(d, 1, 10).count, 3);
+  EXPECT_EQ(FreshSeedCountFor(d, 2, 10).count, 3);
+  EXPECT_EQ(FreshSeedCountFor(d, 1, 10).rule, FreshSeedCountFor(d, 2, 10).rule);
+  EXPECT_EQ(FreshSeedCountFor(d, 3, 10).count, 16);
+  EXPECT_EQ(FreshSeedCountFor(d, 64, 10).count, 16);
+  EXPECT_EQ(FreshSeedCountFor(d, 161, 10).count, 17);   // ceil(161 / 10)
+  EXPECT_EQ(FreshSeedCountFor(d, 256, 10).count, 26);
+  EXPECT_EQ(FreshSeedCountFor(d, 256, 2).count, 128);
+  const TuneJob given = ParseTuneJob("fresh_seeds = 5\n" + job, "b.toml");
+  EXPECT_EQ(FreshSeedCountFor(given, 256, 10).count, 5);
+  EXPECT_EQ(FreshSeedCountFor(given, 256, 10).rule, "job key fresh_seeds");
+  for (const char* bad : {"fresh_seeds = 0\n", "fresh_seeds = 10001\n"}) {
+    try {
+      ParseTuneJob(bad + job, "c.toml");
+      ADD_FAILURE() << bad;
+    } catch (const std::exception& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("c.toml: fresh_seeds: must be in [1, 10000]"), std::string::npos) << m;
+    }
+  }
+}
+
+// A synthetic job on 4 threads re-measures on 16 fresh seeds, recorded.
+TEST(FreshSeedStatsTest, AJobOnFourWorkersUsesSixteenFreshSeeds) {
+  const TuneJob job = ParseTuneJob(
+      "source = \"synthetic\"\nevaluations = 6\n[variables.K]\nlower = 0.1\nupper = 0.9\n"
+      "[synthetic]\noptimum = [0.3]\nnoise_sd = 0.01\n", "j.toml");
+  const auto out = std::filesystem::temp_directory_path() /
+                   ("ankletune_fresh_count_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(out);
+  TuneRunOptions opt;
+  opt.out_dir = out;
+  opt.threads = 4;
+  const nlohmann::json r = RunTuneJob(job, opt);
+  EXPECT_EQ(r["fresh_seed_count"]["count"], 16);
+  EXPECT_EQ(r["runs"][0]["fresh_seeds"].size(), 16u);
+  EXPECT_EQ(r["runs"][0]["fresh_seed_statistics"]["synthetic"]["tuned_minus"]["start"]["n"], 16);
+  std::filesystem::remove_all(out);
 }
 
 }  // namespace

@@ -43,7 +43,9 @@ std::string Mpirun(int ranks) {
 #endif
 
 fs::path Fresh(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("ankletune_mpi_" + name);
+  // The pid keeps two checkouts' test runs on one machine apart.
+  const fs::path dir =
+      fs::temp_directory_path() / ("ankletune_mpi_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -176,6 +178,39 @@ TEST(MpiTuneTest, SyntheticJobGivesTheSameResultOnThreadsAndAnyNumberOfRanks) {
   EXPECT_NE(wide["runs"][0]["history"], json::parse(reference)["runs"][0]["history"]);
 }
 
+// Two terrains, eight candidates per iteration: the terrains' runs share
+// the pool (their progress lines interleave), and what -j 1 computes is what
+// -j 2 and 3 ranks compute.
+TEST(MpiTuneTest, TwoTerrainsRunTogetherAndEightCandidatesGiveTheSameResult) {
+  REQUIRE_MPI();
+  const fs::path dir = Fresh("two_terrains");
+  std::string job = std::regex_replace(std::string(kSynthetic), std::regex("evaluations = 20"),
+                                       "evaluations = 24\nterrains = [\"63\", \"25\"]");
+  job += "[search]\nparallel_candidates = 8\n";
+  ankletune::datasets::WriteFileAtomic(dir / "job.toml", job);
+  ASSERT_EQ(Shell(Tune(dir / "job.toml", dir / "j1", "-j 1"), dir / "j1.log"), 0) << Slurp(dir / "j1.log");
+  const std::string reference = Slurp(dir / "j1" / "result.json");
+  ASSERT_EQ(Shell(Tune(dir / "job.toml", dir / "j2", "-j 2"), dir / "j2.log"), 0);
+  EXPECT_EQ(Slurp(dir / "j2" / "result.json"), reference);
+  ASSERT_EQ(Shell(Mpirun(3) + Tune(dir / "job.toml", dir / "n3"), dir / "n3.log"), 0)
+      << Slurp(dir / "n3.log");
+  EXPECT_EQ(Slurp(dir / "n3" / "result.json"), reference);
+  const json r = json::parse(reference);
+  ASSERT_EQ(r["runs"].size(), 2u);
+  EXPECT_EQ(r["runs"][0]["terrains"][0], "63");
+  EXPECT_EQ(r["runs"][1]["terrains"][0], "25");
+  EXPECT_NE(r["runs"][0]["history"], r["runs"][1]["history"]);   // each its own noise
+  for (const auto& run : r["runs"]) EXPECT_EQ(run["history"].size(), 24u);
+  // One after the other, every [63] line would come before the first [25].
+  for (const char* log : {"j1.log", "n3.log"}) {
+    const std::string text = Slurp(dir / log);
+    const size_t first_25 = text.find("[25] "), last_63 = text.rfind("[63] ");
+    ASSERT_NE(first_25, std::string::npos) << text;
+    ASSERT_NE(last_63, std::string::npos) << text;
+    EXPECT_LT(first_25, last_63) << log << ":\n" << text;
+  }
+}
+
 TEST(MpiTuneTest, KilledWorkerRankEndsTheRunCleanlyAndResumeGivesTheSameResult) {
   REQUIRE_MPI();
   const fs::path dir = Fresh("kill");
@@ -224,28 +259,55 @@ TEST(MpiTuneTest, SigtermStopsWithTheResumableExitCode) {
   EXPECT_EQ(Comparable(dir / "stopped" / "result.json"), Comparable(dir / "whole" / "result.json"));
 }
 
-TEST(MpiTuneTest, NoiseAdaptiveSeedsAreAddedUntilTheStandardErrorIsBelowTheTarget) {
+TEST(MpiTuneTest, NoiseAdaptiveSeedsAreAddedUntilTheDifferenceIsResolved) {
   REQUIRE_MPI();
   const fs::path dir = Fresh("adaptive");
   ankletune::datasets::WriteFileAtomic(
       dir / "job.toml",
-      std::string(kSynthetic) + "[search]\nadaptive_seeds_max = 9\nadaptive_cost_se = 0.02\n");
+      std::string(kSynthetic) + "[search]\nadaptive_seeds_max = 9\nadaptive_difference_se = 0.02\n");
   ASSERT_EQ(Shell(Tune(dir / "job.toml", dir / "j1", "-j 1"), dir / "j1.log"), 0) << Slurp(dir / "j1.log");
   ASSERT_EQ(Shell(Mpirun(4) + Tune(dir / "job.toml", dir / "n4"), dir / "n4.log"), 0);
   EXPECT_EQ(Slurp(dir / "n4" / "result.json"), Slurp(dir / "j1" / "result.json"));
   const json r = json::parse(Slurp(dir / "j1" / "result.json"));
   EXPECT_EQ(r["adaptive_seeds"]["max"], 9);
-  int more = 0;
+  EXPECT_EQ(r["adaptive_seeds"]["difference_se"], 0.02);
+  int more = 0, paired = 0;
   for (const auto& h : r["runs"][0]["history"]) {
     const int n = h["metrics"]["seeds_used"].get<int>();
-    const double se = h["metrics"]["cost_se"].get<double>();
     EXPECT_TRUE(n == 3 || n == 6 || n == 9) << n;
-    // Final: below the target, or out of seeds.
-    EXPECT_TRUE(se <= 0.02 || n == 9) << "se " << se << " with " << n << " seeds";
     more += n > 3;
+    if (!h["metrics"].contains("difference_se")) continue;   // an incumbent
+    ++paired;
+    const double se = h["metrics"]["difference_se"].get<double>();
+    // Final: the difference resolved, or out of seeds.
+    EXPECT_TRUE(se <= 0.02 || n == 9) << "se " << se << " with " << n << " seeds";
   }
-  // noise_sd 0.05 over 3 seeds gives SE ≈ 0.029: most evaluations need more.
+  EXPECT_GT(paired, 15);
+  // Independent noise_sd 0.05: the difference of two 3-seed means has
+  // SE ≈ 0.05·√2/√3 ≈ 0.041, so most evaluations need more.
   EXPECT_GT(more, 5);
+}
+
+// Adaptive seeds on two terrains, stopped and resumed: the incumbent's
+// top-ups are recomputed, never recorded, and give the same decisions.
+TEST(MpiTuneTest, AdaptiveTwoTerrainJobStoppedAndResumedGivesTheSameResult) {
+  const fs::path dir = Fresh("adaptive_resume");
+  std::string job = std::regex_replace(std::string(kSynthetic), std::regex("evaluation_delay_s = 0.004"),
+                                       "evaluation_delay_s = 0.02");
+  job = std::regex_replace(job, std::regex("fresh_seeds = 6"), "fresh_seeds = 6\nterrains = [\"63\", \"25\"]");
+  job += "[search]\nadaptive_seeds_max = 9\nadaptive_difference_se = 0.02\nparallel_candidates = 4\n";
+  ankletune::datasets::WriteFileAtomic(dir / "job.toml", job);
+  ASSERT_EQ(Shell(Tune(dir / "job.toml", dir / "whole", "-j 1 -q"), dir / "whole.log"), 0)
+      << Slurp(dir / "whole.log");
+  const pid_t pid = Spawn(Tune(dir / "job.toml", dir / "stopped", "-j 2"), dir / "stopped.log");
+  ASSERT_TRUE(WaitForRecords(dir / "stopped" / "evaluations", 6));
+  ASSERT_EQ(kill(pid, SIGTERM), 0);
+  EXPECT_EQ(Wait(pid), 75) << Slurp(dir / "stopped.log");
+  ASSERT_EQ(Shell(Tune(dir / "job.toml", dir / "stopped", "-j 2 --resume"), dir / "resumed.log"), 0);
+  EXPECT_EQ(Slurp(dir / "stopped" / "result.json"), Slurp(dir / "whole" / "result.json"));
+  const json resume = json::parse(Slurp(dir / "stopped" / "resume.json"));
+  EXPECT_GT(resume["runs"][0]["reused_evaluations"].get<int>() +
+                resume["runs"][1]["reused_evaluations"].get<int>(), 5);
 }
 
 // A small job on the simulated walker: 32-stride rollouts (the analysis drops

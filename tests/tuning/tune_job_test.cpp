@@ -130,7 +130,7 @@ TEST(TuneJobTest, BadJobsAreRefusedNamingTheKey) {
 
 TEST(TuneJobTest, SyntheticJobFindsTheKnownOptimum) {
   const TuneJob job = ParseTuneJob(kSyntheticJob, "job.toml");
-  const fs::path out = fs::temp_directory_path() / "ankletune_tune_synth";
+  const fs::path out = fs::temp_directory_path() / ("ankletune_tune_synth_" + std::to_string(getpid()));
   fs::remove_all(out);
   TuneRunOptions opt;
   opt.out_dir = out;
@@ -156,7 +156,7 @@ TEST(TuneJobTest, InitialRadiusSetsTheFirstDesignsSpan) {
     text.replace(text.find("evaluations = 40"), 16, "evaluations = 7");
     text += "\n[search]\ninitial_radius = " + std::to_string(radius) + "\n";
     const TuneJob job = ParseTuneJob(text, "job.toml");
-    const fs::path out = fs::temp_directory_path() / "ankletune_tune_radius";
+    const fs::path out = fs::temp_directory_path() / ("ankletune_tune_radius_" + std::to_string(getpid()));
     fs::remove_all(out);
     TuneRunOptions opt;
     opt.out_dir = out;
@@ -213,7 +213,7 @@ start = 0
 regularisation = 0
 )";
   const TuneJob job = ParseTuneJob(text, "job.toml");
-  const fs::path out = fs::temp_directory_path() / "ankletune_tune_fake";
+  const fs::path out = fs::temp_directory_path() / ("ankletune_tune_fake_" + std::to_string(getpid()));
   fs::remove_all(out);
   TuneRunOptions opt;
   opt.out_dir = out;
@@ -266,7 +266,7 @@ start = 15
 // The falling job run to its end in a fresh directory.
 nlohmann::json RunFallingJob(const char* dir_name, bool fall_on_fresh) {
   const TuneJob job = ParseTuneJob(kFallingJob, "falling.toml");
-  const fs::path out = fs::temp_directory_path() / dir_name;
+  const fs::path out = fs::temp_directory_path() / (std::string(dir_name) + "_" + std::to_string(getpid()));
   fs::remove_all(out);
   TuneRunOptions opt;
   opt.out_dir = out;
@@ -322,7 +322,7 @@ lower = -4
 upper = 4
 start = 0
 )", "offset.toml");
-  const fs::path out = fs::temp_directory_path() / "ankletune_tune_offset";
+  const fs::path out = fs::temp_directory_path() / ("ankletune_tune_offset_" + std::to_string(getpid()));
   fs::remove_all(out);
   TuneRunOptions opt;
   opt.out_dir = out;
@@ -346,7 +346,7 @@ start = 0
 TEST(TuneJobTest, KilledJobResumesToTheSameResult) {
   const fs::path bin = fs::path(ANKLETUNE_BINARY_DIR) / "app" / "ankletune";
   if (!fs::exists(bin)) GTEST_SKIP() << "ankletune binary not built at " << bin;
-  const fs::path dir = fs::temp_directory_path() / "ankletune_tune_kill";
+  const fs::path dir = fs::temp_directory_path() / ("ankletune_tune_kill_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   // Slow evaluations so the kill lands mid-job: a larger budget.
