@@ -25,6 +25,7 @@ struct Slot {
   const std::vector<RolloutTask>* tasks = nullptr;   // a submitted batch not yet taken
   size_t taken = 0;                                  // of it, so far (background)
   bool background = false;
+  bool submitted = false;                            // ever (a background client's first batch)
   std::deque<std::pair<size_t, RolloutOutcome>> outcomes;
   bool finished = false;
   std::exception_ptr error;
@@ -41,6 +42,7 @@ class ClientPool final : public RolloutPool {
     std::unique_lock<std::mutex> lock(shared_.mutex);
     slot_.tasks = &tasks;
     slot_.taken = 0;
+    slot_.submitted = true;
     shared_.to_driver.notify_one();
     for (size_t received = 0; received < tasks.size();) {
       shared_.to_clients.wait(lock, [&] { return shared_.aborted || !slot_.outcomes.empty(); });
@@ -118,6 +120,9 @@ void RunOnSharedPool(RolloutPool& pool, const std::vector<std::function<void(Rol
             foreground_running = true;
             if (s.tasks == nullptr) return false;
           }
+          // A background client's first batch is waited for, so the first
+          // merge does not depend on thread start-up order.
+          if (!s.finished && s.background && !s.submitted) return false;
         }
         if (foreground_running) return true;
         for (const Slot& s : slots) {
