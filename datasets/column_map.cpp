@@ -79,14 +79,26 @@ class MapParser {
 
   ColumnChannel Channel(const toml::node& n, const std::string& key, bool angle) const {
     const toml::table& t = Table(n, key);
-    OnlyKeys(t, key, {"column", "unit", "sign", "offset"});
+    OnlyKeys(t, key, {"column", "output", "component", "unit", "sign", "offset"});
     ColumnChannel c;
     const toml::node* col = t.get("column");
-    if (!col) Fail(&n, key + ".column", "missing");
-    c.column = String(*col, key + ".column");
-    const toml::node* unit = t.get("unit");
-    if (!unit) Fail(&n, key + ".unit", angle ? "missing (rad or deg)" : "missing (N.m or Nmm)");
-    c.to_si = angle ? AngleUnit(*unit, key + ".unit") : MomentUnit(*unit, key + ".unit");
+    const toml::node* out = t.get("output");
+    if (col && out) Fail(out, key + ".output", "give either column (CSV) or output (Nexus), not both");
+    if (!col && !out) Fail(&n, key + ".column", "missing (or output, a Nexus Model Output)");
+    if (out) {
+      // The export's unit row gives the unit; an offset would be in a unit
+      // the map does not state.
+      c.output = String(*out, key + ".output");
+      if (const toml::node* k = t.get("component")) c.component = String(*k, key + ".component");
+      if (const toml::node* u = t.get("unit")) Fail(u, key + ".unit", "not with output: the export's unit row gives it");
+      if (const toml::node* o = t.get("offset")) Fail(o, key + ".offset", "not with output");
+    } else {
+      if (const toml::node* k = t.get("component")) Fail(k, key + ".component", "only with output (Nexus)");
+      c.column = String(*col, key + ".column");
+      const toml::node* unit = t.get("unit");
+      if (!unit) Fail(&n, key + ".unit", angle ? "missing (rad or deg)" : "missing (N.m or Nmm)");
+      c.to_si = angle ? AngleUnit(*unit, key + ".unit") : MomentUnit(*unit, key + ".unit");
+    }
     if (const toml::node* s = t.get("sign")) {
       const std::string v = String(*s, key + ".sign");
       // Sessions: angle dorsiflexion-positive, moment plantarflexion-positive.

@@ -28,6 +28,9 @@
 //   [prosthesis.left]               # CSV: ankle channels of one side
 //   ankle_angle = { column = "...", unit = "rad", sign = "plantarflexion_positive", offset = 1.5708 }
 //   ankle_moment = { column = "...", unit = "N.m", sign = "plantarflexion_positive" }
+//   # Nexus: a Model Output and its component instead of a column; the unit
+//   # comes from the export's unit row (deg, N.mm/kg x subject mass, ...)
+//   # ankle_angle = { output = "Pat01:LAnkleAngles", component = "X", sign = "dorsiflexion_positive" }
 //   [events]
 //   source = "recorded"             # recorded (C3D EVENT group) | csv | detect | none
 //   file = "trial_event.csv"        # csv: relative to the recording's folder
@@ -72,9 +75,12 @@ struct AxisMap {
   std::string ToString() const;   // "ml=+x ap=+y vt=+z"
 };
 
-// One numeric CSV column with its unit and sign convention.
+// One numeric CSV column with its unit and sign convention, or (Nexus) one
+// Model Output component, whose unit the export's unit row gives.
 struct ColumnChannel {
   std::string column;
+  std::string output;            // Nexus Model Output ("Pat01:LAnkleAngles"); column empty
+  std::string component = "X";   // its component
   double to_si = 1.0;
   double sign = 1.0;
   double offset = 0.0;  // added to the raw value before scaling

@@ -232,6 +232,36 @@ void FinishSpeed(Session* s, const ImportMap& map, const ImportOptions& options,
   report->speed_m_per_s = s->meta.speed_m_per_s;
 }
 
+const CsvAnkleColumns* AnkleChannels(const Session& s, const ImportMap& map, const ImportOptions& options,
+                                     Side* side, ImportReport* report) {
+  *side = options.ankle_side ? *options.ankle_side : s.meta.subject.prosthetic_side;
+  const int si = *side == Side::kLeft ? 0 : 1;
+  if (map.ankle[si]) return &*map.ankle[si];
+  if (map.ankle[0] || map.ankle[1]) {
+    report->notes.push_back(std::string("no ankle channels for the ") + ToString(*side) + " side");
+  }
+  return nullptr;
+}
+
+void FillAnkle(Session* s, Side side, const std::vector<double>& time_s,
+               const std::vector<double>& angle_raw, const std::vector<double>& moment_raw,
+               const CsvAnkleColumns& a, const std::string& angle_name, const std::string& moment_name,
+               ImportReport* report) {
+  const size_t n = time_s.size();
+  s->prosthesis.time_s = time_s;
+  s->prosthesis.ankle_angle_rad.resize(n);
+  s->prosthesis.ankle_moment_nm.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    s->prosthesis.ankle_angle_rad[i] = a.angle.ToSi(angle_raw[i]);
+    s->prosthesis.ankle_moment_nm[i] = a.moment.ToSi(moment_raw[i]);
+  }
+  s->prosthesis.motor_position_m.assign(n, kNaN);
+  s->prosthesis.tibia_gyro_rad_per_s.assign(n, kNaN);
+  s->meta.subject.prosthetic_side = side;
+  report->notes.push_back(std::string("prosthesis.csv holds the ") + ToString(side) + " ankle (angle " +
+                          angle_name + ", moment " + moment_name + "); motor position and gyro are absent");
+}
+
 void SortEvents(std::vector<GaitEvent>* e) {
   std::stable_sort(e->begin(), e->end(),
                    [](const GaitEvent& a, const GaitEvent& b) { return a.time_s < b.time_s; });

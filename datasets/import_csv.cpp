@@ -137,27 +137,18 @@ Session ImportCsvTable(const CsvTable& t, const ImportMap& map, const std::files
 
   // Ankle channels of one side -> prosthesis log.
   FinishMeta(&s, map, rate, options, FromRecording{}, report);
-  const Side side = options.ankle_side ? *options.ankle_side : s.meta.subject.prosthetic_side;
-  const int si = side == Side::kLeft ? 0 : 1;
-  if (map.ankle[si]) {
-    const CsvAnkleColumns& a = *map.ankle[si];
-    const auto& angle = t.Column(a.angle.column);
-    const auto& moment = t.Column(a.moment.column);
-    s.prosthesis.time_s = time;
-    s.prosthesis.ankle_angle_rad.resize(n);
-    s.prosthesis.ankle_moment_nm.resize(n);
-    for (size_t i = 0; i < n; ++i) {
-      s.prosthesis.ankle_angle_rad[i] = a.angle.ToSi(angle[i]);
-      s.prosthesis.ankle_moment_nm[i] = a.moment.ToSi(moment[i]);
+  Side side;
+  if (const CsvAnkleColumns* a = AnkleChannels(s, map, options, &side, report)) {
+    for (const ColumnChannel* c : {&a->angle, &a->moment}) {
+      if (!c->present()) {
+        throw InputError(map.path + ": prosthesis." + ToString(side) + "." +
+                         (c == &a->angle ? "ankle_angle" : "ankle_moment") + ": output '" + c->output +
+                         "' names a Nexus Model Output, but " + t.path +
+                         " is a CSV table: give column = \"...\" and unit");
+      }
     }
-    s.prosthesis.motor_position_m.assign(n, kNaN);
-    s.prosthesis.tibia_gyro_rad_per_s.assign(n, kNaN);
-    s.meta.subject.prosthetic_side = side;
-    report->notes.push_back(std::string("prosthesis.csv holds the ") + ToString(side) +
-                            " ankle (angle " + a.angle.column + ", moment " + a.moment.column +
-                            "); motor position and gyro are absent");
-  } else if (map.ankle[0] || map.ankle[1]) {
-    report->notes.push_back(std::string("no ankle channels for the ") + ToString(side) + " side");
+    FillAnkle(&s, side, time, t.Column(a->angle.column), t.Column(a->moment.column), *a, a->angle.column,
+              a->moment.column, report);
   }
 
   // Events.

@@ -58,6 +58,20 @@ void FinishSpeed(Session* s, const ImportMap& map, const ImportOptions& options,
                  const RoleMap& roles, bool treadmill, ImportReport* report);
 // Whether the pelvis stays within kOvergroundMinTravel_m (session axes).
 bool IsTreadmill(const MarkerSet& session_markers, const RoleMap& roles);
+// The ankle channels of the map for the analysed side (--ankle-side, else
+// s's prosthetic side: call after FinishMeta), or nullptr (with a note when
+// the map has them for the other side only).
+const CsvAnkleColumns* AnkleChannels(const Session& s, const ImportMap& map, const ImportOptions& options,
+                                     Side* side, ImportReport* report);
+// Ankle channels of one side -> prosthesis.csv (both paths):
+//   angle_rad = a.angle.ToSi(raw), moment_Nm = a.moment.ToSi(raw)
+// (dorsiflexion-positive angle, plantarflexion-positive moment); motor
+// position and gyro NaN, as for a biological ankle (controller "none").
+// `angle_name` / `moment_name` name the sources in the report note.
+void FillAnkle(Session* s, Side side, const std::vector<double>& time_s,
+               const std::vector<double>& angle_raw, const std::vector<double>& moment_raw,
+               const CsvAnkleColumns& a, const std::string& angle_name, const std::string& moment_name,
+               ImportReport* report);
 void SortEvents(std::vector<GaitEvent>* e);
 std::vector<GaitEvent> EventsFromCsv(const std::filesystem::path& path, const ImportMap& map);
 

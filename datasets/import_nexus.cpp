@@ -13,6 +13,17 @@
 // the reaction on the subject is its negative (a plate whose vertical force
 // is negative overall as exported already carries the reaction and is kept,
 // with a note).
+//
+// The ankle of the analysed side (map [prosthesis.<side>] ankle_angle /
+// ankle_moment = { output, component, sign }) comes from the Model Outputs
+// block, in SI by the export's unit row (deg -> rad; N.mm -> N·m; a moment
+// per kg, Plug-in Gait's N.mm/kg, times the subject's mass, which must then
+// be given), then the CSV path's FillAnkle with the map's sign:
+//   angle_rad = sign_a · value_rad,  moment_Nm = sign_m · value_Nm[/kg] · mass_kg
+// Plug-in Gait's AnkleAngles X is dorsiflexion-positive and its AnkleMoment
+// X (internal moment) plantarflexor-positive: sign = "dorsiflexion_positive"
+// and "plantarflexion_positive" keep them as they are.
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -30,6 +41,52 @@ using namespace import_detail;
 std::string StripSubject(const std::string& name) {
   const size_t colon = name.rfind(':');
   return colon == std::string::npos ? name : name.substr(colon + 1);
+}
+
+std::string Joined(const std::vector<std::string>& v) {
+  std::string out;
+  for (const std::string& x : v) out += (out.empty() ? "" : ", ") + x;
+  return out;
+}
+
+// One ankle channel's Model Output component, the channel's factor set from
+// its SI unit. Errors name the map key.
+const std::vector<double>& ModelOutputValues(const NexusModelOutputs& mo, const std::string& path,
+                                            const std::string& key, bool angle, double mass_kg,
+                                            bool mass_given, ColumnChannel* c) {
+  if (c->output.empty()) {
+    throw InputError(key + ": column '" + c->column + "' names a CSV column; for the Nexus export " + path +
+                     " give output = \"<Model Output>\" (and component)");
+  }
+  const NexusModelOutput* o = mo.Find(StripSubject(c->output));
+  if (!o) {
+    std::vector<std::string> names;
+    for (const NexusModelOutput& x : mo.outputs) names.push_back(x.name);
+    throw InputError(key + ".output: '" + c->output + "' is not in the Model Outputs block of " + path +
+                     " (it has: " + Joined(names) + ")");
+  }
+  const auto it = std::find(o->components.begin(), o->components.end(), c->component);
+  if (it == o->components.end()) {
+    throw InputError(key + ".component: '" + c->component + "' is not a component of '" + o->name + "' in " +
+                     path + " (it has: " + Joined(o->components) + ")");
+  }
+  const size_t j = static_cast<size_t>(it - o->components.begin());
+  const std::string& unit = o->units_si[j];
+  if (angle && unit == "rad") {
+    c->to_si = 1.0;
+  } else if (!angle && unit == "N·m") {
+    c->to_si = 1.0;
+  } else if (!angle && unit == "N·m/kg") {
+    if (!mass_given) {
+      throw InputError(key + ": '" + o->name + "' " + c->component + " in " + path +
+                       " is per kg of body mass: give [subject] mass_kg in the map or --mass-kg");
+    }
+    c->to_si = mass_kg;
+  } else {
+    throw InputError(key + ": '" + o->name + "' " + c->component + " in " + path + " is in '" + unit +
+                     "', expected " + (angle ? "an angle (deg or rad)" : "a moment (N.mm, N.m, or per kg)"));
+  }
+  return o->values[j];
 }
 
 }  // namespace
@@ -144,6 +201,23 @@ Session ImportNexus(const NexusExport& file, const std::string& path, const Impo
 
   // 6-8. subject (map and flags only), speed, plausibility.
   FinishMeta(&s, map, traj.rate_hz, options, FromRecording{}, report);
+  Side side;
+  if (const CsvAnkleColumns* a = AnkleChannels(s, map, options, &side, report)) {
+    const std::string key = map.path + ": prosthesis." + ToString(side);
+    if (!file.model_outputs) {
+      throw InputError(key + ": " + path + " has no 'Model Outputs' block for the ankle angle and moment");
+    }
+    const NexusModelOutputs& mo = *file.model_outputs;
+    const bool mass_given = map.mass_given || options.mass_kg.has_value();
+    CsvAnkleColumns in_si = *a;
+    const auto& angle = ModelOutputValues(mo, path, key + ".ankle_angle", true, s.meta.subject.mass_kg,
+                                          mass_given, &in_si.angle);
+    const auto& moment = ModelOutputValues(mo, path, key + ".ankle_moment", false, s.meta.subject.mass_kg,
+                                           mass_given, &in_si.moment);
+    FillAnkle(&s, side, mo.time_s, angle, moment, in_si, a->angle.output + " " + a->angle.component,
+              a->moment.output + " " + a->moment.component, report);
+    s.meta.prosthesis_rate_hz = mo.rate_hz;
+  }
   if (s.meta.notes.empty()) s.meta.notes = "imported from " + std::filesystem::path(path).filename().string();
   FinishSpeed(&s, map, options, kNaN, roles, treadmill, report);
   CheckPlausible(s, path);

@@ -10,6 +10,12 @@
 //     0.5 s to 1000 N at 0.8 s and back to 0 at 1.1 s, at the sample time
 //     t = k / 1000 s; the CoP moves from heel to toe, Cy = 1000 + 200 (t -
 //     0.5) / 0.6 mm, Cx = 100 mm.
+//   - Model Outputs, 100 Hz, frames 1..200: Pat01:LAnkleAngles X =
+//     theta(t) = 10 sin(2 pi t) deg (Plug-in Gait: dorsiflexion positive),
+//     Pat01:LAnkleMoment X = k theta(t) N.mm/kg, k = 50 N.mm/kg per deg
+//     (plantarflexor positive); Y and Z a constant that must not be read.
+//     With 70 kg the session's ankle is theta in rad and 70 k theta / 1000
+//     N·m, a quasi-stiffness of 3.5 N·m/deg.
 // The imported session's speed, contact times, peak and per-frame CoP are
 // checked against the closed form: a frame's force is the mean over its 10
 // samples, its CoP the force-weighted mean, the contact the run of frames
@@ -39,6 +45,13 @@ using ankletune::test::RunAnkletune;
 
 constexpr double kSpeed_m_per_s = 1.2;
 constexpr double kPeak_n = 1000.0;
+constexpr double kMass_kg = 70.0;
+constexpr double kK_Nmm_per_kg_deg = 50.0;
+constexpr double kPi = 3.14159265358979323846;
+
+// The closed form of the model outputs at frame time t.
+double AngleDeg(double t) { return 10.0 * std::sin(2.0 * kPi * t); }
+double MomentNmmPerKg(double t) { return kK_Nmm_per_kg_deg * AngleDeg(t); }
 
 // The closed form of the plate: reaction F(t) in N and CoP AP in m.
 double Load(double t) {
@@ -81,8 +94,21 @@ std::string NexusExport() {
          Row3(-80, y - 100, 950) + Row3(80, y - 100, 950) + Row3(-100, y - 100, 50) +
          Row3(100, 1000, 50) + Row3(-100, y + 100, 50) + Row3(100, 1200, 50) + "\r\n";
   }
+  t += "\r\nModel Outputs\r\n100\r\n,,Pat01:LAnkleAngles,,,Pat01:LAnkleMoment,,\r\n";
+  t += "Frame,Sub Frame,X,Y,Z,X,Y,Z\r\n,,deg,deg,deg,N.mm/kg,N.mm/kg,N.mm/kg\r\n";
+  for (int frame = 1; frame <= 200; ++frame) {
+    const double ts = (frame - 1) / 100.0;
+    t += std::to_string(frame) + ",0" + Row3(AngleDeg(ts), 77.0, 77.0) + Row3(MomentNmmPerKg(ts), 77.0, 77.0) +
+         "\r\n";
+  }
   return t;
 }
+
+// The left (prosthetic) ankle from the Model Outputs, Plug-in Gait's signs.
+const char* const kAnkleMap =
+    "[prosthesis.left]\n"
+    "ankle_angle = { output = \"Pat01:LAnkleAngles\", component = \"X\", sign = \"dorsiflexion_positive\" }\n"
+    "ankle_moment = { output = \"Pat01:LAnkleMoment\", sign = \"plantarflexion_positive\" }\n";
 
 const char* const kNexusMap =
     "[subject]\nmass_kg = 70\nleg_length_m = 0.9\nprosthetic_side = \"left\"\n"
@@ -172,6 +198,73 @@ TEST_F(NexusImportCli, ClosedFormWalkFromAnExportWithACsvExtension) {
   const auto* lhee = s.markers.Find("LHEE");
   ASSERT_NE(lhee, nullptr);
   EXPECT_NEAR(lhee->position_m[150].y - lhee->position_m[50].y, kSpeed_m_per_s, 1e-6);
+}
+
+// The ankle angle and moment of the prosthetic side from Model Outputs:
+// deg -> rad, N.mm/kg x 70 kg -> N·m, read back from prosthesis.csv (4
+// decimals of deg and N·m) against the closed form, and the moment-angle
+// slope equal to k x mass.
+TEST_F(NexusImportCli, AnkleAngleAndMomentFromModelOutputs) {
+  Write("walk.csv", NexusExport());
+  Write("nexus.toml", std::string(kNexusMap) + kAnkleMap);
+  const auto r = Import("walk.csv", "nexus.toml");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto s = ankletune::datasets::ReadSession(dir_ / "session");
+  ASSERT_EQ(s.prosthesis.size(), 200u);
+  EXPECT_EQ(s.meta.subject.prosthetic_side, ankletune::datasets::Side::kLeft);
+  double sxy = 0.0, sxx = 0.0;
+  for (size_t i = 0; i < 200; ++i) {
+    const double t = static_cast<double>(i) / 100.0;
+    EXPECT_NEAR(s.prosthesis.time_s[i], t, 1e-9) << i;
+    EXPECT_NEAR(s.prosthesis.ankle_angle_rad[i], AngleDeg(t) * kPi / 180.0, 1e-6) << i;  // 5e-5 deg
+    EXPECT_NEAR(s.prosthesis.ankle_moment_nm[i], MomentNmmPerKg(t) * 1e-3 * kMass_kg, 6e-5) << i;
+    const double deg = s.prosthesis.ankle_angle_rad[i] * 180.0 / kPi;
+    sxy += deg * s.prosthesis.ankle_moment_nm[i];
+    sxx += deg * deg;
+  }
+  // Least-squares slope through the origin of the imported curve.
+  EXPECT_NEAR(sxy / sxx, kK_Nmm_per_kg_deg * 1e-3 * kMass_kg, 1e-4);  // 3.5 N·m/deg
+}
+
+// The map's sign and unit rules, and errors naming the map key.
+TEST_F(NexusImportCli, AnkleSignsAndMissingOutputsNameTheMapKey) {
+  Write("walk.csv", NexusExport());
+  // The angle declared plantarflexion-positive: stored negated.
+  std::string flipped = std::string(kNexusMap) + kAnkleMap;
+  flipped.replace(flipped.find("\"dorsiflexion_positive\""), 23, "\"plantarflexion_positive\"");
+  Write("flipped.toml", flipped);
+  ASSERT_EQ(Import("walk.csv", "flipped.toml").exit_code, 0);
+  const auto s = ankletune::datasets::ReadSession(dir_ / "session");
+  ASSERT_EQ(s.prosthesis.size(), 200u);
+  EXPECT_NEAR(s.prosthesis.ankle_angle_rad[25], -10.0 * kPi / 180.0, 1e-6);  // t = 0.25 s
+  EXPECT_NEAR(s.prosthesis.ankle_moment_nm[25], 500.0 * 1e-3 * kMass_kg, 6e-5);
+  fs::remove_all(dir_ / "session");
+
+  const auto refused = [&](const std::string& map, const std::string& expected) {
+    Write("bad.toml", map);
+    const auto r = Import("walk.csv", "bad.toml");
+    EXPECT_NE(r.exit_code, 0) << map;
+    EXPECT_NE(r.output.find(expected), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(dir_ / "session")) << "nothing written on bad input";
+  };
+  std::string missing = std::string(kNexusMap) + kAnkleMap;
+  missing.replace(missing.find("LAnkleMoment"), 12, "LAnkleMomnt");
+  refused(missing, "prosthesis.left.ankle_moment.output: 'Pat01:LAnkleMomnt' is not in the Model Outputs "
+                   "block");
+  std::string component = std::string(kNexusMap) + kAnkleMap;
+  component.replace(component.find("component = \"X\""), 15, "component = \"W\"");
+  refused(component, "prosthesis.left.ankle_angle.component: 'W' is not a component of 'LAnkleAngles'");
+  // A per-kg moment without a given mass.
+  std::string no_mass = std::string(kNexusMap) + kAnkleMap;
+  no_mass.replace(no_mass.find("mass_kg = 70\n"), 13, "");
+  refused(no_mass, "prosthesis.left.ankle_moment: 'LAnkleMoment' X in ");
+  // A CSV column in a Nexus import, a unit given with output.
+  std::string column = std::string(kNexusMap) + kAnkleMap;
+  column.replace(column.find("output = \"Pat01:LAnkleMoment\""), 29, "column = \"m\", unit = \"Nmm\"");
+  refused(column, "prosthesis.left.ankle_moment: column 'm' names a CSV column");
+  std::string unit = std::string(kNexusMap) + kAnkleMap;
+  unit.replace(unit.find("component = \"X\""), 15, "unit = \"deg\"");
+  refused(unit, "prosthesis.left.ankle_angle.unit: not with output");
 }
 
 TEST_F(NexusImportCli, FormatNexusReadsAnyExtensionAndErrorsNameLineAndColumn) {
