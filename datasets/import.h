@@ -112,7 +112,9 @@ Session ImportCsvTable(const CsvTable& table, const ImportMap& map,
                        const std::filesystem::path& data_dir, ImportReport* report = nullptr,
                        const ImportOptions& options = {});
 // A Vicon Nexus CSV export (datasets/nexus_csv.h) read from `path`: markers
-// from Trajectories, plates from Devices (see import_nexus.cpp).
+// from Trajectories, plates from Devices, the analysed side's ankle angle
+// and moment from Model Outputs when the map names them (see
+// import_nexus.cpp).
 Session ImportNexus(const NexusExport& file, const std::string& path, const ImportMap& map,
                     ImportReport* report = nullptr, const ImportOptions& options = {});
 // Dispatches on map.format, else on the file extension (.c3d / .csv); a

@@ -26,6 +26,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "datasets/import.h"
 #include "datasets/import_detail.h"
@@ -214,8 +215,28 @@ Session ImportNexus(const NexusExport& file, const std::string& path, const Impo
                                           mass_given, &in_si.angle);
     const auto& moment = ModelOutputValues(mo, path, key + ".ankle_moment", false, s.meta.subject.mass_kg,
                                            mass_given, &in_si.moment);
-    FillAnkle(&s, side, mo.time_s, angle, moment, in_si, a->angle.output + " " + a->angle.component,
+    // prosthesis.csv needs both values in every row: frames with a gap in
+    // either (Plug-in Gait leaves the trial's ends empty) are left out and
+    // counted; its time column keeps the others' times.
+    std::vector<double> kept_t, kept_angle, kept_moment;
+    for (size_t i = 0; i < mo.time_s.size(); ++i) {
+      if (std::isnan(angle[i]) || std::isnan(moment[i])) continue;
+      kept_t.push_back(mo.time_s[i]);
+      kept_angle.push_back(angle[i]);
+      kept_moment.push_back(moment[i]);
+    }
+    if (kept_t.size() < 2) {
+      throw InputError(key + ": '" + a->angle.output + "' / '" + a->moment.output + "' in " + path + ": " +
+                       std::to_string(kept_t.size()) + " frames with both values, expected at least 2");
+    }
+    if (kept_t.size() < mo.time_s.size()) {
+      report->notes.push_back("ankle: " + std::to_string(mo.time_s.size() - kept_t.size()) + " of " +
+                              std::to_string(mo.time_s.size()) +
+                              " Model Outputs frames have a gap in the angle or moment: left out of prosthesis.csv");
+    }
+    FillAnkle(&s, side, kept_t, kept_angle, kept_moment, in_si, a->angle.output + " " + a->angle.component,
               a->moment.output + " " + a->moment.component, report);
+    ReportTimeGaps(kept_t, path + " Model Outputs", report);
     s.meta.prosthesis_rate_hz = mo.rate_hz;
   }
   if (s.meta.notes.empty()) s.meta.notes = "imported from " + std::filesystem::path(path).filename().string();

@@ -13,7 +13,8 @@
 //   - Model Outputs, 100 Hz, frames 1..200: Pat01:LAnkleAngles X =
 //     theta(t) = 10 sin(2 pi t) deg (Plug-in Gait: dorsiflexion positive),
 //     Pat01:LAnkleMoment X = k theta(t) N.mm/kg, k = 50 N.mm/kg per deg
-//     (plantarflexor positive); Y and Z a constant that must not be read.
+//     (plantarflexor positive); Y and Z a constant that must not be read;
+//     no angle in frames 1-2 and no moment in frame 200 (gaps: left out).
 //     With 70 kg the session's ankle is theta in rad and 70 k theta / 1000
 //     N·m, a quasi-stiffness of 3.5 N·m/deg.
 // The imported session's speed, contact times, peak and per-frame CoP are
@@ -98,8 +99,11 @@ std::string NexusExport() {
   t += "Frame,Sub Frame,X,Y,Z,X,Y,Z\r\n,,deg,deg,deg,N.mm/kg,N.mm/kg,N.mm/kg\r\n";
   for (int frame = 1; frame <= 200; ++frame) {
     const double ts = (frame - 1) / 100.0;
-    t += std::to_string(frame) + ",0" + Row3(AngleDeg(ts), 77.0, 77.0) + Row3(MomentNmmPerKg(ts), 77.0, 77.0) +
-         "\r\n";
+    // Frames 1-2 without an angle, 200 without a moment: the gaps Plug-in
+    // Gait leaves at a trial's ends.
+    const std::string angle = frame <= 2 ? ",,77.000000,77.000000" : Row3(AngleDeg(ts), 77.0, 77.0);
+    const std::string moment = frame == 200 ? ",,77.000000,77.000000" : Row3(MomentNmmPerKg(ts), 77.0, 77.0);
+    t += std::to_string(frame) + ",0" + angle + moment + "\r\n";
   }
   return t;
 }
@@ -210,11 +214,19 @@ TEST_F(NexusImportCli, AnkleAngleAndMomentFromModelOutputs) {
   const auto r = Import("walk.csv", "nexus.toml");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto s = ankletune::datasets::ReadSession(dir_ / "session");
-  ASSERT_EQ(s.prosthesis.size(), 200u);
+  ASSERT_EQ(s.prosthesis.size(), 197u);  // frames 3..199
+  std::ifstream rj(dir_ / "report.json");
+  const auto report = nlohmann::json::parse(rj, nullptr, false);
+  ASSERT_FALSE(report.is_discarded());
+  bool gap_note = false;
+  for (const auto& n : report["notes"]) {
+    gap_note |= n.get<std::string>().find("ankle: 3 of 200 Model Outputs frames have a gap") == 0;
+  }
+  EXPECT_TRUE(gap_note) << report["notes"].dump();
   EXPECT_EQ(s.meta.subject.prosthetic_side, ankletune::datasets::Side::kLeft);
   double sxy = 0.0, sxx = 0.0;
-  for (size_t i = 0; i < 200; ++i) {
-    const double t = static_cast<double>(i) / 100.0;
+  for (size_t i = 0; i < 197; ++i) {
+    const double t = static_cast<double>(i + 2) / 100.0;
     EXPECT_NEAR(s.prosthesis.time_s[i], t, 1e-9) << i;
     EXPECT_NEAR(s.prosthesis.ankle_angle_rad[i], AngleDeg(t) * kPi / 180.0, 1e-6) << i;  // 5e-5 deg
     EXPECT_NEAR(s.prosthesis.ankle_moment_nm[i], MomentNmmPerKg(t) * 1e-3 * kMass_kg, 6e-5) << i;
@@ -235,9 +247,10 @@ TEST_F(NexusImportCli, AnkleSignsAndMissingOutputsNameTheMapKey) {
   Write("flipped.toml", flipped);
   ASSERT_EQ(Import("walk.csv", "flipped.toml").exit_code, 0);
   const auto s = ankletune::datasets::ReadSession(dir_ / "session");
-  ASSERT_EQ(s.prosthesis.size(), 200u);
-  EXPECT_NEAR(s.prosthesis.ankle_angle_rad[25], -10.0 * kPi / 180.0, 1e-6);  // t = 0.25 s
-  EXPECT_NEAR(s.prosthesis.ankle_moment_nm[25], 500.0 * 1e-3 * kMass_kg, 6e-5);
+  ASSERT_EQ(s.prosthesis.size(), 197u);
+  EXPECT_NEAR(s.prosthesis.time_s[23], 0.25, 1e-9);
+  EXPECT_NEAR(s.prosthesis.ankle_angle_rad[23], -10.0 * kPi / 180.0, 1e-6);  // t = 0.25 s
+  EXPECT_NEAR(s.prosthesis.ankle_moment_nm[23], 500.0 * 1e-3 * kMass_kg, 6e-5);
   fs::remove_all(dir_ / "session");
 
   const auto refused = [&](const std::string& map, const std::string& expected) {
@@ -300,13 +313,14 @@ TEST_F(NexusImportCli, FlatCsvStillTakesTheCsvPath) {
     csv += b;
   }
   Write("flat.csv", csv);
-  Write("flat.toml",
+  const std::string flat_map =
         "[subject]\nmass_kg = 70\nleg_length_m = 0.9\nprosthetic_side = \"left\"\n"
         "[axes]\nml = \"+x\"\nap = \"+y\"\nvt = \"+z\"\n[csv]\ntime_column = \"t\"\n"
         "[markers.LASI]\nx = \"LASI_x\"\ny = \"LASI_y\"\nz = \"LASI_z\"\nunit = \"m\"\n"
         "[markers.LHEE]\nx = \"LHEE_x\"\ny = \"LHEE_y\"\nz = \"LHEE_z\"\nunit = \"m\"\n"
         "[markers.LTOE]\nx = \"LTOE_x\"\ny = \"LTOE_y\"\nz = \"LTOE_z\"\nunit = \"m\"\n"
-        "[events]\nsource = \"detect\"\n");
+        "[events]\nsource = \"detect\"\n";
+  Write("flat.toml", flat_map);
   const auto r = Import("flat.csv", "flat.toml");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto s = ankletune::datasets::ReadSession(dir_ / "session");
@@ -314,6 +328,20 @@ TEST_F(NexusImportCli, FlatCsvStillTakesTheCsvPath) {
   ASSERT_NE(lasi, nullptr);
   EXPECT_NEAR(lasi->position_m[100].y, kSpeed_m_per_s * 1.0, 1e-6);
   EXPECT_NEAR(s.meta.speed_m_per_s, kSpeed_m_per_s, 1e-6);
+  fs::remove_all(dir_ / "session");
+
+  // A Nexus Model Output named in a CSV table's map: refused naming the key.
+  Write("output.toml", flat_map +
+                           "[prosthesis.left]\n"
+                           "ankle_angle = { output = \"LAnkleAngles\", sign = \"dorsiflexion_positive\" }\n"
+                           "ankle_moment = { column = \"LASI_x\", unit = \"N.m\", sign = \"plantarflexion_positive\" }\n");
+  const auto bad = Import("flat.csv", "output.toml");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.output.find("output.toml: prosthesis.left.ankle_angle: output 'LAnkleAngles' names a Nexus "
+                            "Model Output, but "),
+            std::string::npos)
+      << bad.output;
+  EXPECT_FALSE(fs::exists(dir_ / "session"));
 }
 
 }  // namespace
