@@ -238,6 +238,36 @@ TEST_F(NexusImportCli, AnkleAngleAndMomentFromModelOutputs) {
   EXPECT_NEAR(sxy / sxx, kK_Nmm_per_kg_deg * 1e-3 * kMass_kg, 1e-4);  // 3.5 N·m/deg
 }
 
+// `ankletune analyze` on the imported session: one left stance from 0.70 s
+// to 1.40 s (events from a CSV); its controlled-dorsiflexion phase runs from
+// the plantarflexion peak (theta minimum, t = 0.75 s, 7.14 % of stance) to
+// the dorsiflexion peak (t = 1.25 s, 78.57 %), where M = 3.5 N·m/deg x theta
+// exactly, so the quasi-stiffness is the closed-form slope (tolerance: the
+// 4 decimals of prosthesis.csv, ~1e-5 N·m/deg).
+TEST_F(NexusImportCli, AnalyzeGivesTheClosedFormQuasiStiffness) {
+  Write("walk.csv", NexusExport());
+  Write("ev.csv", "lhs,lto\n0.70,1.40\n");
+  std::string map = std::string(kNexusMap) + kAnkleMap;
+  map.replace(map.find("source = \"detect\"\n"), 18,
+              "source = \"csv\"\nfile = \"ev.csv\"\nleft_foot_strike = \"lhs\"\nleft_toe_off = \"lto\"\n");
+  Write("nexus.toml", map);
+  const auto r = Import("walk.csv", "nexus.toml");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto a = RunAnkletune("analyze '" + (dir_ / "session").string() + "' --out '" +
+                              (dir_ / "analysis").string() + "' --events recorded --no-stability --bootstrap 10");
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  std::ifstream aj(dir_ / "analysis" / "analysis.json");
+  const auto analysis = nlohmann::json::parse(aj, nullptr, false);
+  ASSERT_FALSE(analysis.is_discarded());
+  const auto& cd = analysis["controlled_dorsiflexion"];
+  ASSERT_TRUE(cd["computed"].get<bool>()) << cd.dump();
+  EXPECT_EQ(cd["side"], "left");
+  EXPECT_EQ(cd["n_stances"].get<int>(), 1);
+  EXPECT_NEAR(cd["median_nm_per_deg"].get<double>(), kK_Nmm_per_kg_deg * 1e-3 * kMass_kg, 1e-4);
+  EXPECT_NEAR(cd["phase_start_pct_of_stance"].get<double>(), 100.0 * 0.05 / 0.70, 1e-6);
+  EXPECT_NEAR(cd["phase_end_pct_of_stance"].get<double>(), 100.0 * 0.55 / 0.70, 1e-6);
+}
+
 // The map's sign and unit rules, and errors naming the map key.
 TEST_F(NexusImportCli, AnkleSignsAndMissingOutputsNameTheMapKey) {
   Write("walk.csv", NexusExport());
