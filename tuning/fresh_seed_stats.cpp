@@ -1,5 +1,7 @@
 #include "tuning/fresh_seed_stats.h"
 
+#include "tuning/tuning_seeds.h"
+
 #include <boost/math/distributions/students_t.hpp>
 #include <nlohmann/json.hpp>
 
@@ -72,13 +74,9 @@ std::vector<uint64_t> DrawFreshSeeds(uint64_t key, int count) {
   std::set<uint64_t> seen;
   uint64_t state = key;
   while (static_cast<int>(out.size()) < count) {
-    // SplitMix64 (Steele, Lea & Flood 2014).
-    uint64_t z = (state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    z ^= z >> 31;
-    z >>= 1;   // sim seeds stay within int64 for every consumer
-    if (z >= 1000 && z < 1000 + (1ull << 20)) continue;
+    // Halved so that sim seeds stay within int64 for every consumer.
+    const uint64_t z = SplitMix64Next(state) >> 1;
+    if (z >= kTuningSeedLow && z < kTuningSeedLow + kTuningSeedSpan) continue;
     if (seen.insert(z).second) out.push_back(z);
   }
   return out;

@@ -19,6 +19,15 @@ namespace ankletune::tuning {
 inline constexpr uint64_t kTuningSeedLow = 1000;
 inline constexpr uint64_t kTuningSeedSpan = 1ull << 20;
 
+// One step of SplitMix64 (Steele, Lea & Flood 2014): advances `state` by the
+// golden-ratio increment and returns its mixed value.
+inline uint64_t SplitMix64Next(uint64_t& state) {
+  uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+
 // Seeds `first` … `first + count − 1` of the key's list.
 std::vector<uint64_t> DrawTuningSeeds(uint64_t key, int count, int first = 0);
 
