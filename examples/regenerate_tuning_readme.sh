@@ -69,49 +69,57 @@ EOF
 fi
 
 if [ "$what" = tuning ] || [ "$what" = both ]; then
-  # A new directory each time: evaluations of an earlier walker must not be resumed.
-  run=$(mktemp -d "$out/tune_simulated.XXXXXX")
-  start=$(date +%s)
-  "$bin" tune examples/tune_simulated.toml --out "$run" -j 2 > "$run.txt"
-  seconds=$(( $(date +%s) - start ))
+  # A new directory each time: evaluations of an earlier walker must not be
+  # resumed. REUSE=1 rewrites the text from the newest finished run in OUT.
+  last=$(ls -td "$out"/tune_simulated.*/ 2>/dev/null | head -1)
+  if [ -n "${REUSE:-}" ] && [ -n "$last" ] && [ -f "$last/result.json" ] && [ -f "${last%/}.seconds" ]; then
+    run=${last%/}
+    seconds=$(cat "$run.seconds")
+  else
+    run=$(mktemp -d "$out/tune_simulated.XXXXXX")
+    start=$(date +%s)
+    "$bin" tune examples/tune_simulated.toml --out "$run" -j 2 > "$run.txt"
+    seconds=$(( $(date +%s) - start ))
+    echo "$seconds" > "$run.seconds"
+  fi
   /usr/bin/python3 - "$run/result.json" "$seconds" "$out/sim-tuning.md" <<'EOF'
 import json, sys
 path, seconds, dest = sys.argv[1:4]
 r = json.load(open(path))
-lines = ["`ankletune tune examples/tune_simulated.toml -j 2` (%s s on this machine; fresh" % seconds,
-         "seeds %s drawn from the job key %s; costs on them, lower is more" % (
+stats0 = next(iter(r["runs"][0]["fresh_seed_statistics"].values()))
+n_fresh = stats0["cost"]["tuned"]["n"]
+lines = ["`ankletune tune examples/tune_simulated.toml -j 2` (%s s on this machine; %d fresh" % (seconds, n_fresh),
+         "seeds %s drawn from the job key %s; cost on them as mean ± standard error," % (
              ", ".join(str(s) for s in r["runs"][0]["fresh_seeds"]), r["fresh_seed_key"]),
-         "stable, TC 3 by construction):", "",
+         "lower is more stable, each seed against the tuning seeds' TC; differences:",
+         "%s):" % stats0["test"], "",
          "| terrain | tuned K_d / K / B_d | tuned | TC | AC10 | AC15 | AC20 |",
          "|---|---|---:|---:|---:|---:|---:|"]
-margins = []
+keys = ("tuned", "tc", "ac10", "ac15", "ac20")
+sentences = []
 for run in r["runs"]:
-    o, c = run["optimum"], run["cost"]
+    o = run["optimum"]
     terrain = " + ".join("%s kN/m" % t for t in run["terrains"])
-    lines.append("| %s | %.2f / %.3f / %.3g | %.3f | %.3f | %.3f | %.3f | %.3f |" % (
-        terrain, o["K_d_nm_per_deg"], o["K"], o["B_d_nms_per_deg"], c["tuned"], c["tc"],
-        c["ac10"], c["ac15"], c["ac20"]))
-    best = min(("tc", "ac10", "ac15", "ac20"), key=lambda k: c[k])
-    margins.append((terrain, c[best] - c["tuned"], best.upper(),
-                    run.get("tuned_falls_on_fresh_seeds", 0)))
+    for name, st in run["fresh_seed_statistics"].items():
+        c = st["cost"]
+        lines.append("| %s | %.2f / %.3f / %.3g | %s |" % (
+            "%s kN/m" % name, o["K_d_nm_per_deg"], o["K"], o["B_d_nms_per_deg"],
+            " | ".join("%.3f ± %.3f" % (c[k]["mean"], c[k]["se"]) for k in keys)))
+        falls = run.get("tuned_falls_on_fresh_seeds", 0)
+        sentences.append("%s kN/m: the tuned set %s%s" % (
+            name, "; ".join(st["summary"]), ", %d falls on fresh seeds" % falls if falls else ""))
 lines.append("")
-lines.append("Tuned minus the best reference: " + "; ".join(
-    "%s %+.3f against %s%s" % (t, -m, b, ", %d falls on fresh seeds" % f if f else "")
-    for t, m, b, f in margins) + ".")
+lines += ["- " + x + "." for x in sentences]
 open(dest, "w", encoding="utf-8").write("\n".join(lines) + "\n")
 # README.md's "Known limits": the outcome in one sentence.
 outcome = []
 for run in r["runs"]:
-    o, c = run["optimum"], run["cost"]
-    best = min(("tc", "ac10", "ac15", "ac20"), key=lambda k: c[k])
-    d = c["tuned"] - c[best]
-    outcome.append("on %s the tuned set (K_d %.2f N·m/deg, K %.3f, B_d %.3g N·m·s/deg) %s %s, the "
-                   "best of the TC and the paper's AC10, AC15 and AC20, by %.3f (cost %.3f against %.3f)" % (
-                       " + ".join("%s kN/m" % t for t in run["terrains"]), o["K_d_nm_per_deg"], o["K"],
-                       o["B_d_nms_per_deg"], "beats" if d < 0 else "loses to", best.upper(), abs(d),
-                       c["tuned"], c[best]))
+    o = run["optimum"]
+    for name, st in run["fresh_seed_statistics"].items():
+        outcome.append("on %s kN/m the tuned set (K_d %.2f N·m/deg, K %.3f, B_d %.3g N·m·s/deg) %s" % (
+            name, o["K_d_nm_per_deg"], o["K"], o["B_d_nms_per_deg"], ", ".join(st["summary"])))
 import textwrap
-text = "Fresh seeds %s: %s." % (", ".join(str(x) for x in r["runs"][0]["fresh_seeds"]), "; ".join(outcome))
+text = "On %d fresh seeds (paired t-test, two-sided): %s." % (n_fresh, "; ".join(outcome))
 open(dest.replace("sim-tuning", "tuning-outcome"), "w", encoding="utf-8").write(
     "\n".join(textwrap.wrap(text, 76, break_on_hyphens=False, break_long_words=False)) + "\n")
 EOF
