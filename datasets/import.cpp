@@ -114,6 +114,21 @@ void MarkersToSession(const MarkerSet& lab, const AxisMap& axes, MarkerSet* out)
   }
 }
 
+AxisMap SessionMarkers(const MarkerSet& lab, const RoleMap& roles, const ImportMap& map,
+                       SignedAxis vertical, Session* s, ImportReport* report) {
+  AxisMap axes;
+  if (map.axes) {
+    axes = *map.axes;
+  } else {
+    axes = DetectAxes(lab, roles, vertical, &report->axes_reason);
+    report->axes_detected = true;
+  }
+  report->axes = axes.ToString();
+  MarkersToSession(lab, axes, &s->markers);
+  s->meta.marker_map = roles;
+  return axes;
+}
+
 namespace {
 
 void Assume(Session* s, ImportReport* report, const std::string& key, const std::string& value,

@@ -51,16 +51,7 @@ Session ImportC3d(const c3d::File& file, const ImportMap& map, ImportReport* rep
   if (const c3d::Parameter* ys = file.Find("POINT", "Y_SCREEN"); ys && !ys->strings.empty()) {
     vertical = ParseSignedAxis(ys->strings[0], file.path + ": parameter POINT:Y_SCREEN");
   }
-  AxisMap axes;
-  if (map.axes) {
-    axes = *map.axes;
-  } else {
-    axes = DetectAxes(lab, roles, vertical, &report->axes_reason);
-    report->axes_detected = true;
-  }
-  report->axes = axes.ToString();
-  MarkersToSession(lab, axes, &s.markers);
-  s.meta.marker_map = roles;
+  const AxisMap axes = SessionMarkers(lab, roles, map, vertical, &s, report);
   const bool treadmill = IsTreadmill(s.markers, roles);
 
   // 3-4. plates -> CoP per foot.

@@ -52,16 +52,7 @@ Session ImportCsvTable(const CsvTable& t, const ImportMap& map, const std::files
     if (!roles.count(role)) report->missing_roles.push_back(role);
   }
   report->markers = roles;
-  AxisMap axes;
-  if (map.axes) {
-    axes = *map.axes;
-  } else {
-    axes = DetectAxes(lab, roles, SignedAxis{2, 1.0}, &report->axes_reason);
-    report->axes_detected = true;
-  }
-  report->axes = axes.ToString();
-  MarkersToSession(lab, axes, &s.markers);
-  s.meta.marker_map = roles;
+  const AxisMap axes = SessionMarkers(lab, roles, map, SignedAxis{2, 1.0}, &s, report);
 
   // CoP per foot.
   FootCop* feet[2] = {&s.cop.left, &s.cop.right};

@@ -41,6 +41,11 @@ RoleMap FindRoles(const ImportMap& map, const std::function<bool(const std::stri
                   const std::string& file, const std::string& where, ImportReport* report);
 // Lab-frame markers converted to session axes.
 void MarkersToSession(const MarkerSet& lab, const AxisMap& axes, MarkerSet* out);
+// Step 2 of import.h: the map's axes, else those DetectAxes finds with
+// `vertical` as the lab's up axis (recorded in the report); the markers in
+// session axes and the role map go into s. Returns the axes used.
+AxisMap SessionMarkers(const MarkerSet& lab, const RoleMap& roles, const ImportMap& map,
+                       SignedAxis vertical, Session* s, ImportReport* report);
 // Step 3-4 of import.h: plate contacts -> CoP per foot (C3D).
 void BuildCop(const std::vector<std::vector<Vec3>>& cop, const std::vector<std::vector<double>>& fz,
               const std::vector<PlateFoot>& fixed, const MarkerSet& m, const RoleMap& roles,

@@ -119,16 +119,7 @@ Session ImportNexus(const NexusExport& file, const std::string& path, const Impo
   }
 
   // 2. axes (Nexus' lab frame has +z up).
-  AxisMap axes;
-  if (map.axes) {
-    axes = *map.axes;
-  } else {
-    axes = DetectAxes(lab, roles, SignedAxis{2, 1.0}, &report->axes_reason);
-    report->axes_detected = true;
-  }
-  report->axes = axes.ToString();
-  MarkersToSession(lab, axes, &s.markers);
-  s.meta.marker_map = roles;
+  const AxisMap axes = SessionMarkers(lab, roles, map, SignedAxis{2, 1.0}, &s, report);
   const bool treadmill = IsTreadmill(s.markers, roles);
 
   // 3-4. Devices plates at the camera rate -> CoP per foot.

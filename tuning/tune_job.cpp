@@ -334,6 +334,17 @@ json HistoryJson(const TrustRegionResult& r, const ParameterSpace& space) {
   return h;
 }
 
+// What the search itself reports, the same for every source.
+void AddSearchOutcome(const TrustRegionResult& r, const ParameterSpace& space, json* run) {
+  (*run)["ipopt_status"] = r.ipopt_status;
+  (*run)["ipopt_converged"] = r.ipopt_converged;
+  (*run)["converged"] = r.converged;
+  (*run)["stop_reason"] = r.stop_reason;
+  (*run)["evaluations"] = r.evaluations.size();
+  (*run)["reused_evaluations"] = r.reused_evaluations;
+  (*run)["history"] = HistoryJson(r, space);
+}
+
 json OptimumJson(const ParameterSpace& space, const std::vector<double>& x) {
   json j;
   for (size_t i = 0; i < space.names.size(); ++i) j[space.names[i]] = x[i];
@@ -524,13 +535,7 @@ json RunRolloutJob(const TuneJob& job, const TuneRunOptions& opt, RolloutPool& j
       // terrains): a set that makes the walker fall is not exported.
       run["tuned_falls_on_fresh_seeds"] = tuned_falls;
       run["tuning_seeds"] = seeds;
-      run["ipopt_status"] = r.ipopt_status;
-      run["ipopt_converged"] = r.ipopt_converged;
-      run["converged"] = r.converged;
-      run["stop_reason"] = r.stop_reason;
-      run["evaluations"] = r.evaluations.size();
-      run["reused_evaluations"] = r.reused_evaluations;
-      run["history"] = HistoryJson(r, space);
+      AddSearchOutcome(r, space, &run);
       return run;
     });
   };
@@ -621,13 +626,7 @@ json RunSyntheticJob(const TuneJob& job, const TuneRunOptions& opt, RolloutPool&
     run["fresh_seeds"] = fresh;
     run["tuning_seeds"] = seeds;
     run["fresh_seed_statistics"][terrain] = FreshSeedStatisticsJson(per_seed);
-    run["ipopt_status"] = r.ipopt_status;
-    run["ipopt_converged"] = r.ipopt_converged;
-    run["converged"] = r.converged;
-    run["stop_reason"] = r.stop_reason;
-    run["evaluations"] = r.evaluations.size();
-    run["reused_evaluations"] = r.reused_evaluations;
-    run["history"] = HistoryJson(r, space);
+    AddSearchOutcome(r, space, &run);
     return run;
   };
   std::vector<json> runs(terrains.size());
