@@ -85,13 +85,45 @@ struct SubProblem {
   bool ok = false;
 };
 
+// The final answer's model may add the cubic terms when the evaluations
+// can pay for them: at least this many points per coefficient (the fit is
+// not an interpolation) and this many rollouts (each seed of an evaluation
+// one) per coefficient (its noise averaged). Below that the cubic fits the
+// noise: with 20 evaluations and 20 coefficients (three variables) the
+// median regret on bowl3 under smooth noise rose 0.0017 → 0.0053 and one
+// answer on cliff3 fell (BENCHMARKS.md).
+constexpr double kCubicPointsPerCoefficient = 1.5;
+constexpr double kCubicRolloutsPerCoefficient = 5.0;
+
+// `cubic_allowed`: the objective's model is the quadratic or, when the
+// evaluations pay for it and Schwarz's criterion prefers it, the cubic. A
+// quadratic fitted over the geometry points' spread to a curved valley puts
+// its minimiser off the valley floor by about the curvature times that
+// spread squared (valley2: u1 0.47-0.48 against 0.45), a bias that more
+// evaluations do not remove; the cubic term d1 d0² models it.
 SubProblem FitModels(const ParameterSpace& space, const std::vector<Evaluation>& evals,
                      const std::vector<MetricConstraint>& constraints, const Vec& center,
-                     double radius) {
+                     double radius, bool cubic_allowed = false) {
   SubProblem sp;
   Vec values;
   std::vector<Vec> pts = UnitPoints(space, evals, &values);
   sp.ok = sp.objective.Fit(pts, values, center, radius);
+  if (sp.ok && cubic_allowed) {
+    const int n = static_cast<int>(center.size());
+    const double coefficients =
+        QuadraticModel::CoefficientCount(n) + QuadraticModel::CubicTermCount(n);
+    size_t rollouts = 0;
+    for (const auto& e : evals) {
+      if (e.ok && !e.infeasible) rollouts += e.seeds.size();
+    }
+    QuadraticModel cubic;
+    if (pts.size() >= kCubicPointsPerCoefficient * coefficients &&
+        rollouts >= kCubicRolloutsPerCoefficient * coefficients &&
+        cubic.Fit(pts, values, center, radius, 1e-8, true) &&
+        cubic.information_criterion() < sp.objective.information_criterion()) {
+      sp.objective = cubic;
+    }
+  }
   for (const auto& c : constraints) {
     QuadraticModel m;
     pts = UnitPoints(space, evals, &values, c.metric);
@@ -448,7 +480,8 @@ TrustRegionResult MinimizeNoisyCost(const ParameterSpace& space, const CostFunct
     }
   }
   const SubProblem final_sp = FitModels(space, result.evaluations, constraints, center,
-                                        std::max(radius, options.min_radius));
+                                        std::max(radius, options.min_radius),
+                                        /*cubic_allowed=*/true);
   if (final_sp.ok) {
     const SmoothNlpResult nlp =
         SolveSubProblem(final_sp, constraints, center, seen_lo, seen_hi, infeasible);

@@ -70,6 +70,26 @@ TEST(SearchRegressionTest, MedianRegretAt40RolloutsHoldsItsRecord) {
   }
 }
 
+// The curved valley under smooth noise at 80 rollouts as the bench spends
+// them (4 seeds × 20 evaluations, streams 0-6): the final answer's model
+// takes the cubic terms there, which remove the quadratic's offset from the
+// valley floor (u1 0.47-0.48 against 0.45). Recorded: the median of this
+// search over the 7 streams. Measured against it, the search whose final
+// model is always quadratic gives 0.005144 (2.7× the record): it fails here.
+constexpr double kRecordedValleySmooth80 = 0.001885;
+
+TEST(SearchRegressionTest, CurvedValleyUnderSmoothNoiseAt80RolloutsHoldsItsRecord) {
+  for (const SyntheticProblem& p : WalkerShapedProblems()) {
+    if (p.name != "valley2") continue;
+    SyntheticNoiseOptions noise;
+    noise.correlation = 0.2;
+    int falls = 0;
+    const double median = Median(RunStreams(p, noise, 80, 4, &falls));
+    EXPECT_LE(median, kAllowedGrowth * kRecordedValleySmooth80) << "median regret " << median;
+    EXPECT_EQ(falls, 0);
+  }
+}
+
 // Smooth noise (correlated over 0.2 of the range, as a simulator's common
 // random numbers make it) at 80 rollouts as the bench spends them (4 seeds ×
 // 20 evaluations) on the problem with the fall cliff: the returned point
