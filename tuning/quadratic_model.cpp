@@ -41,12 +41,14 @@ Eigen::VectorXd Basis(const std::vector<double>& u, const std::vector<double>& u
 
 bool QuadraticModel::Fit(const std::vector<std::vector<double>>& points,
                          const std::vector<double>& values, const std::vector<double>& center,
-                         double radius, double ridge, bool cubic) {
+                         double radius, double ridge, Terms terms) {
   n_ = static_cast<int>(center.size());
   center_ = center;
   // Too few points for the cross terms: the Hessian is modelled diagonal
   // until there are (the first design holds 1 + 2n points).
-  const bool diagonal = static_cast<int>(points.size()) < CoefficientCount(n_);
+  const bool cubic = terms == Terms::kCubic;
+  const bool diagonal =
+      terms == Terms::kDiagonal || static_cast<int>(points.size()) < CoefficientCount(n_);
   if (diagonal && cubic) return false;
   cubic_ = cubic;
   const int p = (diagonal ? DiagonalCoefficientCount(n_) : CoefficientCount(n_)) +

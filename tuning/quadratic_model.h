@@ -2,7 +2,7 @@
 //
 //   m(u) = c + gᵀ(u − u0) + ½ (u − u0)ᵀ H (u − u0)   [+ Σ_{i≤j≤k} t_ijk d_i d_j d_k]
 //
-// (the bracket, d = u − u0, only when fitted `cubic`: the search's final
+// (the bracket, d = u − u0, only with Terms::kCubic: the search's final
 // answer on a curved valley, tuning/trust_region.cpp),
 // fitted by weighted ridge least squares, each point weighted by
 // w_i = exp(−½ (‖u_i − u0‖ / h)²), h = max(2 r, 0.2), so the fit is local to the trust
@@ -26,20 +26,26 @@ class QuadraticModel {
   // Monomials d_i d_j d_k (i ≤ j ≤ k) a cubic model adds to the full quadratic.
   static int CubicTermCount(int n) { return n * (n + 1) * (n + 2) / 6; }
 
-  // With fewer points than CoefficientCount the Hessian is fitted diagonal.
-  // Returns false (model unusable) if there are fewer points than
-  // DiagonalCoefficientCount or the weighted system is singular.
+  // kQuadratic: the full quadratic, its Hessian fitted diagonal while there
+  // are fewer points than CoefficientCount; kDiagonal: the diagonal Hessian
+  // always; kCubic: the full quadratic and the cubic monomials.
+  enum class Terms { kQuadratic, kDiagonal, kCubic };
+
+  // Returns false (model unusable) if there are fewer points than the
+  // terms' coefficients (kCubic: the full quadratic's and the cubic's) or
+  // the weighted system is singular.
   bool Fit(const std::vector<std::vector<double>>& points, const std::vector<double>& values,
            const std::vector<double>& center, double radius, double ridge = 1e-8,
-           bool cubic = false);
+           Terms terms = Terms::kQuadratic);
 
   double Value(const std::vector<double>& u) const;
   std::vector<double> Gradient(const std::vector<double>& u) const;
   // Weighted RMS of the fit residuals: an estimate of the evaluation noise.
   double residual_rms() const { return residual_rms_; }
   const std::vector<double>& center() const { return center_; }
-  // Schwarz's criterion of the fit (lower: better), to choose between the
-  // quadratic and the cubic model fitted to the same points and kernel.
+  // Schwarz's criterion of the fit, n_eff ln(weighted residual variance) +
+  // coefficients × ln(n_eff), n_eff = (Σw)² / Σw² (lower: better), to choose
+  // among the terms fitted to the same points and kernel.
   double information_criterion() const { return information_criterion_; }
   bool cubic() const { return cubic_; }
 

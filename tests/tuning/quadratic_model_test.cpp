@@ -48,7 +48,7 @@ TEST(QuadraticModelTest, CubicFitReproducesACubicPolynomial) {
   Vec values;
   for (const Vec& u : pts) values.push_back(Cubic(u));
   QuadraticModel m;
-  ASSERT_TRUE(m.Fit(pts, values, center, 0.1, 1e-12, /*cubic=*/true));
+  ASSERT_TRUE(m.Fit(pts, values, center, 0.1, 1e-12, QuadraticModel::Terms::kCubic));
   EXPECT_TRUE(m.cubic());
   for (const Vec& u : UniformPoints(10, center, 0.25, 2)) {
     EXPECT_NEAR(m.Value(u), Cubic(u), 1e-7);
@@ -77,7 +77,7 @@ TEST(QuadraticModelTest, CubicNeedsItsCoefficientsWorthOfPoints) {
   Vec values;
   for (const Vec& u : pts) values.push_back(Cubic(u));
   QuadraticModel m;
-  EXPECT_FALSE(m.Fit(pts, values, center, 0.1, 1e-12, /*cubic=*/true));
+  EXPECT_FALSE(m.Fit(pts, values, center, 0.1, 1e-12, QuadraticModel::Terms::kCubic));
 }
 
 // g = (u0 − .6)² + 6 (u1 − .45 − 2 (u0 − .6)²)² sampled without noise on the
@@ -103,7 +103,7 @@ TEST(QuadraticModelTest, CubicTermRemovesTheValleyBiasOfTheQuadratic) {
   const Vec center{0.6, 0.45};
   QuadraticModel q, c;
   ASSERT_TRUE(q.Fit(pts, values, center, 5.0, 1e-12));
-  ASSERT_TRUE(c.Fit(pts, values, center, 5.0, 1e-12, /*cubic=*/true));
+  ASSERT_TRUE(c.Fit(pts, values, center, 5.0, 1e-12, QuadraticModel::Terms::kCubic));
   // At u0 = .6 the gradient in u1 vanishes where the model puts the floor.
   auto floor_u1 = [&](const QuadraticModel& m) {
     double lo = 0.3, hi = 0.6;
@@ -136,10 +136,10 @@ TEST(QuadraticModelTest, CriterionPicksTheModelTheDataComeFrom) {
     }
     QuadraticModel q, c;
     ASSERT_TRUE(q.Fit(pts, quad_values, center, 0.2));
-    ASSERT_TRUE(c.Fit(pts, quad_values, center, 0.2, 1e-8, true));
+    ASSERT_TRUE(c.Fit(pts, quad_values, center, 0.2, 1e-8, QuadraticModel::Terms::kCubic));
     quadratic_kept += q.information_criterion() < c.information_criterion();
     ASSERT_TRUE(q.Fit(pts, cubic_values, center, 0.2));
-    ASSERT_TRUE(c.Fit(pts, cubic_values, center, 0.2, 1e-8, true));
+    ASSERT_TRUE(c.Fit(pts, cubic_values, center, 0.2, 1e-8, QuadraticModel::Terms::kCubic));
     cubic_taken += c.information_criterion() < q.information_criterion();
   }
   EXPECT_GE(quadratic_kept, 17) << "of " << kTrials;
