@@ -3,7 +3,8 @@
 // exactly by the cubic fit (value and gradient at points not sampled),
 // the quadratic fit of a curved valley puts its minimiser off the valley
 // floor by the amount the projection of d1·d0² predicts, and Schwarz's
-// criterion picks the model the data come from.
+// criterion picks the model the data come from (cubic or quadratic,
+// diagonal or full Hessian).
 #include "tuning/quadratic_model.h"
 
 #include <gtest/gtest.h>
@@ -144,6 +145,38 @@ TEST(QuadraticModelTest, CriterionPicksTheModelTheDataComeFrom) {
   }
   EXPECT_GE(quadratic_kept, 17) << "of " << kTrials;
   EXPECT_EQ(cubic_taken, kTrials);
+}
+
+// The same between the diagonal-Hessian and the full quadratic: data of a
+// separable bowl keep the diagonal, a bowl with a cross term 2 d0 d1 the
+// full Hessian.
+TEST(QuadraticModelTest, CriterionDropsCrossTermsTheDataDoNotHold) {
+  using Terms = QuadraticModel::Terms;
+  const Vec center{0.5, 0.5};
+  const std::vector<Vec> pts = UniformPoints(40, center, 0.3, 6);
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  int diagonal_kept = 0, full_taken = 0;
+  constexpr int kTrials = 20;
+  for (int t = 0; t < kTrials; ++t) {
+    Vec separable, crossed;
+    for (const Vec& u : pts) {
+      const double a = u[0] - 0.4, b = u[1] - 0.6;
+      separable.push_back(3 * a * a + 4 * b * b + noise(rng));
+      crossed.push_back(3 * a * a + 2 * a * b + 4 * b * b + noise(rng));
+    }
+    QuadraticModel full, diagonal;
+    ASSERT_TRUE(full.Fit(pts, separable, center, 0.2));
+    ASSERT_TRUE(diagonal.Fit(pts, separable, center, 0.2, 1e-8, Terms::kDiagonal));
+    diagonal_kept += diagonal.information_criterion() < full.information_criterion();
+    ASSERT_TRUE(full.Fit(pts, crossed, center, 0.2));
+    ASSERT_TRUE(diagonal.Fit(pts, crossed, center, 0.2, 1e-8, Terms::kDiagonal));
+    full_taken += full.information_criterion() < diagonal.information_criterion();
+    // The diagonal fit has no cross term: its gradient in u0 ignores u1.
+    EXPECT_NEAR(diagonal.Gradient({0.5, 0.9})[0], diagonal.Gradient({0.5, 0.1})[0], 1e-12);
+  }
+  EXPECT_GE(diagonal_kept, 17) << "of " << kTrials;
+  EXPECT_EQ(full_taken, kTrials);
 }
 
 }  // namespace
