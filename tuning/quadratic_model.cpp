@@ -41,7 +41,8 @@ Eigen::VectorXd Basis(const std::vector<double>& u, const std::vector<double>& u
 
 bool QuadraticModel::Fit(const std::vector<std::vector<double>>& points,
                          const std::vector<double>& values, const std::vector<double>& center,
-                         double radius, double ridge, Terms terms) {
+                         double radius, double ridge, Terms terms,
+                         double cubic_ridge) {
   n_ = static_cast<int>(center.size());
   center_ = center;
   // Too few points for the cross terms: the Hessian is modelled diagonal
@@ -78,6 +79,9 @@ bool QuadraticModel::Fit(const std::vector<std::vector<double>>& points,
   const Eigen::MatrixXd as = wa * scale.cwiseInverse().asDiagonal();
   Eigen::MatrixXd normal = as.transpose() * as;
   normal.diagonal().array() += ridge;
+  if (cubic) {
+    for (int j = p - CubicTermCount(n_); j < p; ++j) normal(j, j) += cubic_ridge;
+  }
   Eigen::LDLT<Eigen::MatrixXd> ldlt(normal);
   if (ldlt.info() != Eigen::Success) return false;
   const Eigen::VectorXd coef_scaled = ldlt.solve(as.transpose() * wb);

@@ -33,10 +33,13 @@ class QuadraticModel {
 
   // Returns false (model unusable) if there are fewer points than the
   // terms' coefficients (kCubic: the full quadratic's and the cubic's) or
-  // the weighted system is singular.
+  // the weighted system is singular. `ridge` is added to every coefficient,
+  // `cubic_ridge` to the cubic ones as well, both in the scaled columns
+  // (each of unit weighted norm): it shrinks cubic terms the data barely
+  // determine towards the quadratic.
   bool Fit(const std::vector<std::vector<double>>& points, const std::vector<double>& values,
            const std::vector<double>& center, double radius, double ridge = 1e-8,
-           Terms terms = Terms::kQuadratic);
+           Terms terms = Terms::kQuadratic, double cubic_ridge = 0.0);
 
   double Value(const std::vector<double>& u) const;
   std::vector<double> Gradient(const std::vector<double>& u) const;

@@ -88,14 +88,18 @@ struct SubProblem {
 // The final answer's model may add the cubic terms when the evaluations
 // can pay for them: at least this many points per coefficient (the fit is
 // not an interpolation) and this many rollouts (each seed of an evaluation
-// one) per coefficient (its noise averaged). Below that the cubic fits the
-// noise (BENCHMARKS.md, issue 23): at 3 rollouts per coefficient the
-// 40-rollout answers on valley2 got worse in 5 of the 7 streams where the
-// cubic was taken, and with 20 evaluations for 20 coefficients (three
-// variables, no points rule) bowl3's median regret under smooth noise rose
-// 0.0017 → 0.0053 and one answer on cliff3 fell.
+// one) per coefficient (its noise averaged), with a ridge on the cubic
+// coefficients that shrinks what the noise leaves undetermined. Without the
+// ridge the cubic fits the noise (BENCHMARKS.md, issue 23): at 3 rollouts
+// per coefficient the 40-rollout answers on valley2 got worse in 5 of the 7
+// streams where it was taken, and with 20 evaluations for 20 coefficients
+// (three variables, no points rule) bowl3's median regret under smooth noise
+// rose 0.0017 → 0.0053 and one answer on cliff3 fell. With the ridge 0.1,
+// 3 rollouts per coefficient: valley2 under smooth noise 0.0037 → 0.0025 at
+// 40 rollouts and 0.0017 → 0.0009 at 80 against ridge 0 at 5 per coefficient.
 constexpr double kCubicPointsPerCoefficient = 1.5;
-constexpr double kCubicRolloutsPerCoefficient = 5.0;
+constexpr double kCubicRolloutsPerCoefficient = 3.0;
+constexpr double kCubicRidge = 0.1;
 
 // `final_answer`: the objective's model is whichever of the quadratic, the
 // quadratic with a diagonal Hessian and (when the evaluations pay for it)
@@ -131,7 +135,7 @@ SubProblem FitModels(const ParameterSpace& space, const std::vector<Evaluation>&
     QuadraticModel cubic;
     if (pts.size() >= kCubicPointsPerCoefficient * coefficients &&
         rollouts >= kCubicRolloutsPerCoefficient * coefficients &&
-        cubic.Fit(pts, values, center, radius, 1e-8, Terms::kCubic) &&
+        cubic.Fit(pts, values, center, radius, 1e-8, Terms::kCubic, kCubicRidge) &&
         cubic.information_criterion() < sp.objective.information_criterion()) {
       sp.objective = cubic;
     }

@@ -79,8 +79,10 @@ TEST(SearchRegressionTest, MedianRegretAt40RolloutsHoldsItsRecord) {
 // takes the cubic terms there, which remove the quadratic's offset from the
 // valley floor (u1 0.47-0.48 against 0.45). Recorded: the median of this
 // search over the 7 streams. Measured against it, the search whose final
-// model is always the quadratic gives 0.005144 (2.7× the record): it fails here.
-constexpr double kRecordedValleySmooth80 = 0.001885;
+// model is always the quadratic gives 0.005144 (5.3× the record), and the
+// cubic without its ridge, taken from 5 rollouts per coefficient, 0.001885
+// (1.9×): both fail here.
+constexpr double kRecordedValleySmooth80 = 0.000978;
 
 TEST(SearchRegressionTest, CurvedValleyUnderSmoothNoiseAt80RolloutsHoldsItsRecord) {
   for (const SyntheticProblem& p : WalkerShapedProblems()) {
