@@ -5,10 +5,14 @@
 // motor power, CoM excursion, the TC's gait percent at toe-off, the mean
 // prosthetic ankle angle at toe-off and its minimum over the stride.
 //
-//   sim_status [strides] [seed] [--healthy] [cells...]
+//   sim_status [strides] [seed] [--healthy] [--pre-swing] [--curves] [cells...]
 //     cells: TC AC10 AC15 AC20 x rigid 63 25, e.g. TC:rigid AC15:25 (default
 //     all 12); --healthy runs the healthy gait reference on the walker's
-//     phase map (sim/subject_calibration.h) instead of the default one.
+//     phase map (sim/subject_calibration.h) instead of the default one;
+//     --pre-swing gives the walker a person's pre-swing knee flexion
+//     (sim/walking_controller.h, kPersonPreSwing*); --curves prints each
+//     cell's mean stride every 5 % (knee, hip, ankle, ankle moment, vertical
+//     GRF, TC estimate) and its unloaded stances per side.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -27,9 +31,13 @@ struct Cell {
   std::string terrain;
 };
 
-SimulationConfig MakeConfig(const Cell& cell, int strides, std::uint64_t seed, bool healthy) {
+SimulationConfig MakeConfig(const Cell& cell, int strides, std::uint64_t seed, bool healthy, bool pre_swing) {
   SimulationConfig config;
   if (healthy) config.calibration.reference = ankletune::sim::GaitReference::kHealthyPhaseMapped;
+  if (pre_swing) {
+    config.walking.pre_swing_knee_rad = ankletune::sim::kPersonPreSwingKneeRad;
+    config.walking.pre_swing_knee_kp = ankletune::sim::kPersonPreSwingKneeKp;
+  }
   config.strides = strides;
   config.seed = seed;
   if (cell.controller != "TC") {
@@ -47,11 +55,19 @@ int main(int argc, char** argv) {
   const int strides = argc > 1 ? std::atoi(argv[1]) : 200;
   const std::uint64_t seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
   std::vector<Cell> cells;
-  bool healthy = false;
+  bool healthy = false, pre_swing = false, curves = false;
   for (int i = 3; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--healthy") {
       healthy = true;
+      continue;
+    }
+    if (arg == "--pre-swing") {
+      pre_swing = true;
+      continue;
+    }
+    if (arg == "--curves") {
+      curves = true;
       continue;
     }
     const auto colon = arg.find(':');
@@ -72,7 +88,7 @@ int main(int argc, char** argv) {
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::vector<std::string> maps;
   for (const Cell& cell : cells) {
-    const SimulationConfig config = MakeConfig(cell, strides, seed, healthy);
+    const SimulationConfig config = MakeConfig(cell, strides, seed, healthy, pre_swing);
     const auto result = ankletune::sim::Simulate(config);
     const auto& s = result.summary;
     const auto& c = s.checks;
@@ -108,6 +124,23 @@ int main(int argc, char** argv) {
     maps.push_back(cell.controller + " " + cell.terrain + ": stance ends at " +
                    std::to_string(static_cast<int>(c.mean_stance_percent + 0.5)) + " % of the stride; TC %");
     for (double p : c.tc_percent_at_stride_percent) maps.back() += " " + std::to_string(static_cast<int>(p + 0.5));
+    if (curves && !ankle.empty()) {
+      // The mean stride every 5 %: knee and hip (deg, left / right), the
+      // prosthetic ankle (deg) and its moment (N·m), vertical GRF (BW).
+      const auto& k = c.curves;
+      int unloaded[2] = {0, 0};
+      for (const auto& st : c.stances) unloaded[st.side] += st.unloaded ? 1 : 0;
+      std::printf("  unloaded stances left / right: %d / %d\n", unloaded[0], unloaded[1]);
+      std::printf("  %%  | knee L/R | hip L/R | ankle L/R | M L/R Nm | GRF L/R | TC%%\n");
+      for (int i = 0; i <= 100; i += 5) {
+        const double deg = 57.29577951308232;
+        std::printf("  %3d | %5.1f %5.1f | %5.1f %5.1f | %5.1f %5.1f | %5.1f %5.1f | %4.2f %4.2f | %3.0f\n", i,
+                    k.knee_rad[0][i] * deg, k.knee_rad[1][i] * deg, k.hip_rad[0][i] * deg, k.hip_rad[1][i] * deg,
+                    k.ankle_rad[0][i] * deg, k.ankle_rad[1][i] * deg, k.ankle_moment_nm[0][i],
+                    k.ankle_moment_nm[1][i], k.grf_n[0][i] / weight_n, k.grf_n[1][i] / weight_n,
+                    i < 100 ? c.tc_percent_at_stride_percent[i / 5] : 0.0);
+      }
+    }
   }
   std::printf("\nThe TC's gait percent at 0, 5, ..., 95 %% of the stride (its phase map):\n");
   for (const std::string& m : maps) std::printf("- %s\n", m.c_str());

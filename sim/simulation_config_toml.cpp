@@ -155,6 +155,21 @@ SimulationConfig LoadSimulationConfig(const std::filesystem::path& path) {
   Section walking = section("walking");
   c.speed_m_per_s = walking.Number("speed_m_per_s", c.speed_m_per_s);
   c.walking.speed_m_per_s = c.speed_m_per_s;
+  if (walking.Node("pre_swing_knee_deg")) {  // absent: the default's exact bits
+    const double knee_deg = walking.Number("pre_swing_knee_deg", 0.0);
+    if (!(knee_deg >= 0.0 && u::DegToRad(knee_deg) <= 1.2))
+      throw InputError(At(file, *walking.Node("pre_swing_knee_deg")) + ": walking.pre_swing_knee_deg = " +
+                       datasets::CompactNumber(knee_deg) + ": expected 0 to 68.75 (1.2 rad)");
+    c.walking.pre_swing_knee_rad = u::DegToRad(knee_deg);
+  }
+  {
+    const double kp = walking.Number("pre_swing_knee_nm_per_rad", c.walking.pre_swing_knee_kp);
+    if (!(kp > 0.0 && kp <= 600.0))
+      throw InputError(At(file, *walking.Node("pre_swing_knee_nm_per_rad")) +
+                       ": walking.pre_swing_knee_nm_per_rad = " + datasets::CompactNumber(kp) +
+                       ": expected above 0, at most 600");
+    c.walking.pre_swing_knee_kp = kp;
+  }
   walking.RejectUnknown();
 
   Section controller = section("controller");

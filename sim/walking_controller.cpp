@@ -46,8 +46,8 @@ constexpr double kStanceKneeRad = 0.12;
 // 1 of 3.
 constexpr double kStrikeYieldS = 0.15;
 constexpr double kTrailHipKp = 120.0, kTrailHipKd = 10.0;
-constexpr double kTrailKneeKp = 120.0, kTrailKneeKd = 8.0;
-constexpr double kTrailKneeRad = 0.35;
+constexpr double kTrailKneeKd = 8.0;
+constexpr double kTrailKneeRad = 0.35;  // at the start of double support
 // Biological ankle (right): stance quasi-stiffness ≈ 6 N·m/deg.
 constexpr double kBioAnkleK = 340.0, kBioAnkleB = 6.0;
 constexpr double kBioNeutralRad = 0.03;
@@ -94,6 +94,10 @@ bool WalkingOptions::IsValid(std::string* error) const {
     return fail("swing_time_s must be in (0.2, 1.0), got " + std::to_string(swing_time_s));
   if (!(double_support_s >= 0.0 && double_support_s < 0.5))
     return fail("double_support_s must be in [0, 0.5), got " + std::to_string(double_support_s));
+  if (!(pre_swing_knee_rad >= 0.0 && pre_swing_knee_rad <= 1.2))
+    return fail("pre_swing_knee_rad must be in [0, 1.2], got " + std::to_string(pre_swing_knee_rad));
+  if (!(pre_swing_knee_kp > 0.0 && pre_swing_knee_kp <= 600.0))
+    return fail("pre_swing_knee_kp must be in (0, 600], got " + std::to_string(pre_swing_knee_kp));
   if (!(noise_scale >= 0.0 && noise_scale <= 5.0))
     return fail("noise_scale must be in [0, 5], got " + std::to_string(noise_scale));
   return true;
@@ -275,7 +279,11 @@ void WalkingController::Step(const mjModel* m, mjData* d, const FootLoad feet[2]
     tau_o[0] += stance_share * (kTrailHipKp * (0.0 - q(o, 0)) - kTrailHipKd * qd(o, 0));
     tau_o[1] += stance_share * (-kTrailHipKd * qd(o, 1));
     for (int j = 0; j < 2; ++j) d->ctrl[o.act[j]] = tau_o[j];
-    pd(o, 2, kTrailKneeRad, kTrailKneeKp, kTrailKneeKd);
+    // Pre-swing: the trailing knee's target ramps from kTrailKneeRad to
+    // the pre-swing angle over the planned double support.
+    const double pre = Smooth((t - phase_start_s_) / std::max(opt_.double_support_s, 1e-3));
+    pd(o, 2, kTrailKneeRad + (opt_.pre_swing_knee_rad - kTrailKneeRad) * pre, opt_.pre_swing_knee_kp,
+       kTrailKneeKd);
   } else {
     const double phi = (t - phase_start_s_) / noisy_swing_s_;
     const double land_y = com[1] + noisy_d0_y_m_ +

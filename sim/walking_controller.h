@@ -23,6 +23,10 @@
 // - Loading response: at each strike the new stance knee's and intact
 //   ankle's targets start at the angles they landed with and move to the
 //   stance targets over 0.15 s (an abrupt switch bounced the heel).
+// - Pre-swing (double support, trailing leg): the knee's target ramps to
+//   WalkingOptions::pre_swing_knee_rad, so that a person's knee flexion by
+//   toe-off turns the ankle's push-off into swing instead of lifting the
+//   body (the default keeps the earlier walker's 0.35 rad).
 // The left (prosthetic) ankle is left to the caller. Seeded Gaussian noise on
 // the per-step targets (step length, width, swing time, trunk lean) gives
 // stride-to-stride variability.
@@ -39,6 +43,10 @@
 
 namespace ankletune::sim {
 
+// The person-like pre-swing of WalkingOptions (trailing knee target, gain).
+inline constexpr double kPersonPreSwingKneeRad = 0.7;
+inline constexpr double kPersonPreSwingKneeKp = 200.0;
+
 struct WalkingOptions {
   double speed_m_per_s = 0.65;
   double swing_time_s = 0.48;
@@ -51,6 +59,14 @@ struct WalkingOptions {
   double clearance_m = 0.09;   // lowest foot point above the belt at mid-swing
   double trunk_lean_rad = 0.05;
   double lean_speed_gain_rad_s_per_m = 0.3;  // extra lean per m/s below the speed
+  // Pre-swing: the trailing knee's PD target ramps from 0.35 rad at the
+  // start of double support to pre_swing_knee_rad at its planned end, with
+  // stiffness pre_swing_knee_kp (N·m/rad). The defaults hold it at 0.35 rad
+  // with 120 N·m/rad (the walker the tuning figures were measured on);
+  // kPersonPreSwing* flex it toward a person's ≈ 40 deg at toe-off, which the
+  // healthy TC reference needs (sim/README.md, "Status against issue 21").
+  double pre_swing_knee_rad = 0.35;
+  double pre_swing_knee_kp = 120.0;
   double noise_scale = 1.0;   // 0 gives a deterministic, noise-free walker
   bool IsValid(std::string* error) const;
 };

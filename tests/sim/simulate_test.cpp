@@ -342,6 +342,70 @@ TEST(Simulate, HealthyGaitReferencePlantarflexesTheProstheticAnkle) {
   EXPECT_LT(min_ankle_deg(healthy), -4.0);
 }
 
+// Net prosthetic ankle work per left stride (J) and the ankle angle at each
+// left toe-off (rad), from the session as a lab reads a device log: the
+// logged moment (plantarflexion positive) and angle (dorsiflexion positive)
+// at 100 Hz, P = M (-dq/dt) by the trapezoid rule, strides between the
+// recorded left foot strikes.
+struct PushOff {
+  std::vector<double> work_j;
+  std::vector<double> toe_off_angle_rad;
+};
+
+PushOff PushOffFromSession(const datasets::Session& s) {
+  const auto& p = s.prosthesis;
+  const auto angle_at = [&p](double t) {
+    const auto it = std::lower_bound(p.time_s.begin(), p.time_s.end(), t);
+    if (it == p.time_s.begin() || it == p.time_s.end()) return std::nan("");
+    const size_t i = static_cast<size_t>(it - p.time_s.begin());
+    const double u = (t - p.time_s[i - 1]) / (p.time_s[i] - p.time_s[i - 1]);
+    return p.ankle_angle_rad[i - 1] + u * (p.ankle_angle_rad[i] - p.ankle_angle_rad[i - 1]);
+  };
+  std::vector<double> strikes;
+  PushOff out;
+  for (const datasets::GaitEvent& e : s.recorded_events) {
+    if (e.side != datasets::Side::kLeft) continue;
+    if (e.kind == datasets::EventKind::kFootStrike) strikes.push_back(e.time_s);
+    if (e.kind == datasets::EventKind::kToeOff) out.toe_off_angle_rad.push_back(angle_at(e.time_s));
+  }
+  for (size_t k = 0; k + 1 < strikes.size(); ++k) {
+    double w = 0.0;
+    for (size_t i = 1; i < p.size(); ++i) {
+      if (p.time_s[i - 1] < strikes[k] || p.time_s[i] > strikes[k + 1]) continue;
+      w += 0.5 * (p.ankle_moment_nm[i] + p.ankle_moment_nm[i - 1]) *
+           -(p.ankle_angle_rad[i] - p.ankle_angle_rad[i - 1]);
+    }
+    out.work_j.push_back(w);
+  }
+  return out;
+}
+
+double Mean(const std::vector<double>& v) {
+  return v.empty() ? std::nan("") : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+}
+
+// A person's pre-swing (the trailing knee flexing toward 40 deg by toe-off)
+// lets the TC's healthy reference push off: on 25 kN/m belts the walker
+// keeps walking, the prosthetic ankle does net positive work per stride
+// (BiOM: 0.12 J/kg; healthy ankles about 0) and is plantarflexed at
+// toe-off (a person: 12-13 deg at 0.75 m/s). With the earlier stiff
+// trailing knee the same trial falls within 20 strides.
+TEST(Simulate, PreSwingKneeFlexionLetsTheHealthyReferencePushOff) {
+  SimulationConfig c;
+  c.strides = 60;
+  c.k_left_n_per_m = c.k_right_n_per_m = 25000.0;
+  c.calibration.reference = GaitReference::kHealthyPhaseMapped;
+  c.walking.pre_swing_knee_rad = kPersonPreSwingKneeRad;
+  c.walking.pre_swing_knee_kp = kPersonPreSwingKneeKp;
+  const SimulationResult r = Simulate(c);
+  ASSERT_FALSE(r.summary.fell) << r.summary.fall_reason << " after " << r.summary.strides << " strides";
+  const PushOff push = PushOffFromSession(r.session);
+  ASSERT_GE(push.work_j.size(), 50u);
+  ASSERT_GE(push.toe_off_angle_rad.size(), 50u);
+  EXPECT_GT(Mean(push.work_j) / c.subject.mass_kg, 0.05);
+  EXPECT_LT(Mean(push.toe_off_angle_rad) / kRadPerDeg, -8.0);
+}
+
 // The simulation examples a user runs first (examples/sim_*.toml): every one
 // walks its whole trial at the belt speed.
 TEST(SimulateExamples, EveryExampleWalksItsWholeTrial) {

@@ -85,6 +85,23 @@ TEST(SimulationConfig, ReadsTheGaitReferenceAndRefusesAnUnknownOne) {
   EXPECT_NE(e.find("\"walker\" or \"healthy\""), std::string::npos) << e;
 }
 
+TEST(SimulationConfig, ReadsThePreSwingKneeAndRefusesOneOutOfRange) {
+  const SimulationConfig absent = LoadSimulationConfig(Write("plain.toml", "[walking]\nspeed_m_per_s = 0.65\n"));
+  EXPECT_EQ(absent.walking.pre_swing_knee_rad, WalkingOptions{}.pre_swing_knee_rad);
+  EXPECT_EQ(absent.walking.pre_swing_knee_kp, WalkingOptions{}.pre_swing_knee_kp);
+  const SimulationConfig person = LoadSimulationConfig(
+      Write("pre_swing.toml", "[walking]\npre_swing_knee_deg = 40.0\npre_swing_knee_nm_per_rad = 200.0\n"));
+  EXPECT_NEAR(person.walking.pre_swing_knee_rad, 40.0 * 3.14159265358979323846 / 180.0, 1e-12);
+  EXPECT_EQ(person.walking.pre_swing_knee_kp, 200.0);
+  const std::string e = ErrorOf(Write("knee.toml", "[walking]\n\npre_swing_knee_deg = 80.0\n"));
+  EXPECT_NE(e.find("knee.toml:3:"), std::string::npos) << e;
+  EXPECT_NE(e.find("walking.pre_swing_knee_deg = 80"), std::string::npos) << e;
+  EXPECT_NE(e.find("0 to 68.75"), std::string::npos) << e;
+  const std::string g = ErrorOf(Write("gain.toml", "[walking]\npre_swing_knee_nm_per_rad = 0.0\n"));
+  EXPECT_NE(g.find("gain.toml:2:"), std::string::npos) << g;
+  EXPECT_NE(g.find("walking.pre_swing_knee_nm_per_rad = 0"), std::string::npos) << g;
+}
+
 TEST(SimulationConfig, UnknownKeyNamesTheKeyAndLine) {
   const std::string e = ErrorOf(Write("unknown.toml", "[terrain]\nleft_kn_per_m = 63\nlfet = 2\n"));
   EXPECT_NE(e.find("unknown key 'terrain.lfet'"), std::string::npos) << e;
