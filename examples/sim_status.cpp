@@ -5,12 +5,15 @@
 // motor power, CoM excursion, the TC's gait percent at toe-off, the mean
 // prosthetic ankle angle at toe-off and its minimum over the stride.
 //
-//   sim_status [strides] [seed] [--healthy] [--pre-swing] [--curves] [cells...]
+//   sim_status [strides] [seed] [--healthy] [--pre-swing] [--terminal-swing]
+//              [--curves] [cells...]
 //     cells: TC AC10 AC15 AC20 x rigid 63 25, e.g. TC:rigid AC15:25 (default
 //     all 12); --healthy runs the healthy gait reference on the walker's
 //     phase map (sim/subject_calibration.h) instead of the default one;
 //     --pre-swing gives the walker a person's pre-swing knee flexion
-//     (sim/walking_controller.h, kPersonPreSwing*); --curves prints each
+//     (sim/walking_controller.h, kPersonPreSwing*); --terminal-swing moves
+//     the landing point ahead so the swing knee extends before the strike
+//     (kPersonTerminalSwingKneeRad); --curves prints each
 //     cell's mean stride every 5 % (knee, hip, ankle, ankle moment, vertical
 //     GRF, TC estimate) and its unloaded stances per side.
 #include <algorithm>
@@ -31,13 +34,15 @@ struct Cell {
   std::string terrain;
 };
 
-SimulationConfig MakeConfig(const Cell& cell, int strides, std::uint64_t seed, bool healthy, bool pre_swing) {
+SimulationConfig MakeConfig(const Cell& cell, int strides, std::uint64_t seed, bool healthy, bool pre_swing,
+                            bool terminal_swing) {
   SimulationConfig config;
   if (healthy) config.calibration.reference = ankletune::sim::GaitReference::kHealthyPhaseMapped;
   if (pre_swing) {
     config.walking.pre_swing_knee_rad = ankletune::sim::kPersonPreSwingKneeRad;
     config.walking.pre_swing_knee_kp = ankletune::sim::kPersonPreSwingKneeKp;
   }
+  if (terminal_swing) config.walking.terminal_swing_knee_rad = ankletune::sim::kPersonTerminalSwingKneeRad;
   config.strides = strides;
   config.seed = seed;
   if (cell.controller != "TC") {
@@ -55,7 +60,7 @@ int main(int argc, char** argv) {
   const int strides = argc > 1 ? std::atoi(argv[1]) : 200;
   const std::uint64_t seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
   std::vector<Cell> cells;
-  bool healthy = false, pre_swing = false, curves = false;
+  bool healthy = false, pre_swing = false, terminal_swing = false, curves = false;
   for (int i = 3; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--healthy") {
@@ -64,6 +69,10 @@ int main(int argc, char** argv) {
     }
     if (arg == "--pre-swing") {
       pre_swing = true;
+      continue;
+    }
+    if (arg == "--terminal-swing") {
+      terminal_swing = true;
       continue;
     }
     if (arg == "--curves") {
@@ -88,7 +97,7 @@ int main(int argc, char** argv) {
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::vector<std::string> maps;
   for (const Cell& cell : cells) {
-    const SimulationConfig config = MakeConfig(cell, strides, seed, healthy, pre_swing);
+    const SimulationConfig config = MakeConfig(cell, strides, seed, healthy, pre_swing, terminal_swing);
     const auto result = ankletune::sim::Simulate(config);
     const auto& s = result.summary;
     const auto& c = s.checks;

@@ -9,7 +9,8 @@
 //   [subject]    mass_kg = 59.0, leg_length_m = 0.9, id = "SIM"
 //   [terrain]    left_kn_per_m = "rigid" | 63.0, right_kn_per_m = ...
 //   [walking]    speed_m_per_s = 0.65, pre_swing_knee_deg = 20.05 (0..68.75),
-//                pre_swing_knee_nm_per_rad = 120 (0..600; walking_controller.h)
+//                pre_swing_knee_nm_per_rad = 120 (0..600; walking_controller.h),
+//                terminal_swing_knee_deg (0..68.75; absent: off)
 //   [controller] kind = "tibia" | "admittance", k_d_nm_per_deg = 15.0,
 //                feedback_gain_k = 0.45, b_d_nms_per_deg = 0.0,
 //                equilibrium_offset_deg = 0.0,

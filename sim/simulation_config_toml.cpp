@@ -162,6 +162,14 @@ SimulationConfig LoadSimulationConfig(const std::filesystem::path& path) {
                        datasets::CompactNumber(knee_deg) + ": expected 0 to 68.75 (1.2 rad)");
     c.walking.pre_swing_knee_rad = u::DegToRad(knee_deg);
   }
+  if (walking.Node("terminal_swing_knee_deg")) {  // absent: off
+    const double knee_deg = walking.Number("terminal_swing_knee_deg", 0.0);
+    if (!(knee_deg >= 0.0 && u::DegToRad(knee_deg) <= 1.2))
+      throw InputError(At(file, *walking.Node("terminal_swing_knee_deg")) +
+                       ": walking.terminal_swing_knee_deg = " + datasets::CompactNumber(knee_deg) +
+                       ": expected 0 to 68.75 (1.2 rad)");
+    c.walking.terminal_swing_knee_rad = u::DegToRad(knee_deg);
+  }
   {
     const double kp = walking.Number("pre_swing_knee_nm_per_rad", c.walking.pre_swing_knee_kp);
     if (!(kp > 0.0 && kp <= 600.0))

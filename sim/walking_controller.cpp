@@ -57,6 +57,11 @@ constexpr double kBioNeutralRad = 0.03;
 // bounced in every stride, then the body dropped onto it at 1.5-2 body
 // weights and the belt sank 1.35-1.6 W/k).
 constexpr double kBioPushOffRad = 0.0;
+// Terminal swing: the landing point's move ahead ramps in between these
+// fractions of the planned swing (from 0.3 or 0.5 on, the AC cells fell
+// within 10-20 s as often as without it; sim/README.md).
+constexpr double kTerminalReachStart = 0.2;
+constexpr double kTerminalReachEnd = 0.9;
 constexpr double kSwingAnkleKp = 40.0, kSwingAnkleKd = 1.5;
 constexpr double kSwingFootPitchRad = 0.12;
 
@@ -98,6 +103,9 @@ bool WalkingOptions::IsValid(std::string* error) const {
     return fail("pre_swing_knee_rad must be in [0, 1.2], got " + std::to_string(pre_swing_knee_rad));
   if (!(pre_swing_knee_kp > 0.0 && pre_swing_knee_kp <= 600.0))
     return fail("pre_swing_knee_kp must be in (0, 600], got " + std::to_string(pre_swing_knee_kp));
+  if (!(terminal_swing_knee_rad < 0.0 || terminal_swing_knee_rad <= 1.2))
+    return fail("terminal_swing_knee_rad must be negative (off) or at most 1.2, got " +
+                std::to_string(terminal_swing_knee_rad));
   if (!(noise_scale >= 0.0 && noise_scale <= 5.0))
     return fail("noise_scale must be in [0, 5], got " + std::to_string(noise_scale));
   return true;
@@ -322,9 +330,22 @@ void WalkingController::Step(const mjModel* m, mjData* d, const FootLoad feet[2]
     const double* hip = d->xanchor + 3 * o.jnt[0];
     const double rel[3] = {target[0] - hip[0], target[1] - hip[1], target[2] - hip[2]};
     // World to pelvis frame: R^T rel.
-    const double local[3] = {R[0] * rel[0] + R[3] * rel[1] + R[6] * rel[2],
-                             R[1] * rel[0] + R[4] * rel[1] + R[7] * rel[2],
-                             R[2] * rel[0] + R[5] * rel[1] + R[8] * rel[2]};
+    double local[3] = {R[0] * rel[0] + R[3] * rel[1] + R[6] * rel[2],
+                       R[1] * rel[0] + R[4] * rel[1] + R[7] * rel[2],
+                       R[2] * rel[0] + R[5] * rel[1] + R[8] * rel[2]};
+    if (opt_.terminal_swing_knee_rad >= 0.0) {
+      // Terminal swing: the point ahead at the target's height and width
+      // that the leg reaches with the knee at terminal_swing_knee_rad.
+      const double l1 = geom_.thigh_length_m, l2 = geom_.shank_length_m;
+      const double reach2 =
+          l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * std::cos(opt_.terminal_swing_knee_rad);
+      const double rest2 = local[0] * local[0] + local[2] * local[2];
+      if (reach2 > rest2) {
+        const double ahead_m = std::sqrt(reach2 - rest2);
+        const double r = Smooth((phi - kTerminalReachStart) / (kTerminalReachEnd - kTerminalReachStart));
+        if (ahead_m > local[1]) local[1] += (ahead_m - local[1]) * r;
+      }
+    }
     const LegAngles ik =
         SolveLegIk(local, geom_.thigh_length_m, geom_.shank_length_m, side_o);
     tau_o[0] = pd(o, 0, ik.hip_add_rad, kSwingHipKp, kSwingHipKd);

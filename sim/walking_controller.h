@@ -27,6 +27,13 @@
 //   WalkingOptions::pre_swing_knee_rad, so that a person's knee flexion by
 //   toe-off turns the ankle's push-off into swing instead of lifting the
 //   body (the default keeps the earlier walker's 0.35 rad).
+// - Terminal swing (WalkingOptions::terminal_swing_knee_rad, off by
+//   default): from 20 % to 90 % of the planned swing the landing point is
+//   moved ahead, where needed, until the leg reaches it with the knee at
+//   that angle, so the swing knee extends with the foot above the belt and
+//   lands heel first on a forward-inclined shank (a flexed knee at the strike
+//   landed the foot toes first: the ankle dorsiflexed against the AC's
+//   stiffness, the tibia rotated back and the TC's estimate wrapped).
 // The left (prosthetic) ankle is left to the caller. Seeded Gaussian noise on
 // the per-step targets (step length, width, swing time, trunk lean) gives
 // stride-to-stride variability.
@@ -46,6 +53,9 @@ namespace ankletune::sim {
 // The person-like pre-swing of WalkingOptions (trailing knee target, gain).
 inline constexpr double kPersonPreSwingKneeRad = 0.7;
 inline constexpr double kPersonPreSwingKneeKp = 200.0;
+// The terminal swing of WalkingOptions that goes with the person-like
+// pre-swing (the knee of the leg that reaches the landing point).
+inline constexpr double kPersonTerminalSwingKneeRad = 0.45;
 
 struct WalkingOptions {
   double speed_m_per_s = 0.65;
@@ -67,6 +77,10 @@ struct WalkingOptions {
   // healthy TC reference needs (sim/README.md, "Status against issue 21").
   double pre_swing_knee_rad = 0.35;
   double pre_swing_knee_kp = 120.0;
+  // Terminal swing: the swing leg reaches its landing point with the knee
+  // at most at this angle (rad); negative (the default) leaves the landing
+  // point to the balance law alone.
+  double terminal_swing_knee_rad = -1.0;
   double noise_scale = 1.0;   // 0 gives a deterministic, noise-free walker
   bool IsValid(std::string* error) const;
 };

@@ -406,6 +406,28 @@ TEST(Simulate, PreSwingKneeFlexionLetsTheHealthyReferencePushOff) {
   EXPECT_LT(Mean(push.toe_off_angle_rad) / kRadPerDeg, -8.0);
 }
 
+// Terminal swing: with the healthy reference and the person's pre-swing the
+// AC fell within 5-18 s in every cell (the prosthetic knee landed flexed
+// 46-55 deg, toes first); moving the landing point ahead until the knee
+// extends lets AC15 walk on rigid belts with its push-off (ankle at toe-off
+// from the session's device log and events, as above).
+TEST(Simulate, TerminalSwingKneeExtensionLetsTheAdmittanceControllerWalkTheHealthyReference) {
+  SimulationConfig c;
+  c.strides = 60;
+  c.controller = datasets::ControllerKind::kAdmittance;
+  c.k_d_nm_per_rad = 15.0 / kRadPerDeg;
+  c.calibration.reference = GaitReference::kHealthyPhaseMapped;
+  c.walking.pre_swing_knee_rad = kPersonPreSwingKneeRad;
+  c.walking.pre_swing_knee_kp = kPersonPreSwingKneeKp;
+  c.walking.terminal_swing_knee_rad = kPersonTerminalSwingKneeRad;
+  const SimulationResult r = Simulate(c);
+  ASSERT_FALSE(r.summary.fell) << r.summary.fall_reason << " after " << r.summary.strides << " strides";
+  EXPECT_EQ(r.summary.strides, c.strides);
+  const PushOff push = PushOffFromSession(r.session);
+  ASSERT_GE(push.toe_off_angle_rad.size(), 50u);
+  EXPECT_LT(Mean(push.toe_off_angle_rad) / kRadPerDeg, -5.0);
+}
+
 // The simulation examples a user runs first (examples/sim_*.toml): every one
 // walks its whole trial at the belt speed.
 TEST(SimulateExamples, EveryExampleWalksItsWholeTrial) {

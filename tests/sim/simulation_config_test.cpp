@@ -102,6 +102,18 @@ TEST(SimulationConfig, ReadsThePreSwingKneeAndRefusesOneOutOfRange) {
   EXPECT_NE(g.find("walking.pre_swing_knee_nm_per_rad = 0"), std::string::npos) << g;
 }
 
+TEST(SimulationConfig, ReadsTheTerminalSwingKneeAndRefusesOneOutOfRange) {
+  const SimulationConfig absent = LoadSimulationConfig(Write("plain.toml", "[walking]\nspeed_m_per_s = 0.65\n"));
+  EXPECT_LT(absent.walking.terminal_swing_knee_rad, 0.0);  // off
+  const SimulationConfig person =
+      LoadSimulationConfig(Write("terminal.toml", "[walking]\nterminal_swing_knee_deg = 25.0\n"));
+  EXPECT_NEAR(person.walking.terminal_swing_knee_rad, 25.0 * 3.14159265358979323846 / 180.0, 1e-12);
+  const std::string e = ErrorOf(Write("swing.toml", "[walking]\n\nterminal_swing_knee_deg = -3\n"));
+  EXPECT_NE(e.find("swing.toml:3:"), std::string::npos) << e;
+  EXPECT_NE(e.find("walking.terminal_swing_knee_deg = -3"), std::string::npos) << e;
+  EXPECT_NE(e.find("0 to 68.75"), std::string::npos) << e;
+}
+
 TEST(SimulationConfig, UnknownKeyNamesTheKeyAndLine) {
   const std::string e = ErrorOf(Write("unknown.toml", "[terrain]\nleft_kn_per_m = 63\nlfet = 2\n"));
   EXPECT_NE(e.find("unknown key 'terrain.lfet'"), std::string::npos) << e;
