@@ -9,13 +9,17 @@
 #   block status-healthy-pre-swing  sim_status --healthy --pre-swing (and the
 #                         walker with a person's pre-swing knee flexion)
 #   block phase-map-pre-swing       the TC's phase map per cell of that run
+#   block status-healthy-terminal-swing  sim_status --healthy --pre-swing
+#                         --terminal-swing (and the swing knee extended
+#                         before the strike)
+#   block phase-map-terminal-swing  the TC's phase map per cell of that run
 #   block phase-map       the TC's phase map per cell (default calibration)
 #   block findings-qs     sim_findings: quasi-stiffness over 20-85 % stance
 #   block findings-mos    sim_findings: MOS per side, the AC's effect's sign
 # Usage: examples/regenerate_sim_issue21.sh [OUT_DIR]   (default out/sim_issue21)
 #   BUILD=build dir holding examples/sim_status and sim_findings (default build);
 #   REUSE=1 rewrites the blocks from the outputs already in OUT_DIR.
-# Cost: 36 simulations of up to 200 strides and 12 analyses, about 4 CPU min.
+# Cost: 48 simulations of up to 200 strides and 12 analyses, about 4 CPU min.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source examples/regenerate_common.sh
@@ -26,6 +30,8 @@ if [[ "${REUSE:-0}" != 1 ]]; then
   "$build/examples/sim_status" 200 1 > "$out/status_walker.txt"
   "$build/examples/sim_status" 200 1 --healthy > "$out/status_healthy.txt" 2>/dev/null
   "$build/examples/sim_status" 200 1 --healthy --pre-swing > "$out/status_healthy_pre_swing.txt" 2>/dev/null
+  "$build/examples/sim_status" 200 1 --healthy --pre-swing --terminal-swing \
+      > "$out/status_healthy_terminal_swing.txt" 2>/dev/null
   "$build/examples/sim_findings" 200 1 > "$out/findings.txt"
 fi
 script=examples/regenerate_sim_issue21.sh
@@ -35,9 +41,11 @@ grep '^|' "$out/status_healthy.txt" > "$out/status-healthy.md"
 grep '^|' "$out/status_healthy_pre_swing.txt" > "$out/status-healthy-pre-swing.md"
 grep '^- ' "$out/status_walker.txt" | sed 's/^/  /' > "$out/phase-map.md"
 grep '^- ' "$out/status_healthy_pre_swing.txt" | sed 's/^/  /' > "$out/phase-map-pre-swing.md"
+grep '^|' "$out/status_healthy_terminal_swing.txt" > "$out/status-healthy-terminal-swing.md"
+grep '^- ' "$out/status_healthy_terminal_swing.txt" | sed 's/^/  /' > "$out/phase-map-terminal-swing.md"
 awk '/^\| cell \| 20 %/{on=1} on&&/^\|/{print "  " $0} on&&!/^\|/{on=0}' "$out/findings.txt" > "$out/findings-qs.md"
 awk '/^\| cell \| MOS_ML/{on=1} on&&/^\|/{print "  " $0} on&&!/^\|/{on=0}' "$out/findings.txt" > "$out/findings-mos.md"
-for block in status-walker status-healthy status-healthy-pre-swing phase-map phase-map-pre-swing \
-             findings-qs findings-mos; do
+for block in status-walker status-healthy status-healthy-pre-swing status-healthy-terminal-swing \
+             phase-map phase-map-pre-swing phase-map-terminal-swing findings-qs findings-mos; do
   write_generated_block "$readme" "$script" "$block" "$out/$block.md"
 done
