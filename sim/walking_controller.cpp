@@ -46,8 +46,8 @@ constexpr double kStanceKneeRad = 0.12;
 // 1 of 3.
 constexpr double kStrikeYieldS = 0.15;
 constexpr double kTrailHipKp = 120.0, kTrailHipKd = 10.0;
-constexpr double kTrailKneeKp = 120.0, kTrailKneeKd = 8.0;
-constexpr double kTrailKneeRad = 0.35;
+constexpr double kTrailKneeKd = 8.0;
+constexpr double kTrailKneeRad = 0.35;  // at the start of double support
 // Biological ankle (right): stance quasi-stiffness ≈ 6 N·m/deg.
 constexpr double kBioAnkleK = 340.0, kBioAnkleB = 6.0;
 constexpr double kBioNeutralRad = 0.03;
@@ -57,6 +57,11 @@ constexpr double kBioNeutralRad = 0.03;
 // bounced in every stride, then the body dropped onto it at 1.5-2 body
 // weights and the belt sank 1.35-1.6 W/k).
 constexpr double kBioPushOffRad = 0.0;
+// Terminal swing: the landing point's move ahead ramps in between these
+// fractions of the planned swing (from 0.3 or 0.5 on, the AC cells fell
+// within 10-20 s as often as without it; sim/README.md).
+constexpr double kTerminalReachStart = 0.2;
+constexpr double kTerminalReachEnd = 0.9;
 constexpr double kSwingAnkleKp = 40.0, kSwingAnkleKd = 1.5;
 constexpr double kSwingFootPitchRad = 0.12;
 
@@ -94,6 +99,13 @@ bool WalkingOptions::IsValid(std::string* error) const {
     return fail("swing_time_s must be in (0.2, 1.0), got " + std::to_string(swing_time_s));
   if (!(double_support_s >= 0.0 && double_support_s < 0.5))
     return fail("double_support_s must be in [0, 0.5), got " + std::to_string(double_support_s));
+  if (!(pre_swing_knee_rad >= 0.0 && pre_swing_knee_rad <= 1.2))
+    return fail("pre_swing_knee_rad must be in [0, 1.2], got " + std::to_string(pre_swing_knee_rad));
+  if (!(pre_swing_knee_kp > 0.0 && pre_swing_knee_kp <= 600.0))
+    return fail("pre_swing_knee_kp must be in (0, 600], got " + std::to_string(pre_swing_knee_kp));
+  if (!(terminal_swing_knee_rad < 0.0 || terminal_swing_knee_rad <= 1.2))
+    return fail("terminal_swing_knee_rad must be negative (off) or at most 1.2, got " +
+                std::to_string(terminal_swing_knee_rad));
   if (!(noise_scale >= 0.0 && noise_scale <= 5.0))
     return fail("noise_scale must be in [0, 5], got " + std::to_string(noise_scale));
   return true;
@@ -275,7 +287,11 @@ void WalkingController::Step(const mjModel* m, mjData* d, const FootLoad feet[2]
     tau_o[0] += stance_share * (kTrailHipKp * (0.0 - q(o, 0)) - kTrailHipKd * qd(o, 0));
     tau_o[1] += stance_share * (-kTrailHipKd * qd(o, 1));
     for (int j = 0; j < 2; ++j) d->ctrl[o.act[j]] = tau_o[j];
-    pd(o, 2, kTrailKneeRad, kTrailKneeKp, kTrailKneeKd);
+    // Pre-swing: the trailing knee's target ramps from kTrailKneeRad to
+    // the pre-swing angle over the planned double support.
+    const double pre = Smooth((t - phase_start_s_) / std::max(opt_.double_support_s, 1e-3));
+    pd(o, 2, kTrailKneeRad + (opt_.pre_swing_knee_rad - kTrailKneeRad) * pre, opt_.pre_swing_knee_kp,
+       kTrailKneeKd);
   } else {
     const double phi = (t - phase_start_s_) / noisy_swing_s_;
     const double land_y = com[1] + noisy_d0_y_m_ +
@@ -314,9 +330,22 @@ void WalkingController::Step(const mjModel* m, mjData* d, const FootLoad feet[2]
     const double* hip = d->xanchor + 3 * o.jnt[0];
     const double rel[3] = {target[0] - hip[0], target[1] - hip[1], target[2] - hip[2]};
     // World to pelvis frame: R^T rel.
-    const double local[3] = {R[0] * rel[0] + R[3] * rel[1] + R[6] * rel[2],
-                             R[1] * rel[0] + R[4] * rel[1] + R[7] * rel[2],
-                             R[2] * rel[0] + R[5] * rel[1] + R[8] * rel[2]};
+    double local[3] = {R[0] * rel[0] + R[3] * rel[1] + R[6] * rel[2],
+                       R[1] * rel[0] + R[4] * rel[1] + R[7] * rel[2],
+                       R[2] * rel[0] + R[5] * rel[1] + R[8] * rel[2]};
+    if (opt_.terminal_swing_knee_rad >= 0.0) {
+      // Terminal swing: the point ahead at the target's height and width
+      // that the leg reaches with the knee at terminal_swing_knee_rad.
+      const double l1 = geom_.thigh_length_m, l2 = geom_.shank_length_m;
+      const double reach2 =
+          l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * std::cos(opt_.terminal_swing_knee_rad);
+      const double rest2 = local[0] * local[0] + local[2] * local[2];
+      if (reach2 > rest2) {
+        const double ahead_m = std::sqrt(reach2 - rest2);
+        const double r = Smooth((phi - kTerminalReachStart) / (kTerminalReachEnd - kTerminalReachStart));
+        if (ahead_m > local[1]) local[1] += (ahead_m - local[1]) * r;
+      }
+    }
     const LegAngles ik =
         SolveLegIk(local, geom_.thigh_length_m, geom_.shank_length_m, side_o);
     tau_o[0] = pd(o, 0, ik.hip_add_rad, kSwingHipKp, kSwingHipKd);
