@@ -21,6 +21,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sim/simulate.h"
@@ -63,20 +64,15 @@ int main(int argc, char** argv) {
   bool healthy = false, pre_swing = false, terminal_swing = false, curves = false;
   for (int i = 3; i < argc; ++i) {
     const std::string arg = argv[i];
-    if (arg == "--healthy") {
-      healthy = true;
-      continue;
+    const std::pair<const char*, bool*> flags[] = {
+        {"--healthy", &healthy}, {"--pre-swing", &pre_swing}, {"--terminal-swing", &terminal_swing},
+        {"--curves", &curves}};
+    bool* flag = nullptr;
+    for (const auto& f : flags) {
+      if (arg == f.first) flag = f.second;
     }
-    if (arg == "--pre-swing") {
-      pre_swing = true;
-      continue;
-    }
-    if (arg == "--terminal-swing") {
-      terminal_swing = true;
-      continue;
-    }
-    if (arg == "--curves") {
-      curves = true;
+    if (flag) {
+      *flag = true;
       continue;
     }
     const auto colon = arg.find(':');

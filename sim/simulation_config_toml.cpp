@@ -155,21 +155,17 @@ SimulationConfig LoadSimulationConfig(const std::filesystem::path& path) {
   Section walking = section("walking");
   c.speed_m_per_s = walking.Number("speed_m_per_s", c.speed_m_per_s);
   c.walking.speed_m_per_s = c.speed_m_per_s;
-  if (walking.Node("pre_swing_knee_deg")) {  // absent: the default's exact bits
-    const double knee_deg = walking.Number("pre_swing_knee_deg", 0.0);
+  // A knee angle key: absent keeps the field as it is (the default's exact bits).
+  auto knee_angle = [&](const char* key, double* field_rad) {
+    if (!walking.Node(key)) return;
+    const double knee_deg = walking.Number(key, 0.0);
     if (!(knee_deg >= 0.0 && u::DegToRad(knee_deg) <= 1.2))
-      throw InputError(At(file, *walking.Node("pre_swing_knee_deg")) + ": walking.pre_swing_knee_deg = " +
+      throw InputError(At(file, *walking.Node(key)) + ": walking." + key + " = " +
                        datasets::CompactNumber(knee_deg) + ": expected 0 to 68.75 (1.2 rad)");
-    c.walking.pre_swing_knee_rad = u::DegToRad(knee_deg);
-  }
-  if (walking.Node("terminal_swing_knee_deg")) {  // absent: off
-    const double knee_deg = walking.Number("terminal_swing_knee_deg", 0.0);
-    if (!(knee_deg >= 0.0 && u::DegToRad(knee_deg) <= 1.2))
-      throw InputError(At(file, *walking.Node("terminal_swing_knee_deg")) +
-                       ": walking.terminal_swing_knee_deg = " + datasets::CompactNumber(knee_deg) +
-                       ": expected 0 to 68.75 (1.2 rad)");
-    c.walking.terminal_swing_knee_rad = u::DegToRad(knee_deg);
-  }
+    *field_rad = u::DegToRad(knee_deg);
+  };
+  knee_angle("pre_swing_knee_deg", &c.walking.pre_swing_knee_rad);
+  knee_angle("terminal_swing_knee_deg", &c.walking.terminal_swing_knee_rad);  // absent: off
   {
     const double kp = walking.Number("pre_swing_knee_nm_per_rad", c.walking.pre_swing_knee_kp);
     if (!(kp > 0.0 && kp <= 600.0))

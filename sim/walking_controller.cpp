@@ -103,7 +103,7 @@ bool WalkingOptions::IsValid(std::string* error) const {
     return fail("pre_swing_knee_rad must be in [0, 1.2], got " + std::to_string(pre_swing_knee_rad));
   if (!(pre_swing_knee_kp > 0.0 && pre_swing_knee_kp <= 600.0))
     return fail("pre_swing_knee_kp must be in (0, 600], got " + std::to_string(pre_swing_knee_kp));
-  if (!(terminal_swing_knee_rad < 0.0 || terminal_swing_knee_rad <= 1.2))
+  if (!(terminal_swing_knee_rad <= 1.2))  // negative: off
     return fail("terminal_swing_knee_rad must be negative (off) or at most 1.2, got " +
                 std::to_string(terminal_swing_knee_rad));
   if (!(noise_scale >= 0.0 && noise_scale <= 5.0))
