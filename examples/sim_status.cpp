@@ -24,36 +24,14 @@
 #include <utility>
 #include <vector>
 
+#include "examples/sim_cell.h"
 #include "sim/simulate.h"
 
 namespace {
 
+using ankletune::examples::Cell;
+using ankletune::examples::CellFlags;
 using ankletune::sim::SimulationConfig;
-
-struct Cell {
-  std::string controller;
-  std::string terrain;
-};
-
-SimulationConfig MakeConfig(const Cell& cell, int strides, std::uint64_t seed, bool healthy, bool pre_swing,
-                            bool terminal_swing) {
-  SimulationConfig config;
-  if (healthy) config.calibration.reference = ankletune::sim::GaitReference::kHealthyPhaseMapped;
-  if (pre_swing) {
-    config.walking.pre_swing_knee_rad = ankletune::sim::kPersonPreSwingKneeRad;
-    config.walking.pre_swing_knee_kp = ankletune::sim::kPersonPreSwingKneeKp;
-  }
-  if (terminal_swing) config.walking.terminal_swing_knee_rad = ankletune::sim::kPersonTerminalSwingKneeRad;
-  config.strides = strides;
-  config.seed = seed;
-  if (cell.controller != "TC") {
-    config.controller = ankletune::datasets::ControllerKind::kAdmittance;
-    config.k_d_nm_per_rad = std::atof(cell.controller.c_str() + 2) * 57.29577951308232;
-  }
-  if (cell.terrain != "rigid")
-    config.k_left_n_per_m = config.k_right_n_per_m = std::atof(cell.terrain.c_str()) * 1e3;
-  return config;
-}
 
 }  // namespace
 
@@ -61,12 +39,13 @@ int main(int argc, char** argv) {
   const int strides = argc > 1 ? std::atoi(argv[1]) : 200;
   const std::uint64_t seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
   std::vector<Cell> cells;
-  bool healthy = false, pre_swing = false, terminal_swing = false, curves = false;
+  CellFlags cell_flags;
+  bool curves = false;
   for (int i = 3; i < argc; ++i) {
     const std::string arg = argv[i];
     const std::pair<const char*, bool*> flags[] = {
-        {"--healthy", &healthy}, {"--pre-swing", &pre_swing}, {"--terminal-swing", &terminal_swing},
-        {"--curves", &curves}};
+        {"--healthy", &cell_flags.healthy}, {"--pre-swing", &cell_flags.pre_swing},
+        {"--terminal-swing", &cell_flags.terminal_swing}, {"--curves", &curves}};
     bool* flag = nullptr;
     for (const auto& f : flags) {
       if (arg == f.first) flag = f.second;
@@ -93,7 +72,7 @@ int main(int argc, char** argv) {
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::vector<std::string> maps;
   for (const Cell& cell : cells) {
-    const SimulationConfig config = MakeConfig(cell, strides, seed, healthy, pre_swing, terminal_swing);
+    const SimulationConfig config = ankletune::examples::MakeCellConfig(cell, strides, seed, cell_flags);
     const auto result = ankletune::sim::Simulate(config);
     const auto& s = result.summary;
     const auto& c = s.checks;

@@ -21,17 +21,29 @@ double Mean(const std::vector<double>& v) {
 }
 
 // The mean over strides (consecutive strikes) of value(i) resampled
-// linearly to kSamples points from strike to strike.
+// linearly to kSamples points from strike to strike; with `bins`, each point
+// is instead the mean of value(i) over its 1 % of the stride (half a percent
+// either side, inside the stride), so a power that oscillates within a
+// percent counts with its mean rather than with one sample of it.
 template <typename F>
 std::vector<double> MeanCurve(const std::vector<double>& strikes, double first_time_s,
-                              double dt_s, long n, F value) {
+                              double dt_s, long n, F value, bool bins = false) {
   constexpr int kN = StrideCurves::kSamples;
   std::vector<double> mean(kN, 0.0);
   int strides = 0;
   for (size_t k = 0; k + 1 < strikes.size(); ++k) {
     const double a = (strikes[k] - first_time_s) / dt_s, b = (strikes[k + 1] - first_time_s) / dt_s;
     if (a < 0.0 || b > static_cast<double>(n - 1)) continue;
+    const double step = (b - a) / (kN - 1);
     for (int j = 0; j < kN; ++j) {
+      if (bins) {
+        const long lo = static_cast<long>(std::ceil(std::max(a, a + step * (j - 0.5))));
+        const long hi = static_cast<long>(std::ceil(std::min(b, a + step * (j + 0.5))));
+        double sum = 0.0;
+        for (long i = lo; i < hi; ++i) sum += value(i);
+        mean[j] += hi > lo ? sum / static_cast<double>(hi - lo) : value(std::min(lo, n - 1));
+        continue;
+      }
       const double x = a + (b - a) * j / (kN - 1);
       const long i = std::min(static_cast<long>(x), n - 2);
       const double w = x - static_cast<double>(i);
@@ -115,7 +127,7 @@ GaitChecks GaitMonitor::Evaluate(const std::vector<datasets::GaitEvent>& events)
       out.stances.push_back(r);
     }
   }
-  std::vector<double> work, power, percent, excursion, stance_percent;
+  std::vector<double> work, positive, negative, power, percent, excursion, stance_percent;
   double map_c[20] = {}, map_s[20] = {};
   for (size_t k = 0; k + 1 < left_strikes.size(); ++k) {
     StrideRecord r;
@@ -124,6 +136,7 @@ GaitChecks GaitMonitor::Evaluate(const std::vector<datasets::GaitEvent>& events)
     double zmin = com_z_m_[a], zmax = com_z_m_[a];
     for (long i = a; i < b; ++i) {
       r.net_ankle_work_j += power_w_[i] * dt_s_;
+      (power_w_[i] > 0.0 ? r.positive_ankle_work_j : r.negative_ankle_work_j) += power_w_[i] * dt_s_;
       r.peak_ankle_power_w = std::max(r.peak_ankle_power_w, power_w_[i]);
       zmin = std::min(zmin, com_z_m_[i]);
       zmax = std::max(zmax, com_z_m_[i]);
@@ -139,12 +152,16 @@ GaitChecks GaitMonitor::Evaluate(const std::vector<datasets::GaitEvent>& events)
       map_s[j] += std::sin(p);
     }
     work.push_back(r.net_ankle_work_j);
+    positive.push_back(r.positive_ankle_work_j);
+    negative.push_back(r.negative_ankle_work_j);
     power.push_back(r.peak_ankle_power_w);
     if (std::isfinite(r.toe_off_gait_percent)) percent.push_back(r.toe_off_gait_percent);
     excursion.push_back(r.com_excursion_m);
     out.strides.push_back(r);
   }
   out.mean_net_ankle_work_j = Mean(work);
+  out.mean_positive_ankle_work_j = Mean(positive);
+  out.mean_negative_ankle_work_j = Mean(negative);
   out.mean_peak_ankle_power_w = Mean(power);
   out.mean_toe_off_gait_percent = Mean(percent);
   out.mean_com_excursion_m = Mean(excursion);
@@ -175,6 +192,8 @@ GaitChecks GaitMonitor::Evaluate(const std::vector<datasets::GaitEvent>& events)
       c.grf_n[s] = MeanCurve(st, first_time_s_, dt_s_, n, [&](long i) { return filtered[s][i]; });
     }
     c.com_z_m = MeanCurve(strikes[0], first_time_s_, dt_s_, n, [&](long i) { return com_z_m_[i]; });
+    c.ankle_power_w =
+        MeanCurve(strikes[0], first_time_s_, dt_s_, n, [&](long i) { return power_w_[i]; }, /*bins=*/true);
     const double com_mean = Mean(c.com_z_m);
     for (double& v : c.com_z_m) v -= com_mean;
   }

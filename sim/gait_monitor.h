@@ -39,6 +39,8 @@ struct StanceRecord {
 struct StrideRecord {
   double strike_s = 0.0;
   double net_ankle_work_j = 0.0;
+  double positive_ankle_work_j = 0.0;  // integral of max(P, 0) dt
+  double negative_ankle_work_j = 0.0;  // integral of min(P, 0) dt (<= 0)
   double peak_ankle_power_w = 0.0;
   double toe_off_gait_percent = 0.0;  // TC phase estimate at the left toe-off
   double com_excursion_m = 0.0;
@@ -48,11 +50,14 @@ struct StrideRecord {
 // same foot, per side (0 left, 1 right): joint angles (rad; hip and knee
 // flexion positive, ankle dorsiflexion positive), ankle plantarflexion
 // moment (N·m), vertical GRF (N, 5 Hz as the checks), CoM height minus its stride mean (m,
-// from the left strikes).
+// from the left strikes), the prosthetic ankle's joint power P (W, the mean
+// of the per-step P, so a vibration's net power shows where the power of the
+// mean curves would hide it).
 struct StrideCurves {
   static constexpr int kSamples = 101;
   std::vector<double> hip_rad[2], knee_rad[2], ankle_rad[2], ankle_moment_nm[2], grf_n[2];
   std::vector<double> com_z_m;
+  std::vector<double> ankle_power_w;
 };
 
 // The joint state of one step (both sides).
@@ -69,6 +74,7 @@ struct GaitChecks {
   int unloaded_stances = 0;
   int crossing_stances = 0;
   double mean_net_ankle_work_j = 0.0;
+  double mean_positive_ankle_work_j = 0.0, mean_negative_ankle_work_j = 0.0;
   double mean_peak_ankle_power_w = 0.0;
   double mean_toe_off_gait_percent = 0.0;
   double mean_com_excursion_m = 0.0;

@@ -72,6 +72,8 @@ TEST(GaitMonitor, DoubleHumpPeaksValleyWorkPowerAndExcursion) {
   EXPECT_EQ(c.unloaded_stances, 0);
   EXPECT_EQ(c.crossing_stances, 0);
   EXPECT_NEAR(c.mean_net_ankle_work_j, 10.0 - 3.0, 0.05);
+  EXPECT_NEAR(c.mean_positive_ankle_work_j, 10.0, 0.05);
+  EXPECT_NEAR(c.mean_negative_ankle_work_j, -3.0, 0.05);
   EXPECT_NEAR(c.mean_peak_ankle_power_w, 50.0, 1e-9);
   EXPECT_NEAR(c.mean_com_excursion_m, 0.030, 1e-4);
   EXPECT_NEAR(c.mean_stance_percent, 100.0 / 1.5, 0.1);
@@ -94,6 +96,32 @@ TEST(GaitMonitor, LoadOnTheOtherBeltFlagsTheStance) {
   ASSERT_EQ(c.stances.size(), 1u);
   EXPECT_TRUE(c.stances[0].crossed_lane);
   EXPECT_EQ(light.monitor.Evaluate(light.events).crossing_stances, 0);
+}
+
+// A vibration: M = 10 sin(2 pi 50 t) N·m against a rate of -3 sin(2 pi 50 t)
+// rad/s gives P = 30 sin^2 = 15 (1 - cos(2 pi 100 t)) W, mean 15 W, over a
+// 2 s stride whose 1 % (20 ms) holds two periods of P. A curve sampled once
+// per percent reads P at the same phase, cos = 1, i.e. 0 W; the stride's
+// power curve must read the 15 W mean, and its work 30 J, all of it
+// positive.
+TEST(GaitMonitor, AVibrationsNetPowerShowsInThePowerCurveAndItsWork) {
+  GaitMonitor monitor(kWeightN, kDtS);
+  std::vector<datasets::GaitEvent> events = {{0.0, datasets::Side::kLeft, datasets::EventKind::kFootStrike},
+                                             {1.2, datasets::Side::kLeft, datasets::EventKind::kToeOff},
+                                             {2.0, datasets::Side::kLeft, datasets::EventKind::kFootStrike}};
+  for (int i = 0; i <= 2100; ++i) {
+    const double t = i * kDtS;
+    const double own[2] = {t < 1.2 ? kWeightN : 0.0, 0.0}, other[2] = {0.0, 0.0};
+    const double wave = std::sin(2.0 * kPi * 50.0 * t);
+    monitor.Add(t, own, other, 10.0 * wave, -3.0 * wave, 20.0, 1.0);
+    monitor.AddJoints(JointSample{});
+  }
+  const GaitChecks c = monitor.Evaluate(events);
+  ASSERT_EQ(c.strides.size(), 1u);
+  EXPECT_NEAR(c.mean_positive_ankle_work_j, 30.0, 0.05);
+  EXPECT_NEAR(c.mean_negative_ankle_work_j, 0.0, 1e-9);
+  ASSERT_EQ(c.curves.ankle_power_w.size(), static_cast<size_t>(StrideCurves::kSamples));
+  for (int j = 1; j + 1 < StrideCurves::kSamples; ++j) EXPECT_NEAR(c.curves.ankle_power_w[j], 15.0, 0.1) << j;
 }
 
 }  // namespace
