@@ -10,7 +10,9 @@
 // positive = integral of max(P, 0), negative = integral of min(P, 0), per kg
 // of body mass. The walker's P comes from the simulated session's 1 kHz
 // prosthesis state (sim/gait_monitor.h, the mean of P over each 1 % of the
-// stride), so a vibration's net power counts.
+// stride), so a vibration's net power counts. The load share is the foot's
+// share of both feet's vertical load weighted by the positive ankle power:
+// how much of the body the foot still carries while its ankle pushes.
 //
 // The stride is split where a person's ankle work is (Winter 1983, "Energy
 // generation and absorption at the ankle and knee during fast, natural, and
@@ -48,6 +50,7 @@ struct AnkleStride {
   double angle_deg[kBins] = {};  // dorsiflexion positive
   double net_j_per_kg = 0.0, positive_j_per_kg = 0.0, negative_j_per_kg = 0.0;
   double peak_w_per_kg = 0.0;    // mean over strides of each stride's peak
+  double push_off_load_share = 0.0;  // the foot's load share, weighted by P > 0
   double stride_s = 0.0, stance_percent = 0.0, speed_m_per_s = 0.0;
   int strides = 0;
 };
@@ -58,6 +61,8 @@ bool ReadPerson(const std::string& dir, AnkleStride* out) {
   const std::vector<double>& t = data.Column("time");
   const std::vector<double>& a = data.Column("LeftAnklePlantarFlexionAngle");
   const std::vector<double>& v = data.Column("LeftBeltSpeed");
+  const std::vector<double>& fl = data.Column("LeftGRF_y");
+  const std::vector<double>& fr = data.Column("RightGRF_y");
   std::vector<double> m = data.Column("LeftAnklePlantarFlexionMoment");
   for (double& x : m) x /= kMooreMassKg;
   if (t.size() < 3) return false;
@@ -76,13 +81,15 @@ bool ReadPerson(const std::string& dir, AnkleStride* out) {
     if (a0 < t[1] || b0 > t[t.size() - 2]) continue;
     const auto to = std::upper_bound(offs.begin(), offs.end(), a0);
     if (to == offs.end() || *to > b0) continue;
-    double net = 0.0, pos = 0.0, neg = 0.0, peak = 0.0, speed = 0.0;
+    double net = 0.0, pos = 0.0, neg = 0.0, peak = 0.0, speed = 0.0, share = 0.0;
     int n = 0;
     for (size_t i = 1; i + 1 < t.size(); ++i) {
       if (t[i] < a0 || t[i] >= b0) continue;
       const double dt = 0.5 * (t[i + 1] - t[i - 1]);
       net += p[i] * dt;
       (p[i] > 0.0 ? pos : neg) += p[i] * dt;
+      const double load = std::max(fl[i], 0.0) + std::max(fr[i], 0.0);
+      if (p[i] > 0.0 && load > 0.0) share += p[i] * dt * std::max(fl[i], 0.0) / load;
       peak = std::max(peak, p[i]);
       speed += v[i];
       ++n;
@@ -97,6 +104,7 @@ bool ReadPerson(const std::string& dir, AnkleStride* out) {
     out->positive_j_per_kg += pos;
     out->negative_j_per_kg += neg;
     out->peak_w_per_kg += peak;
+    out->push_off_load_share += pos > 0.0 ? share / pos : 0.0;
     out->stride_s += b0 - a0;
     out->stance_percent += 100.0 * (*to - a0) / (b0 - a0);
     out->speed_m_per_s += n > 0 ? speed / n : 0.0;
@@ -109,7 +117,7 @@ bool ReadPerson(const std::string& dir, AnkleStride* out) {
     out->angle_deg[j] /= n;
   }
   for (double* x : {&out->net_j_per_kg, &out->positive_j_per_kg, &out->negative_j_per_kg, &out->peak_w_per_kg,
-                    &out->stride_s, &out->stance_percent, &out->speed_m_per_s})
+                    &out->push_off_load_share, &out->stride_s, &out->stance_percent, &out->speed_m_per_s})
     *x /= n;
   return out->strides > 0;
 }
@@ -128,6 +136,7 @@ AnkleStride FromWalker(const ankletune::sim::SimulationResult& r, double mass_kg
   out.positive_j_per_kg = c.mean_positive_ankle_work_j / mass_kg;
   out.negative_j_per_kg = c.mean_negative_ankle_work_j / mass_kg;
   out.peak_w_per_kg = c.mean_peak_ankle_power_w / mass_kg;
+  out.push_off_load_share = c.mean_push_off_load_share;
   out.stride_s = r.summary.mean_stride_time_s;
   out.stance_percent = c.mean_stance_percent;
   out.speed_m_per_s = r.summary.mean_speed_m_per_s;
@@ -159,10 +168,11 @@ void PrintSummary(const char* name, const AnkleStride& s, double mass_kg) {
   double ph[4];
   Phases(s, ph);
   std::printf(
-      "| %s | %d | %.2f | %.2f | %.0f | %.3f (%.1f J) | %.3f | %.3f | %.2f (%.0f W) | %.3f / %.3f / %.3f / %.3f |\n",
+      "| %s | %d | %.2f | %.2f | %.0f | %.3f (%.1f J) | %.3f | %.3f | %.2f (%.0f W) | %.3f / %.3f / %.3f / %.3f | "
+      "%.2f |\n",
       name, s.strides, s.speed_m_per_s, s.stride_s, s.stance_percent, s.net_j_per_kg, s.net_j_per_kg * mass_kg,
       s.positive_j_per_kg, s.negative_j_per_kg, s.peak_w_per_kg, s.peak_w_per_kg * mass_kg, ph[0], ph[1], ph[2],
-      ph[3]);
+      ph[3], s.push_off_load_share);
 }
 
 }  // namespace
@@ -204,7 +214,8 @@ int main(int argc, char** argv) {
   }
   std::printf(
       "| ankle | strides | speed m/s | stride s | stance %% | net J/kg | positive J/kg | negative J/kg | "
-      "peak W/kg | A1 / A2 / A3 / swing J/kg |\n|---|---|---|---|---|---|---|---|---|---|\n");
+      "peak W/kg | A1 / A2 / A3 / swing J/kg | load share at P > 0 |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|\n");
   PrintSummary("person (Moore 2015, left)", person, kMooreMassKg);
   std::vector<AnkleStride> walkers;
   for (const auto& cell : cells) {

@@ -127,7 +127,7 @@ GaitChecks GaitMonitor::Evaluate(const std::vector<datasets::GaitEvent>& events)
       out.stances.push_back(r);
     }
   }
-  std::vector<double> work, positive, negative, power, percent, excursion, stance_percent;
+  std::vector<double> work, positive, negative, share, power, percent, excursion, stance_percent;
   double map_c[20] = {}, map_s[20] = {};
   for (size_t k = 0; k + 1 < left_strikes.size(); ++k) {
     StrideRecord r;
@@ -137,11 +137,14 @@ GaitChecks GaitMonitor::Evaluate(const std::vector<datasets::GaitEvent>& events)
     for (long i = a; i < b; ++i) {
       r.net_ankle_work_j += power_w_[i] * dt_s_;
       (power_w_[i] > 0.0 ? r.positive_ankle_work_j : r.negative_ankle_work_j) += power_w_[i] * dt_s_;
+      const double load_n = force_n_[0][i] + force_n_[1][i];
+      if (power_w_[i] > 0.0 && load_n > 0.0) r.push_off_load_share += power_w_[i] * dt_s_ * force_n_[0][i] / load_n;
       r.peak_ankle_power_w = std::max(r.peak_ankle_power_w, power_w_[i]);
       zmin = std::min(zmin, com_z_m_[i]);
       zmax = std::max(zmax, com_z_m_[i]);
     }
     r.com_excursion_m = zmax - zmin;
+    if (r.positive_ankle_work_j > 0.0) r.push_off_load_share /= r.positive_ankle_work_j;
     const auto to = std::upper_bound(left_offs.begin(), left_offs.end(), left_strikes[k]);
     r.toe_off_gait_percent = to != left_offs.end() ? gait_percent_[index(*to)] : std::nan("");
     if (to != left_offs.end() && *to < left_strikes[k + 1])
@@ -154,6 +157,7 @@ GaitChecks GaitMonitor::Evaluate(const std::vector<datasets::GaitEvent>& events)
     work.push_back(r.net_ankle_work_j);
     positive.push_back(r.positive_ankle_work_j);
     negative.push_back(r.negative_ankle_work_j);
+    if (r.positive_ankle_work_j > 0.0) share.push_back(r.push_off_load_share);
     power.push_back(r.peak_ankle_power_w);
     if (std::isfinite(r.toe_off_gait_percent)) percent.push_back(r.toe_off_gait_percent);
     excursion.push_back(r.com_excursion_m);
@@ -162,6 +166,7 @@ GaitChecks GaitMonitor::Evaluate(const std::vector<datasets::GaitEvent>& events)
   out.mean_net_ankle_work_j = Mean(work);
   out.mean_positive_ankle_work_j = Mean(positive);
   out.mean_negative_ankle_work_j = Mean(negative);
+  out.mean_push_off_load_share = Mean(share);
   out.mean_peak_ankle_power_w = Mean(power);
   out.mean_toe_off_gait_percent = Mean(percent);
   out.mean_com_excursion_m = Mean(excursion);

@@ -41,6 +41,11 @@ struct StrideRecord {
   double net_ankle_work_j = 0.0;
   double positive_ankle_work_j = 0.0;  // integral of max(P, 0) dt
   double negative_ankle_work_j = 0.0;  // integral of min(P, 0) dt (<= 0)
+  // The prosthetic foot's share of both feet's vertical load, weighted by
+  // the positive ankle power: near 1 when the ankle pushes while its foot
+  // still carries the body (a vault), lower when the load moves to the
+  // other foot as the ankle extends (a person's push-off).
+  double push_off_load_share = 0.0;
   double peak_ankle_power_w = 0.0;
   double toe_off_gait_percent = 0.0;  // TC phase estimate at the left toe-off
   double com_excursion_m = 0.0;
@@ -75,6 +80,7 @@ struct GaitChecks {
   int crossing_stances = 0;
   double mean_net_ankle_work_j = 0.0;
   double mean_positive_ankle_work_j = 0.0, mean_negative_ankle_work_j = 0.0;
+  double mean_push_off_load_share = 0.0;
   double mean_peak_ankle_power_w = 0.0;
   double mean_toe_off_gait_percent = 0.0;
   double mean_com_excursion_m = 0.0;

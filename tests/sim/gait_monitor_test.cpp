@@ -124,5 +124,30 @@ TEST(GaitMonitor, AVibrationsNetPowerShowsInThePowerCurveAndItsWork) {
   for (int j = 1; j + 1 < StrideCurves::kSamples; ++j) EXPECT_NEAR(c.curves.ankle_power_w[j], 15.0, 0.1) << j;
 }
 
+// The load share of a push-off: 50 W of ankle power for 0.2 s while the
+// left foot carries 300 N and the right 100 N (share 0.75), then 50 W for
+// 0.2 s at 100 N against 300 N (0.25): the work-weighted share is 0.5; the
+// dorsiflexion before it (negative power) does not count.
+TEST(GaitMonitor, PushOffLoadShareIsTheFootsLoadShareWeightedByPositivePower) {
+  GaitMonitor monitor(kWeightN, kDtS);
+  std::vector<datasets::GaitEvent> events = {{0.0, datasets::Side::kLeft, datasets::EventKind::kFootStrike},
+                                             {1.0, datasets::Side::kLeft, datasets::EventKind::kToeOff},
+                                             {1.5, datasets::Side::kLeft, datasets::EventKind::kFootStrike}};
+  for (int i = 0; i <= 1600; ++i) {
+    const double t = i * kDtS;
+    double own[2] = {t < 1.0 ? kWeightN : 0.0, t > 0.5 ? 100.0 : 0.0};
+    const double other[2] = {0.0, 0.0};
+    double moment = 0.0, rate = 0.0;
+    if (t >= 0.2 && t < 0.4) { moment = 20.0; rate = 0.5; }  // -10 W: absorption
+    if (t >= 0.6 && t < 0.8) { moment = 50.0; rate = -1.0; own[0] = 300.0; own[1] = 100.0; }
+    if (t >= 0.8 && t < 1.0) { moment = 50.0; rate = -1.0; own[0] = 100.0; own[1] = 300.0; }
+    monitor.Add(t, own, other, moment, rate, 20.0, 1.0);
+  }
+  const GaitChecks c = monitor.Evaluate(events);
+  ASSERT_EQ(c.strides.size(), 1u);
+  EXPECT_NEAR(c.mean_positive_ankle_work_j, 20.0, 0.1);
+  EXPECT_NEAR(c.mean_push_off_load_share, 0.5, 0.01);
+}
+
 }  // namespace
 }  // namespace ankletune::sim

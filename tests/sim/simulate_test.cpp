@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <numeric>
@@ -342,13 +343,14 @@ TEST(Simulate, HealthyGaitReferencePlantarflexesTheProstheticAnkle) {
   EXPECT_LT(min_ankle_deg(healthy), -4.0);
 }
 
-// Net prosthetic ankle work per left stride (J) and the ankle angle at each
-// left toe-off (rad), from the session as a lab reads a device log: the
-// logged moment (plantarflexion positive) and angle (dorsiflexion positive)
-// at 100 Hz, P = M (-dq/dt) by the trapezoid rule, strides between the
-// recorded left foot strikes.
+// Net prosthetic ankle work and peak ankle power per left stride (J, W) and
+// the ankle angle at each left toe-off (rad), from the session as a lab
+// reads a device log: the logged moment (plantarflexion positive) and angle
+// (dorsiflexion positive) at 100 Hz, P = M (-dq/dt) by the trapezoid rule,
+// strides between the recorded left foot strikes.
 struct PushOff {
   std::vector<double> work_j;
+  std::vector<double> peak_power_w;
   std::vector<double> toe_off_angle_rad;
 };
 
@@ -369,13 +371,16 @@ PushOff PushOffFromSession(const datasets::Session& s) {
     if (e.kind == datasets::EventKind::kToeOff) out.toe_off_angle_rad.push_back(angle_at(e.time_s));
   }
   for (size_t k = 0; k + 1 < strikes.size(); ++k) {
-    double w = 0.0;
+    double w = 0.0, peak = 0.0;
     for (size_t i = 1; i < p.size(); ++i) {
       if (p.time_s[i - 1] < strikes[k] || p.time_s[i] > strikes[k + 1]) continue;
-      w += 0.5 * (p.ankle_moment_nm[i] + p.ankle_moment_nm[i - 1]) *
-           -(p.ankle_angle_rad[i] - p.ankle_angle_rad[i - 1]);
+      const double dw = 0.5 * (p.ankle_moment_nm[i] + p.ankle_moment_nm[i - 1]) *
+                        -(p.ankle_angle_rad[i] - p.ankle_angle_rad[i - 1]);
+      w += dw;
+      peak = std::max(peak, dw / (p.time_s[i] - p.time_s[i - 1]));
     }
     out.work_j.push_back(w);
+    out.peak_power_w.push_back(peak);
   }
   return out;
 }
@@ -426,6 +431,34 @@ TEST(Simulate, TerminalSwingKneeExtensionLetsTheAdmittanceControllerWalkTheHealt
   const PushOff push = PushOffFromSession(r.session);
   ASSERT_GE(push.toe_off_angle_rad.size(), 50u);
   EXPECT_LT(Mean(push.toe_off_angle_rad) / kRadPerDeg, -5.0);
+}
+
+// Issue 21's push-off energetics for the person-like configuration (the
+// healthy reference with the person's pre-swing and terminal swing), TC on
+// 25 kN/m belts: net prosthetic ankle work 3-12 J per stride (a BiOM's
+// 0.12 J/kg is 7 J for this walker; Moore et al.'s subject nets -0.05 J/kg
+// with 0.21 J/kg positive, examples/ankle_energetics) and peak ankle power at
+// most 150 W (a BiOM's 75-85 W; the person's 1.9 W/kg is 112 W at 59 kg),
+// from the session's device log. Not met (sim/README.md: about 35 J and
+// 270 W per stride, the motor at its 250 W cap), hence disabled; it prints
+// the figures.
+TEST(Simulate, DISABLED_PersonLikeTibiaControllerPushesOffWithAPersonsEnergy) {
+  SimulationConfig c;
+  c.strides = 60;
+  c.k_left_n_per_m = c.k_right_n_per_m = 25000.0;
+  c.calibration.reference = GaitReference::kHealthyPhaseMapped;
+  c.walking.pre_swing_knee_rad = kPersonPreSwingKneeRad;
+  c.walking.pre_swing_knee_kp = kPersonPreSwingKneeKp;
+  c.walking.terminal_swing_knee_rad = kPersonTerminalSwingKneeRad;
+  const SimulationResult r = Simulate(c);
+  ASSERT_FALSE(r.summary.fell) << r.summary.fall_reason << " after " << r.summary.strides << " strides";
+  const PushOff push = PushOffFromSession(r.session);
+  ASSERT_GE(push.work_j.size(), 50u);
+  std::printf("net ankle work %.1f J per stride, peak ankle power %.0f W\n", Mean(push.work_j),
+              Mean(push.peak_power_w));
+  EXPECT_GE(Mean(push.work_j), 3.0);
+  EXPECT_LE(Mean(push.work_j), 12.0);
+  EXPECT_LE(Mean(push.peak_power_w), 150.0);
 }
 
 // The simulation examples a user runs first (examples/sim_*.toml): every one
