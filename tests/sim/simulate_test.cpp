@@ -389,6 +389,18 @@ double Mean(const std::vector<double>& v) {
   return v.empty() ? std::nan("") : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
 
+// 60 strides with the healthy reference and the person's pre-swing (and,
+// with terminal_swing, the terminal swing): the person-like configuration.
+SimulationConfig PersonLike(bool terminal_swing) {
+  SimulationConfig c;
+  c.strides = 60;
+  c.calibration.reference = GaitReference::kHealthyPhaseMapped;
+  c.walking.pre_swing_knee_rad = kPersonPreSwingKneeRad;
+  c.walking.pre_swing_knee_kp = kPersonPreSwingKneeKp;
+  if (terminal_swing) c.walking.terminal_swing_knee_rad = kPersonTerminalSwingKneeRad;
+  return c;
+}
+
 // A person's pre-swing (the trailing knee flexing toward 40 deg by toe-off)
 // lets the TC's healthy reference push off: on 25 kN/m belts the walker
 // keeps walking, the prosthetic ankle does net positive work per stride
@@ -396,12 +408,8 @@ double Mean(const std::vector<double>& v) {
 // toe-off (a person: 12-13 deg at 0.75 m/s). With the earlier stiff
 // trailing knee the same trial falls within 20 strides.
 TEST(Simulate, PreSwingKneeFlexionLetsTheHealthyReferencePushOff) {
-  SimulationConfig c;
-  c.strides = 60;
+  SimulationConfig c = PersonLike(/*terminal_swing=*/false);
   c.k_left_n_per_m = c.k_right_n_per_m = 25000.0;
-  c.calibration.reference = GaitReference::kHealthyPhaseMapped;
-  c.walking.pre_swing_knee_rad = kPersonPreSwingKneeRad;
-  c.walking.pre_swing_knee_kp = kPersonPreSwingKneeKp;
   const SimulationResult r = Simulate(c);
   ASSERT_FALSE(r.summary.fell) << r.summary.fall_reason << " after " << r.summary.strides << " strides";
   const PushOff push = PushOffFromSession(r.session);
@@ -417,14 +425,9 @@ TEST(Simulate, PreSwingKneeFlexionLetsTheHealthyReferencePushOff) {
 // extends lets AC15 walk on rigid belts with its push-off (ankle at toe-off
 // from the session's device log and events, as above).
 TEST(Simulate, TerminalSwingKneeExtensionLetsTheAdmittanceControllerWalkTheHealthyReference) {
-  SimulationConfig c;
-  c.strides = 60;
+  SimulationConfig c = PersonLike(/*terminal_swing=*/true);
   c.controller = datasets::ControllerKind::kAdmittance;
   c.k_d_nm_per_rad = 15.0 / kRadPerDeg;
-  c.calibration.reference = GaitReference::kHealthyPhaseMapped;
-  c.walking.pre_swing_knee_rad = kPersonPreSwingKneeRad;
-  c.walking.pre_swing_knee_kp = kPersonPreSwingKneeKp;
-  c.walking.terminal_swing_knee_rad = kPersonTerminalSwingKneeRad;
   const SimulationResult r = Simulate(c);
   ASSERT_FALSE(r.summary.fell) << r.summary.fall_reason << " after " << r.summary.strides << " strides";
   EXPECT_EQ(r.summary.strides, c.strides);
@@ -443,13 +446,8 @@ TEST(Simulate, TerminalSwingKneeExtensionLetsTheAdmittanceControllerWalkTheHealt
 // 270 W per stride, the motor at its 250 W cap), hence disabled; it prints
 // the figures.
 TEST(Simulate, DISABLED_PersonLikeTibiaControllerPushesOffWithAPersonsEnergy) {
-  SimulationConfig c;
-  c.strides = 60;
+  SimulationConfig c = PersonLike(/*terminal_swing=*/true);
   c.k_left_n_per_m = c.k_right_n_per_m = 25000.0;
-  c.calibration.reference = GaitReference::kHealthyPhaseMapped;
-  c.walking.pre_swing_knee_rad = kPersonPreSwingKneeRad;
-  c.walking.pre_swing_knee_kp = kPersonPreSwingKneeKp;
-  c.walking.terminal_swing_knee_rad = kPersonTerminalSwingKneeRad;
   const SimulationResult r = Simulate(c);
   ASSERT_FALSE(r.summary.fell) << r.summary.fall_reason << " after " << r.summary.strides << " strides";
   const PushOff push = PushOffFromSession(r.session);
