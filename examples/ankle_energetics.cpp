@@ -11,8 +11,9 @@
 // of body mass. The walker's P comes from the simulated session's 1 kHz
 // prosthesis state (sim/gait_monitor.h, the mean of P over each 1 % of the
 // stride), so a vibration's net power counts. The load share is the foot's
-// share of both feet's vertical load weighted by the positive ankle power:
-// how much of the body the foot still carries while its ankle pushes.
+// share of both feet's vertical load weighted by the positive ankle power
+// while the foot carries load: how much of the body it still carries while
+// its ankle pushes.
 //
 // The stride is split where a person's ankle work is (Winter 1983, "Energy
 // generation and absorption at the ankle and knee during fast, natural, and
@@ -81,7 +82,7 @@ bool ReadPerson(const std::string& dir, AnkleStride* out) {
     if (a0 < t[1] || b0 > t[t.size() - 2]) continue;
     const auto to = std::upper_bound(offs.begin(), offs.end(), a0);
     if (to == offs.end() || *to > b0) continue;
-    double net = 0.0, pos = 0.0, neg = 0.0, peak = 0.0, speed = 0.0, share = 0.0;
+    double net = 0.0, pos = 0.0, neg = 0.0, peak = 0.0, speed = 0.0, share = 0.0, stance_pos = 0.0;
     int n = 0;
     for (size_t i = 1; i + 1 < t.size(); ++i) {
       if (t[i] < a0 || t[i] >= b0) continue;
@@ -89,7 +90,10 @@ bool ReadPerson(const std::string& dir, AnkleStride* out) {
       net += p[i] * dt;
       (p[i] > 0.0 ? pos : neg) += p[i] * dt;
       const double load = std::max(fl[i], 0.0) + std::max(fr[i], 0.0);
-      if (p[i] > 0.0 && load > 0.0) share += p[i] * dt * std::max(fl[i], 0.0) / load;
+      if (p[i] > 0.0 && fl[i] > 0.0) {
+        share += p[i] * dt * fl[i] / load;
+        stance_pos += p[i] * dt;
+      }
       peak = std::max(peak, p[i]);
       speed += v[i];
       ++n;
@@ -104,7 +108,7 @@ bool ReadPerson(const std::string& dir, AnkleStride* out) {
     out->positive_j_per_kg += pos;
     out->negative_j_per_kg += neg;
     out->peak_w_per_kg += peak;
-    out->push_off_load_share += pos > 0.0 ? share / pos : 0.0;
+    out->push_off_load_share += stance_pos > 0.0 ? share / stance_pos : 0.0;
     out->stride_s += b0 - a0;
     out->stance_percent += 100.0 * (*to - a0) / (b0 - a0);
     out->speed_m_per_s += n > 0 ? speed / n : 0.0;

@@ -134,17 +134,21 @@ GaitChecks GaitMonitor::Evaluate(const std::vector<datasets::GaitEvent>& events)
     r.strike_s = left_strikes[k];
     const long a = index(left_strikes[k]), b = index(left_strikes[k + 1]);
     double zmin = com_z_m_[a], zmax = com_z_m_[a];
+    double stance_positive_j = 0.0;  // while the foot carries load
     for (long i = a; i < b; ++i) {
       r.net_ankle_work_j += power_w_[i] * dt_s_;
       (power_w_[i] > 0.0 ? r.positive_ankle_work_j : r.negative_ankle_work_j) += power_w_[i] * dt_s_;
       const double load_n = force_n_[0][i] + force_n_[1][i];
-      if (power_w_[i] > 0.0 && load_n > 0.0) r.push_off_load_share += power_w_[i] * dt_s_ * force_n_[0][i] / load_n;
+      if (power_w_[i] > 0.0 && force_n_[0][i] > 0.0) {
+        r.push_off_load_share += power_w_[i] * dt_s_ * force_n_[0][i] / load_n;
+        stance_positive_j += power_w_[i] * dt_s_;
+      }
       r.peak_ankle_power_w = std::max(r.peak_ankle_power_w, power_w_[i]);
       zmin = std::min(zmin, com_z_m_[i]);
       zmax = std::max(zmax, com_z_m_[i]);
     }
     r.com_excursion_m = zmax - zmin;
-    if (r.positive_ankle_work_j > 0.0) r.push_off_load_share /= r.positive_ankle_work_j;
+    if (stance_positive_j > 0.0) r.push_off_load_share /= stance_positive_j;
     const auto to = std::upper_bound(left_offs.begin(), left_offs.end(), left_strikes[k]);
     r.toe_off_gait_percent = to != left_offs.end() ? gait_percent_[index(*to)] : std::nan("");
     if (to != left_offs.end() && *to < left_strikes[k + 1])
@@ -157,7 +161,7 @@ GaitChecks GaitMonitor::Evaluate(const std::vector<datasets::GaitEvent>& events)
     work.push_back(r.net_ankle_work_j);
     positive.push_back(r.positive_ankle_work_j);
     negative.push_back(r.negative_ankle_work_j);
-    if (r.positive_ankle_work_j > 0.0) share.push_back(r.push_off_load_share);
+    if (r.push_off_load_share > 0.0) share.push_back(r.push_off_load_share);
     power.push_back(r.peak_ankle_power_w);
     if (std::isfinite(r.toe_off_gait_percent)) percent.push_back(r.toe_off_gait_percent);
     excursion.push_back(r.com_excursion_m);

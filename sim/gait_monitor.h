@@ -42,9 +42,10 @@ struct StrideRecord {
   double positive_ankle_work_j = 0.0;  // integral of max(P, 0) dt
   double negative_ankle_work_j = 0.0;  // integral of min(P, 0) dt (<= 0)
   // The prosthetic foot's share of both feet's vertical load, weighted by
-  // the positive ankle power: near 1 when the ankle pushes while its foot
-  // still carries the body (a vault), lower when the load moves to the
-  // other foot as the ankle extends (a person's push-off).
+  // the positive ankle power while the foot carries load: near 1 when the
+  // ankle pushes while its foot still carries the body (a vault), lower
+  // when the load moves to the other foot as the ankle extends (a person's
+  // push-off).
   double push_off_load_share = 0.0;
   double peak_ankle_power_w = 0.0;
   double toe_off_gait_percent = 0.0;  // TC phase estimate at the left toe-off
