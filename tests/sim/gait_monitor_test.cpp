@@ -127,7 +127,8 @@ TEST(GaitMonitor, AVibrationsNetPowerShowsInThePowerCurveAndItsWork) {
 // The load share of a push-off: 50 W of ankle power for 0.2 s while the
 // left foot carries 300 N and the right 100 N (share 0.75), then 50 W for
 // 0.2 s at 100 N against 300 N (0.25): the work-weighted share is 0.5; the
-// dorsiflexion before it (negative power) does not count.
+// dorsiflexion before it (negative power) and the power in swing, with the
+// foot off the belt, do not count.
 TEST(GaitMonitor, PushOffLoadShareIsTheFootsLoadShareWeightedByPositivePower) {
   GaitMonitor monitor(kWeightN, kDtS);
   std::vector<datasets::GaitEvent> events = {{0.0, datasets::Side::kLeft, datasets::EventKind::kFootStrike},
@@ -141,11 +142,12 @@ TEST(GaitMonitor, PushOffLoadShareIsTheFootsLoadShareWeightedByPositivePower) {
     if (t >= 0.2 && t < 0.4) { moment = 20.0; rate = 0.5; }  // -10 W: absorption
     if (t >= 0.6 && t < 0.8) { moment = 50.0; rate = -1.0; own[0] = 300.0; own[1] = 100.0; }
     if (t >= 0.8 && t < 1.0) { moment = 50.0; rate = -1.0; own[0] = 100.0; own[1] = 300.0; }
+    if (t >= 1.1 && t < 1.3) { moment = -5.0; rate = 1.0; }  // +5 W in swing
     monitor.Add(t, own, other, moment, rate, 20.0, 1.0);
   }
   const GaitChecks c = monitor.Evaluate(events);
   ASSERT_EQ(c.strides.size(), 1u);
-  EXPECT_NEAR(c.mean_positive_ankle_work_j, 20.0, 0.1);
+  EXPECT_NEAR(c.mean_positive_ankle_work_j, 21.0, 0.1);
   EXPECT_NEAR(c.mean_push_off_load_share, 0.5, 0.01);
 }
 
