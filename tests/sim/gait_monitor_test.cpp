@@ -72,6 +72,8 @@ TEST(GaitMonitor, DoubleHumpPeaksValleyWorkPowerAndExcursion) {
   EXPECT_EQ(c.unloaded_stances, 0);
   EXPECT_EQ(c.crossing_stances, 0);
   EXPECT_NEAR(c.mean_net_ankle_work_j, 10.0 - 3.0, 0.05);
+  EXPECT_NEAR(c.mean_positive_ankle_work_j, 10.0, 0.05);
+  EXPECT_NEAR(c.mean_negative_ankle_work_j, -3.0, 0.05);
   EXPECT_NEAR(c.mean_peak_ankle_power_w, 50.0, 1e-9);
   EXPECT_NEAR(c.mean_com_excursion_m, 0.030, 1e-4);
   EXPECT_NEAR(c.mean_stance_percent, 100.0 / 1.5, 0.1);
@@ -94,6 +96,59 @@ TEST(GaitMonitor, LoadOnTheOtherBeltFlagsTheStance) {
   ASSERT_EQ(c.stances.size(), 1u);
   EXPECT_TRUE(c.stances[0].crossed_lane);
   EXPECT_EQ(light.monitor.Evaluate(light.events).crossing_stances, 0);
+}
+
+// A vibration: M = 10 sin(2 pi 50 t) N·m against a rate of -3 sin(2 pi 50 t)
+// rad/s gives P = 30 sin^2 = 15 (1 - cos(2 pi 100 t)) W, mean 15 W, over a
+// 2 s stride whose 1 % (20 ms) holds two periods of P. A curve sampled once
+// per percent reads P at the same phase, cos = 1, i.e. 0 W; the stride's
+// power curve must read the 15 W mean, and its work 30 J, all of it
+// positive.
+TEST(GaitMonitor, AVibrationsNetPowerShowsInThePowerCurveAndItsWork) {
+  GaitMonitor monitor(kWeightN, kDtS);
+  std::vector<datasets::GaitEvent> events = {{0.0, datasets::Side::kLeft, datasets::EventKind::kFootStrike},
+                                             {1.2, datasets::Side::kLeft, datasets::EventKind::kToeOff},
+                                             {2.0, datasets::Side::kLeft, datasets::EventKind::kFootStrike}};
+  for (int i = 0; i <= 2100; ++i) {
+    const double t = i * kDtS;
+    const double own[2] = {t < 1.2 ? kWeightN : 0.0, 0.0}, other[2] = {0.0, 0.0};
+    const double wave = std::sin(2.0 * kPi * 50.0 * t);
+    monitor.Add(t, own, other, 10.0 * wave, -3.0 * wave, 20.0, 1.0);
+    monitor.AddJoints(JointSample{});
+  }
+  const GaitChecks c = monitor.Evaluate(events);
+  ASSERT_EQ(c.strides.size(), 1u);
+  EXPECT_NEAR(c.mean_positive_ankle_work_j, 30.0, 0.05);
+  EXPECT_NEAR(c.mean_negative_ankle_work_j, 0.0, 1e-9);
+  ASSERT_EQ(c.curves.ankle_power_w.size(), static_cast<size_t>(StrideCurves::kSamples));
+  for (int j = 1; j + 1 < StrideCurves::kSamples; ++j) EXPECT_NEAR(c.curves.ankle_power_w[j], 15.0, 0.1) << j;
+}
+
+// The load share of a push-off: 50 W of ankle power for 0.2 s while the
+// left foot carries 300 N and the right 100 N (share 0.75), then 50 W for
+// 0.2 s at 100 N against 300 N (0.25): the work-weighted share is 0.5; the
+// dorsiflexion before it (negative power) and the power in swing, with the
+// foot off the belt, do not count.
+TEST(GaitMonitor, PushOffLoadShareIsTheFootsLoadShareWeightedByPositivePower) {
+  GaitMonitor monitor(kWeightN, kDtS);
+  std::vector<datasets::GaitEvent> events = {{0.0, datasets::Side::kLeft, datasets::EventKind::kFootStrike},
+                                             {1.0, datasets::Side::kLeft, datasets::EventKind::kToeOff},
+                                             {1.5, datasets::Side::kLeft, datasets::EventKind::kFootStrike}};
+  for (int i = 0; i <= 1600; ++i) {
+    const double t = i * kDtS;
+    double own[2] = {t < 1.0 ? kWeightN : 0.0, t > 0.5 ? 100.0 : 0.0};
+    const double other[2] = {0.0, 0.0};
+    double moment = 0.0, rate = 0.0;
+    if (t >= 0.2 && t < 0.4) { moment = 20.0; rate = 0.5; }  // -10 W: absorption
+    if (t >= 0.6 && t < 0.8) { moment = 50.0; rate = -1.0; own[0] = 300.0; own[1] = 100.0; }
+    if (t >= 0.8 && t < 1.0) { moment = 50.0; rate = -1.0; own[0] = 100.0; own[1] = 300.0; }
+    if (t >= 1.1 && t < 1.3) { moment = -5.0; rate = 1.0; }  // +5 W in swing
+    monitor.Add(t, own, other, moment, rate, 20.0, 1.0);
+  }
+  const GaitChecks c = monitor.Evaluate(events);
+  ASSERT_EQ(c.strides.size(), 1u);
+  EXPECT_NEAR(c.mean_positive_ankle_work_j, 21.0, 0.1);
+  EXPECT_NEAR(c.mean_push_off_load_share, 0.5, 0.01);
 }
 
 }  // namespace
