@@ -18,13 +18,17 @@
 #                         et al. 2015) ankle work per stride beside each cell's
 #   block energetics-curves  its power, moment and angle every 2 % of the
 #                         stride: the person, TC rigid and AC15 rigid
+#   block status-own-belt sim_status --own-belt (each foot on its own belt)
+#   block status-healthy-terminal-swing-own-belt  sim_status --healthy
+#                         --pre-swing --terminal-swing --own-belt
+#   block findings-qs-own-belt  sim_findings --own-belt: its quasi-stiffness
 #   block phase-map       the TC's phase map per cell (default calibration)
 #   block findings-qs     sim_findings: quasi-stiffness over 20-85 % stance
 #   block findings-mos    sim_findings: MOS per side, the AC's effect's sign
 # Usage: examples/regenerate_sim_issue21.sh [OUT_DIR]   (default out/sim_issue21)
 #   BUILD=build dir holding examples/sim_status and sim_findings (default build);
 #   REUSE=1 rewrites the blocks from the outputs already in OUT_DIR.
-# Cost: 60 simulations of up to 200 strides and 12 analyses, about 8 CPU min.
+# Cost: 84 simulations of up to 200 strides and 24 analyses, about 11 CPU min.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source examples/regenerate_common.sh
@@ -37,7 +41,11 @@ if [[ "${REUSE:-0}" != 1 ]]; then
   "$build/examples/sim_status" 200 1 --healthy --pre-swing > "$out/status_healthy_pre_swing.txt" 2>/dev/null
   "$build/examples/sim_status" 200 1 --healthy --pre-swing --terminal-swing \
       > "$out/status_healthy_terminal_swing.txt" 2>/dev/null
+  "$build/examples/sim_status" 200 1 --own-belt > "$out/status_own_belt.txt" 2>/dev/null
+  "$build/examples/sim_status" 200 1 --healthy --pre-swing --terminal-swing --own-belt \
+      > "$out/status_healthy_terminal_swing_own_belt.txt" 2>/dev/null
   "$build/examples/sim_findings" 200 1 > "$out/findings.txt"
+  "$build/examples/sim_findings" 200 1 --own-belt > "$out/findings_own_belt.txt"
   "$build/examples/ankle_energetics" 200 1 --healthy --pre-swing --terminal-swing \
       TC:rigid AC10:rigid AC15:rigid AC20:rigid TC:63 AC10:63 AC15:63 AC20:63 TC:25 AC10:25 AC15:25 AC20:25 \
       > "$out/energetics.txt" 2>/dev/null
@@ -56,9 +64,14 @@ grep '^|' "$out/energetics.txt" > "$out/energetics.md"
 awk -F' [|] ' '/^% stride/{on=1; print "| % stride | person P W/kg, M N·m/kg, angle deg | TC rigid | AC15 rigid |"; print "|---|---|---|---|"; next}
                on&&/^ *[0-9]+ [|]/{gsub(/^ +/, "", $1); print "| " $1 " | " $2 " | " $3 " | " $5 " |"}' \
     "$out/energetics.txt" > "$out/energetics-curves.md"
+grep '^|' "$out/status_own_belt.txt" > "$out/status-own-belt.md"
+grep '^|' "$out/status_healthy_terminal_swing_own_belt.txt" > "$out/status-healthy-terminal-swing-own-belt.md"
 awk '/^\| cell \| 20 %/{on=1} on&&/^\|/{print "  " $0} on&&!/^\|/{on=0}' "$out/findings.txt" > "$out/findings-qs.md"
 awk '/^\| cell \| MOS_ML/{on=1} on&&/^\|/{print "  " $0} on&&!/^\|/{on=0}' "$out/findings.txt" > "$out/findings-mos.md"
+awk '/^\| cell \| 20 %/{on=1} on&&/^\|/{print "  " $0} on&&!/^\|/{on=0}' "$out/findings_own_belt.txt" \
+    > "$out/findings-qs-own-belt.md"
 for block in status-walker status-healthy status-healthy-pre-swing status-healthy-terminal-swing \
-             energetics energetics-curves phase-map phase-map-pre-swing phase-map-terminal-swing findings-qs findings-mos; do
+             energetics energetics-curves phase-map phase-map-pre-swing phase-map-terminal-swing findings-qs findings-mos \
+             status-own-belt status-healthy-terminal-swing-own-belt findings-qs-own-belt; do
   write_generated_block "$readme" "$script" "$block" "$out/$block.md"
 done

@@ -20,6 +20,7 @@ struct CellFlags {
   bool healthy = false;         // the healthy reference on the walker's phase map
   bool pre_swing = false;       // kPersonPreSwing*
   bool terminal_swing = false;  // kPersonTerminalSwingKneeRad
+  bool own_belt = false;        // each foot on its own belt (WithOwnBeltLanes)
 };
 
 inline sim::SimulationConfig MakeCellConfig(const Cell& cell, int strides, std::uint64_t seed,
@@ -31,6 +32,7 @@ inline sim::SimulationConfig MakeCellConfig(const Cell& cell, int strides, std::
     config.walking.pre_swing_knee_kp = sim::kPersonPreSwingKneeKp;
   }
   if (flags.terminal_swing) config.walking.terminal_swing_knee_rad = sim::kPersonTerminalSwingKneeRad;
+  if (flags.own_belt) config.walking = sim::WithOwnBeltLanes(config.walking);
   config.strides = strides;
   config.seed = seed;
   if (cell.controller != "TC") {

@@ -10,7 +10,8 @@
 //   narrows the intact side's; on 25 kN/m it narrows both; the prosthetic
 //   side's margins exceed the intact side's).
 //
-//   sim_findings [strides] [seed]
+//   sim_findings [strides] [seed] [--own-belt]
+//     --own-belt keeps each foot on its own belt (WithOwnBeltLanes)
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -44,8 +45,9 @@ struct Cell {
 };
 
 json Run(const std::string& controller, const std::string& terrain, int strides, std::uint64_t seed,
-         bool* fell) {
+         bool own_belt, bool* fell) {
   SimulationConfig config;
+  if (own_belt) config.walking = ankletune::sim::WithOwnBeltLanes(config.walking);
   config.strides = strides;
   config.seed = seed;
   if (controller != "TC") {
@@ -72,13 +74,14 @@ const char* Sign(double delta, double noise) {
 int main(int argc, char** argv) {
   const int strides = argc > 1 ? std::atoi(argv[1]) : 200;
   const std::uint64_t seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
+  const bool own_belt = argc > 3 && std::string(argv[3]) == "--own-belt";
   const char* terrains[] = {"rigid", "63", "25"};
   const char* controllers[] = {"TC", "AC10", "AC15", "AC20"};
   std::vector<Cell> cells;
   for (const char* t : terrains)
     for (const char* c : controllers) {
       Cell cell{c, t, {}, false};
-      cell.analysis = Run(c, t, strides, seed, &cell.fell);
+      cell.analysis = Run(c, t, strides, seed, own_belt, &cell.fell);
       cells.push_back(cell);
     }
 

@@ -6,14 +6,15 @@
 // prosthetic ankle angle at toe-off and its minimum over the stride.
 //
 //   sim_status [strides] [seed] [--healthy] [--pre-swing] [--terminal-swing]
-//              [--curves] [cells...]
+//              [--own-belt] [--curves] [cells...]
 //     cells: TC AC10 AC15 AC20 x rigid 63 25, e.g. TC:rigid AC15:25 (default
 //     all 12); --healthy runs the healthy gait reference on the walker's
 //     phase map (sim/subject_calibration.h) instead of the default one;
 //     --pre-swing gives the walker a person's pre-swing knee flexion
 //     (sim/walking_controller.h, kPersonPreSwing*); --terminal-swing moves
 //     the landing point ahead so the swing knee extends before the strike
-//     (kPersonTerminalSwingKneeRad); --curves prints each
+//     (kPersonTerminalSwingKneeRad); --own-belt keeps each foot on its own
+//     belt (toe-out and coronal placement, WithOwnBeltLanes); --curves prints each
 //     cell's mean stride every 5 % (knee, hip, ankle, ankle moment, vertical
 //     GRF, TC estimate) and its unloaded stances per side.
 #include <algorithm>
@@ -45,7 +46,8 @@ int main(int argc, char** argv) {
     const std::string arg = argv[i];
     const std::pair<const char*, bool*> flags[] = {
         {"--healthy", &cell_flags.healthy}, {"--pre-swing", &cell_flags.pre_swing},
-        {"--terminal-swing", &cell_flags.terminal_swing}, {"--curves", &curves}};
+        {"--terminal-swing", &cell_flags.terminal_swing}, {"--own-belt", &cell_flags.own_belt},
+        {"--curves", &curves}};
     bool* flag = nullptr;
     for (const auto& f : flags) {
       if (arg == f.first) flag = f.second;

@@ -52,8 +52,8 @@ SimulationResult Simulate(const SimulationConfig& config, const ProgressCallback
   std::string error;
   if (!config.Validate(&error)) throw std::invalid_argument("SimulationConfig: " + error);
 
-  const WalkerGeometry geom =
-      MakeWalkerGeometry(config.subject.mass_kg, config.subject.leg_length_m);
+  WalkerGeometry geom = MakeWalkerGeometry(config.subject.mass_kg, config.subject.leg_length_m);
+  geom.toe_out_rad = config.walking.toe_out_rad;
   TerrainSpec terrain;
   terrain.k_left_n_per_m = config.k_left_n_per_m;
   terrain.k_right_n_per_m = config.k_right_n_per_m;

@@ -10,7 +10,10 @@
 //   [terrain]    left_kn_per_m = "rigid" | 63.0, right_kn_per_m = ...
 //   [walking]    speed_m_per_s = 0.65, pre_swing_knee_deg = 20.05 (0..68.75),
 //                pre_swing_knee_nm_per_rad = 120 (0..600; walking_controller.h),
-//                terminal_swing_knee_deg (0..68.75; absent: off)
+//                terminal_swing_knee_deg (0..68.75; absent: off),
+//                lanes = "free" | "own-belt" (each foot on its own belt:
+//                WithOwnBeltLanes, walking_controller.h), toe_out_deg = 0
+//                (0..20; "own-belt" sets 6)
 //   [controller] kind = "tibia" | "admittance", k_d_nm_per_deg = 15.0,
 //                feedback_gain_k = 0.45, b_d_nms_per_deg = 0.0,
 //                equilibrium_offset_deg = 0.0,

@@ -174,6 +174,22 @@ SimulationConfig LoadSimulationConfig(const std::filesystem::path& path) {
                        ": expected above 0, at most 600");
     c.walking.pre_swing_knee_kp = kp;
   }
+  {
+    const std::string lanes = walking.String("lanes", "free");
+    if (lanes == "own-belt") {
+      c.walking = WithOwnBeltLanes(c.walking);
+    } else if (lanes != "free") {
+      throw InputError(At(file, *walking.Node("lanes")) + ": walking.lanes = \"" + lanes +
+                       "\": expected \"free\" or \"own-belt\"");
+    }
+    if (walking.Node("toe_out_deg")) {
+      const double deg = walking.Number("toe_out_deg", 0.0);
+      if (!(deg >= 0.0 && u::DegToRad(deg) <= kMaxToeOutRad))
+        throw InputError(At(file, *walking.Node("toe_out_deg")) + ": walking.toe_out_deg = " +
+                         datasets::CompactNumber(deg) + ": expected 0 to 20");
+      c.walking.toe_out_rad = u::DegToRad(deg);
+    }
+  }
   walking.RejectUnknown();
 
   Section controller = section("controller");

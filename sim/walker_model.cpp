@@ -40,6 +40,14 @@ void AppendLeg(std::ostringstream& os, const WalkerGeometry& g, const char* p, i
   // Abduction moves the foot away from the midline: +y axis on the left,
   // -y on the right, so both legs share the sign convention.
   const char* add_axis = side < 0 ? "0 1 0" : "0 -1 0";
+  // Toe-out (foot progression angle): the foot's contact geometry turns
+  // about the ankle's vertical axis, toes away from the midline; the ankle
+  // axis stays the sagittal one the device and the walker control.
+  const double yaw = -side * g.toe_out_rad;
+  auto FootXy = [yaw](double x, double y) {
+    if (yaw == 0.0) return Num(x) + " " + Num(y);
+    return Num(x * std::cos(yaw) - y * std::sin(yaw)) + " " + Num(x * std::sin(yaw) + y * std::cos(yaw));
+  };
   os << "<body name='" << p << "thigh' pos='" << Num(hx) << " 0 0'>\n"
      << " <joint name='" << p << "hip_add' axis='" << add_axis << "' range='-0.6 0.8'/>\n"
      << " <joint name='" << p << "hip_flex' axis='1 0 0' range='-0.8 1.6'/>\n"
@@ -59,21 +67,22 @@ void AppendLeg(std::ostringstream& os, const WalkerGeometry& g, const char* p, i
      << (side < 0 ? " damping='" + Num(kProsthesisAnkleDampingNmsPerRad) + "'" : std::string())
      << "/>\n"
      << "   <geom name='" << p << "foot' type='box' size='0.04 "
-     << Num(0.5 * (g.heel_back_m + g.toe_front_m)) << " 0.02' pos='0 "
-     << Num(0.5 * (g.toe_front_m - g.heel_back_m)) << " " << Num(-g.ankle_height_m + 0.03)
-     << "' mass='" << Num(g.foot_mass_kg) << "'/>\n"
-     << "   <geom name='" << p << "heel' type='sphere' size='" << Num(r) << "' pos='0 "
-     << Num(-g.heel_back_m + r) << " " << Num(sole_z) << "' mass='0.001' contype='1'/>\n"
+     << Num(0.5 * (g.heel_back_m + g.toe_front_m)) << " 0.02' pos='"
+     << FootXy(0.0, 0.5 * (g.toe_front_m - g.heel_back_m)) << " " << Num(-g.ankle_height_m + 0.03)
+     << "'" << (yaw != 0.0 ? " euler='0 0 " + Num(yaw) + "'" : std::string()) << " mass='"
+     << Num(g.foot_mass_kg) << "'/>\n"
+     << "   <geom name='" << p << "heel' type='sphere' size='" << Num(r) << "' pos='"
+     << FootXy(0.0, -g.heel_back_m + r) << " " << Num(sole_z) << "' mass='0.001' contype='1'/>\n"
      << "   <geom name='" << p << "toe_in' type='sphere' size='" << Num(r) << "' pos='"
-     << Num(-side * 0.03) << " " << Num(g.forefoot_contact_m) << " " << Num(sole_z)
+     << FootXy(-side * 0.03, g.forefoot_contact_m) << " " << Num(sole_z)
      << "' mass='0.001' contype='1'/>\n"
      << "   <geom name='" << p << "toe_out' type='sphere' size='" << Num(r) << "' pos='"
-     << Num(side * 0.03) << " " << Num(g.forefoot_contact_m) << " " << Num(sole_z)
+     << FootXy(side * 0.03, g.forefoot_contact_m) << " " << Num(sole_z)
      << "' mass='0.001' contype='1'/>\n"
-     << "   <site name='" << (side < 0 ? "LHEE" : "RHEE") << "' pos='0 "
-     << Num(-g.heel_back_m) << " " << Num(-g.ankle_height_m + 0.04) << "' size='0.008'/>\n"
-     << "   <site name='" << (side < 0 ? "LTOE" : "RTOE") << "' pos='0 "
-     << Num(g.toe_front_m - 0.04) << " " << Num(-g.ankle_height_m + 0.03) << "' size='0.008'/>\n"
+     << "   <site name='" << (side < 0 ? "LHEE" : "RHEE") << "' pos='"
+     << FootXy(0.0, -g.heel_back_m) << " " << Num(-g.ankle_height_m + 0.04) << "' size='0.008'/>\n"
+     << "   <site name='" << (side < 0 ? "LTOE" : "RTOE") << "' pos='"
+     << FootXy(0.0, g.toe_front_m - 0.04) << " " << Num(-g.ankle_height_m + 0.03) << "' size='0.008'/>\n"
      << "  </body>\n </body>\n</body>\n";
 }
 

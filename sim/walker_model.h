@@ -46,6 +46,9 @@ struct WalkerGeometry {
   double hip_half_width_m = 0.0;   // hip joint centre from the midline
   double trunk_length_m = 0.0;
   double contact_radius_m = 0.02;
+  // Foot progression angle (rad, toes out): the foot's contact spheres, box
+  // and markers turn about the ankle's vertical axis; 0 = feet straight.
+  double toe_out_rad = 0.0;
 };
 
 // Winter's proportions for a subject of `mass_kg` with hip-to-floor

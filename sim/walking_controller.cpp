@@ -19,6 +19,7 @@ constexpr double kMaxSwingFraction = 2.0;
 constexpr double kMinStepWidthM = 0.06;
 constexpr double kSpeedFilterS = 0.7;  // about half a stride
 constexpr double kMaxStepWidthM = 0.40;
+constexpr double kMaxLateralOffsetM = 0.1;
 constexpr double kLandingPhase = 0.9;    // of the planned swing: foot at the belt
 constexpr double kDescentMPerS = 0.15;   // then sinks at this speed until the strike
 constexpr double kMaxDescentM = 0.03;
@@ -106,9 +107,25 @@ bool WalkingOptions::IsValid(std::string* error) const {
   if (!(terminal_swing_knee_rad <= 1.2))  // negative: off
     return fail("terminal_swing_knee_rad must be negative (off) or at most 1.2, got " +
                 std::to_string(terminal_swing_knee_rad));
+  if (!(lateral_integral_gain >= 0.0 && lateral_integral_gain <= 1.0))
+    return fail("lateral_integral_gain must be in [0, 1], got " + std::to_string(lateral_integral_gain));
+  if (!(toe_out_rad >= 0.0 && toe_out_rad <= kMaxToeOutRad))
+    return fail("toe_out_rad must be in [0, " + std::to_string(kMaxToeOutRad) + "], got " +
+                std::to_string(toe_out_rad));
+  if (!(lane_min_ankle_m >= 0.0 && lane_min_ankle_m <= 0.2))
+    return fail("lane_min_ankle_m must be in [0, 0.2], got " + std::to_string(lane_min_ankle_m));
   if (!(noise_scale >= 0.0 && noise_scale <= 5.0))
     return fail("noise_scale must be in [0, 5], got " + std::to_string(noise_scale));
   return true;
+}
+
+WalkingOptions WithOwnBeltLanes(WalkingOptions o) {
+  o.toe_out_rad = kOwnBeltToeOutRad;
+  o.step_half_width_m = kOwnBeltHalfWidthM;
+  o.lateral_position_gain = kOwnBeltPositionGain;
+  o.lateral_integral_gain = kOwnBeltIntegralGain;
+  o.lane_min_ankle_m = kOwnBeltMinAnkleM;
+  return o;
 }
 
 WalkingController::WalkingController(const mjModel* m, const WalkerGeometry& geometry,
@@ -190,6 +207,9 @@ void WalkingController::BeginStep(const mjData* d) {
     step_d0_y_m_ = std::clamp(step_d0_y_m_, 0.0, 0.35);
   }
   stride_distance_start_y_ = com[1];
+  if (steps_ > 0 && opt_.lateral_integral_gain > 0.0)
+    lateral_offset_m_ = std::clamp(lateral_offset_m_ + opt_.lateral_integral_gain * com[0],
+                                   -kMaxLateralOffsetM, kMaxLateralOffsetM);
   strike_knee_rad_ = d->qpos[leg_[stance_].qadr[2]];
   strike_ankle_rad_ = d->qpos[leg_[stance_].qadr[3]];
   step_start_time_s_ = d->time;
@@ -299,10 +319,12 @@ void WalkingController::Step(const mjModel* m, mjData* d, const FootLoad feet[2]
     double land_x = com[0] + side_o * noisy_width_m_ +
                     opt_.lateral_velocity_gain_s * vcom[0] +
                     opt_.lateral_position_gain * com[0];
+    if (opt_.lateral_integral_gain > 0.0) land_x += lateral_offset_m_;
     // Never cross over the stance foot nor step absurdly wide.
     const double stance_x = d->xpos[3 * sl.foot_body];
     const double width_m = std::clamp(side_o * (land_x - stance_x), kMinStepWidthM, kMaxStepWidthM);
     land_x = stance_x + side_o * width_m;
+    if (opt_.lane_min_ankle_m > 0.0) land_x = side_o * std::max(side_o * land_x, opt_.lane_min_ankle_m);
     const double s = Smooth(phi / 0.85);
     // The trajectory is for the foot's lowest contact sphere, not the ankle:
     // whatever the ankle does (the prosthesis plantarflexes in early swing),

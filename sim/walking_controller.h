@@ -13,7 +13,9 @@
 //   set by SIMBICON's balance feedback in the sagittal and coronal planes,
 //     y_land = y_com + d0_y + c_v (v_y - v_des)        (speed)
 //     x_land = x_com + side * w0 + c_vx v_x + c_px x_com  (lateral balance)
-//   mapped to hip/knee targets by leg_ik.h and tracked by joint PD.
+//              + b_x,  b_x += c_ix x_com at each strike   (off by default)
+//   with |x_land| >= lane_min_ankle_m (each foot on its own belt; off by
+//   default), mapped to hip/knee targets by leg_ik.h and tracked by joint PD.
 // - A slow integral on the stride-mean speed adapts d0_y so the walker keeps
 //   the belt speed, and the trunk leans forward in proportion to a speed
 //   deficit (SIMBICON's speed control).
@@ -56,6 +58,22 @@ inline constexpr double kPersonPreSwingKneeKp = 200.0;
 // The terminal swing of WalkingOptions that goes with the person-like
 // pre-swing (the knee of the leg that reaches the landing point).
 inline constexpr double kPersonTerminalSwingKneeRad = 0.45;
+// Each foot on its own belt (split-belt lanes; sim/README.md): a person's
+// foot progression angle (6 deg, Perry & Burnfield: 5-7 deg) turns the inner
+// toe sphere 17 mm away from the midline, and the coronal placement aims
+// wider (w0 0.065 m: steps about 0.19 m), corrects the CoM's offset harder
+// (c_px 0.2) and walks its steady drift back (c_ix 0.03), and never lands
+// an ankle within kOwnBeltMinAnkleM of the midline (the inner toe sphere
+// then clears the belts' 20 mm gap with 11 mm to spare at 6 deg toe-out).
+// Measured with build/examples/sim_status 200 SEED --own-belt, seeds 1-3.
+inline constexpr double kOwnBeltToeOutRad = 6.0 * 3.14159265358979323846 / 180.0;
+inline constexpr double kOwnBeltHalfWidthM = 0.065;
+inline constexpr double kOwnBeltPositionGain = 0.2;
+inline constexpr double kOwnBeltIntegralGain = 0.03;
+inline constexpr double kOwnBeltMinAnkleM = 0.04;
+// The largest toe-out WalkingOptions accepts (20 deg; a person's foot
+// progression angle is about 5-7 deg).
+inline constexpr double kMaxToeOutRad = 20.0 * 3.14159265358979323846 / 180.0;
 
 struct WalkingOptions {
   double speed_m_per_s = 0.65;
@@ -65,6 +83,13 @@ struct WalkingOptions {
   double placement_speed_gain_s = 0.4;   // c_v
   double lateral_velocity_gain_s = 0.2; // c_vx
   double lateral_position_gain = 0.1;    // c_px
+  // c_ix: each strike adds c_ix x_com to a landing offset of both feet
+  // (clamped to ±kMaxLateralOffsetM), so a steady drift of the CoM toward
+  // one belt is walked back to the midline; 0 = off.
+  double lateral_integral_gain = 0.0;
+  // Lane limit: the landing ankle at least this far from the midline (m);
+  // 0 = off.
+  double lane_min_ankle_m = 0.0;
   double speed_integral_gain = 0.08;     // d0_y change per (m/s error · step)
   double clearance_m = 0.09;   // lowest foot point above the belt at mid-swing
   double trunk_lean_rad = 0.05;
@@ -81,9 +106,16 @@ struct WalkingOptions {
   // at most at this angle (rad); negative (the default) leaves the landing
   // point to the balance law alone.
   double terminal_swing_knee_rad = -1.0;
+  // Toe-out: the foot progression angle (rad) of both feet, applied to the
+  // model's feet by Simulate (WalkerGeometry::toe_out_rad); 0 = straight.
+  double toe_out_rad = 0.0;
   double noise_scale = 1.0;   // 0 gives a deterministic, noise-free walker
   bool IsValid(std::string* error) const;
 };
+
+// The options with each foot kept on its own belt (kOwnBelt*), toe-out
+// included.
+WalkingOptions WithOwnBeltLanes(WalkingOptions options);
 
 struct FootLoad {
   double force_n = 0.0;  // vertical contact force on the foot
@@ -154,6 +186,7 @@ class WalkingController {
   double strike_knee_rad_ = 0.0;  // the new stance knee's angle at its strike
   double strike_ankle_rad_ = 0.0;  // and its ankle's
   double filtered_speed_m_per_s_ = 0.0;
+  double lateral_offset_m_ = 0.0;  // the integral's landing offset (x)
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
 };

@@ -459,6 +459,82 @@ TEST(Simulate, DISABLED_PersonLikeTibiaControllerPushesOffWithAPersonsEnergy) {
   EXPECT_LE(Mean(push.peak_power_w), 150.0);
 }
 
+// Stances whose centre of pressure reaches the other foot's side of the
+// midline while the foot carries more than 5 % of body weight, counted from
+// the session's force-mat track (cop.csv) and its recorded strikes and
+// toe-offs: the split-belt reading of a foot on the other belt.
+int CopCrossingStances(const datasets::Session& s, double body_weight_n) {
+  int crossings = 0;
+  for (const datasets::Side side : {datasets::Side::kLeft, datasets::Side::kRight}) {
+    const datasets::FootCop& foot = side == datasets::Side::kLeft ? s.cop.left : s.cop.right;
+    const double outward = side == datasets::Side::kLeft ? -1.0 : 1.0;
+    double strike_s = std::nan("");
+    for (const datasets::GaitEvent& e : s.recorded_events) {
+      if (e.side != side) continue;
+      if (e.kind == datasets::EventKind::kFootStrike) {
+        strike_s = e.time_s;
+        continue;
+      }
+      if (std::isnan(strike_s)) continue;
+      bool crossed = false;
+      for (size_t i = 0; i < s.cop.size(); ++i) {
+        const double t = s.cop.time_s[i];
+        if (t < strike_s || t > e.time_s) continue;
+        if (foot.force_vt_n[i] > 0.05 * body_weight_n && outward * foot.cop_ml_m[i] < 0.0) crossed = true;
+      }
+      crossings += crossed ? 1 : 0;
+      strike_s = std::nan("");
+    }
+  }
+  return crossings;
+}
+
+// Mean step width: the lateral distance between the heel markers at each
+// recorded foot strike (the lab's reading, from the session's markers).
+double MeanStepWidthM(const datasets::Session& s) {
+  const datasets::MarkerTrajectory* l = s.markers.Find("LHEE");
+  const datasets::MarkerTrajectory* r = s.markers.Find("RHEE");
+  if (!l || !r || s.markers.size() == 0) return std::nan("");
+  double sum = 0.0;
+  int n = 0;
+  for (const datasets::GaitEvent& e : s.recorded_events) {
+    if (e.kind != datasets::EventKind::kFootStrike) continue;
+    const auto it = std::lower_bound(s.markers.time_s.begin(), s.markers.time_s.end(), e.time_s);
+    if (it == s.markers.time_s.end()) continue;
+    const size_t i = static_cast<size_t>(it - s.markers.time_s.begin());
+    sum += r->position_m[i].x - l->position_m[i].x;
+    ++n;
+  }
+  return n > 0 ? sum / n : std::nan("");
+}
+
+// Each foot on its own belt: on 63 kN/m belts the default walker loads the
+// other belt in 37 of 200 prosthetic stances under AC20 and 66 of 200 intact
+// ones under the TC (sim_status 200 1), and in 100 strides puts the foot's
+// centre of pressure across the midline in 10 and 5 stances; with the
+// person's toe-out and the own-belt placement none does.
+TEST(Simulate, OwnBeltLanesKeepEveryCentreOfPressureOnItsOwnBelt) {
+  for (const bool admittance : {true, false}) {
+    SimulationConfig c;
+    c.strides = 100;
+    c.k_left_n_per_m = c.k_right_n_per_m = 63000.0;
+    if (admittance) {
+      c.controller = datasets::ControllerKind::kAdmittance;
+      c.k_d_nm_per_rad = 20.0 / kRadPerDeg;
+    }
+    c.walking = WithOwnBeltLanes(c.walking);
+    const SimulationResult r = Simulate(c);
+    SCOPED_TRACE(admittance ? "AC20 63 kN/m" : "TC 63 kN/m");
+    ASSERT_FALSE(r.summary.fell) << r.summary.fall_reason << " after " << r.summary.strides << " strides";
+    ASSERT_GE(r.session.recorded_events.size(), 380u);
+    EXPECT_EQ(CopCrossingStances(r.session, c.subject.mass_kg * 9.81), 0);
+    // A person's step width at slow walking (about 0.10-0.20 m).
+    const double width_m = MeanStepWidthM(r.session);
+    EXPECT_GT(width_m, 0.10);
+    EXPECT_LT(width_m, 0.20);
+  }
+}
+
 // The simulation examples a user runs first (examples/sim_*.toml): every one
 // walks its whole trial at the belt speed.
 TEST(SimulateExamples, EveryExampleWalksItsWholeTrial) {

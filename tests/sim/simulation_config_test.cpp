@@ -114,6 +114,29 @@ TEST(SimulationConfig, ReadsTheTerminalSwingKneeAndRefusesOneOutOfRange) {
   EXPECT_NE(e.find("0 to 68.75"), std::string::npos) << e;
 }
 
+TEST(SimulationConfig, ReadsTheLanesAndToeOutAndRefusesOnesOutOfRange) {
+  const SimulationConfig absent = LoadSimulationConfig(Write("plain.toml", "[walking]\nspeed_m_per_s = 0.65\n"));
+  EXPECT_EQ(absent.walking.toe_out_rad, 0.0);
+  EXPECT_EQ(absent.walking.lane_min_ankle_m, 0.0);
+  const SimulationConfig lanes = LoadSimulationConfig(Write("lanes.toml", "[walking]\nlanes = \"own-belt\"\n"));
+  EXPECT_NEAR(lanes.walking.toe_out_rad, 6.0 * 3.14159265358979323846 / 180.0, 1e-12);
+  EXPECT_EQ(lanes.walking.lane_min_ankle_m, 0.04);
+  EXPECT_EQ(lanes.walking.step_half_width_m, 0.065);
+  const SimulationConfig toe = LoadSimulationConfig(
+      Write("toe.toml", "[walking]\nlanes = \"own-belt\"\ntoe_out_deg = 7.5\n"));
+  EXPECT_NEAR(toe.walking.toe_out_rad, 7.5 * 3.14159265358979323846 / 180.0, 1e-12);
+  EXPECT_EQ(toe.walking.lane_min_ankle_m, 0.04);
+  const std::string e = ErrorOf(Write("toe_out.toml", "[walking]\n\ntoe_out_deg = 25\n"));
+  EXPECT_NE(e.find("toe_out.toml:3:"), std::string::npos) << e;
+  EXPECT_NE(e.find("walking.toe_out_deg = 25"), std::string::npos) << e;
+  EXPECT_NE(e.find("0 to 20"), std::string::npos) << e;
+  const std::string n = ErrorOf(Write("toe_in.toml", "[walking]\ntoe_out_deg = -1\n"));
+  EXPECT_NE(n.find("0 to 20"), std::string::npos) << n;
+  const std::string l = ErrorOf(Write("lane.toml", "[walking]\nlanes = \"split\"\n"));
+  EXPECT_NE(l.find("lane.toml:2:"), std::string::npos) << l;
+  EXPECT_NE(l.find("\"free\" or \"own-belt\""), std::string::npos) << l;
+}
+
 TEST(SimulationConfig, UnknownKeyNamesTheKeyAndLine) {
   const std::string e = ErrorOf(Write("unknown.toml", "[terrain]\nleft_kn_per_m = 63\nlfet = 2\n"));
   EXPECT_NE(e.find("unknown key 'terrain.lfet'"), std::string::npos) << e;
