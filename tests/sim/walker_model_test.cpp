@@ -3,6 +3,7 @@
 #include "sim/walker_model.h"
 
 #include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -67,6 +68,36 @@ TEST(WalkerModel, UnloadedBeltSettlesAtItsOwnWeightOverK) {
   }
   constexpr double kSinkToleranceM = 1e-5;
   EXPECT_NEAR(data->qpos[model->jnt_qposadr[slide]], -40.0 * 9.81 / 25000.0, kSinkToleranceM);
+}
+
+// Toe-out turns each foot's contact geometry about the ankle's vertical
+// axis, toes away from the midline: in the foot frame a sphere at (x0, y0)
+// moves to (x0 cos a - y0 sin a, x0 sin a + y0 cos a) with a = -side * angle
+// (closed form), so the inner toe sphere moves f sin(angle) - 0.03 (1 -
+// cos(angle)) outward; the ankle axis stays the sagittal one.
+TEST(WalkerModel, ToeOutTurnsTheFeetsContactSpheresAwayFromTheMidline) {
+  WalkerGeometry g = MakeWalkerGeometry(59.0, 0.9);
+  const double angle = 6.0 * 3.14159265358979323846 / 180.0;
+  g.toe_out_rad = angle;
+  TerrainSpec terrain;
+  terrain.k_left_n_per_m = terrain.k_right_n_per_m = INFINITY;
+  ModelPtr model = CompileMjcf(BuildWalkerMjcf(g, terrain));
+  const mjModel* m = model.get();
+  const double f = g.forefoot_contact_m;
+  for (const int side : {-1, 1}) {
+    const std::string p = side < 0 ? "l_" : "r_";
+    const double* in = m->geom_pos + 3 * mj_name2id(m, mjOBJ_GEOM, (p + "toe_in").c_str());
+    const double* out = m->geom_pos + 3 * mj_name2id(m, mjOBJ_GEOM, (p + "toe_out").c_str());
+    const double* heel = m->geom_pos + 3 * mj_name2id(m, mjOBJ_GEOM, (p + "heel").c_str());
+    // Outward distance from the ankle (x times side), and forward.
+    EXPECT_NEAR(side * in[0], -0.03 * std::cos(angle) + f * std::sin(angle), kLengthToleranceM) << p;
+    EXPECT_NEAR(in[1], f * std::cos(angle) + 0.03 * std::sin(angle), kLengthToleranceM) << p;
+    EXPECT_NEAR(side * out[0], 0.03 * std::cos(angle) + f * std::sin(angle), kLengthToleranceM) << p;
+    const double heel_y = -g.heel_back_m + g.contact_radius_m;
+    EXPECT_NEAR(side * heel[0], heel_y * std::sin(angle), kLengthToleranceM) << p;
+    const int ankle = mj_name2id(m, mjOBJ_JOINT, (p + "ankle").c_str());
+    EXPECT_DOUBLE_EQ(m->jnt_axis[3 * ankle], 1.0) << p;
+  }
 }
 
 }  // namespace
