@@ -436,6 +436,52 @@ TEST(Simulate, TerminalSwingKneeExtensionLetsTheAdmittanceControllerWalkTheHealt
   EXPECT_LT(Mean(push.toe_off_angle_rad) / kRadPerDeg, -5.0);
 }
 
+// The prosthetic foot's share of both feet's vertical load during its
+// push-off, from the session as a lab reads it: the device log's power
+// P = M (-dq/dt) per 10 ms sample, the force track's vertical loads at the
+// sample's midpoint (linear interpolation); each sample with P > 0 and the
+// prosthetic foot loaded (above 5 % of the body weight) weighs its share by
+// its positive work.
+double PushOffLoadShareFromSession(const datasets::Session& s, double body_weight_n) {
+  const auto& p = s.prosthesis;
+  const auto& cop = s.cop;
+  const auto at = [&cop](const std::vector<double>& f, double t) {
+    const auto it = std::lower_bound(cop.time_s.begin(), cop.time_s.end(), t);
+    if (it == cop.time_s.begin() || it == cop.time_s.end()) return std::nan("");
+    const size_t i = static_cast<size_t>(it - cop.time_s.begin());
+    const double u = (t - cop.time_s[i - 1]) / (cop.time_s[i] - cop.time_s[i - 1]);
+    return f[i - 1] + u * (f[i] - f[i - 1]);
+  };
+  double weighted = 0.0, work = 0.0;
+  for (size_t i = 1; i < p.size(); ++i) {
+    const double dw = 0.5 * (p.ankle_moment_nm[i] + p.ankle_moment_nm[i - 1]) *
+                      -(p.ankle_angle_rad[i] - p.ankle_angle_rad[i - 1]);
+    if (!(dw > 0.0)) continue;
+    const double t = 0.5 * (p.time_s[i] + p.time_s[i - 1]);
+    const double left = at(cop.left.force_vt_n, t), right = at(cop.right.force_vt_n, t);
+    if (!(left > 0.05 * body_weight_n) || !(right >= 0.0)) continue;
+    weighted += dw * left / (left + right);
+    work += dw;
+  }
+  return work > 0.0 ? weighted / work : std::nan("");
+}
+
+// The person-like configuration on 25 kN/m belts under the TC: the
+// prosthetic foot carries at most half of the load while it pushes off (a
+// person's 0.39, examples/ankle_energetics: the leading leg takes the body
+// as the trailing ankle plantarflexes). With the trailing knee held at
+// 0.7 rad by 200 N·m/rad the prosthetic foot kept 0.71 of it (the push
+// vaulted the body over the trailing leg, sim/README.md).
+TEST(Simulate, PersonLikePreSwingHandsTheLoadToTheLeadingLegDuringPushOff) {
+  SimulationConfig c = PersonLike(/*terminal_swing=*/true);
+  c.k_left_n_per_m = c.k_right_n_per_m = 25000.0;
+  const SimulationResult r = Simulate(c);
+  ASSERT_FALSE(r.summary.fell) << r.summary.fall_reason << " after " << r.summary.strides << " strides";
+  const double share = PushOffLoadShareFromSession(r.session, c.subject.mass_kg * 9.81);
+  std::printf("push-off load share %.2f\n", share);
+  EXPECT_LE(share, 0.5);
+}
+
 // Issue 21's push-off energetics for the person-like configuration (the
 // healthy reference with the person's pre-swing and terminal swing), TC on
 // 25 kN/m belts: net prosthetic ankle work 3-12 J per stride (a BiOM's
