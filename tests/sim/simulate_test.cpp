@@ -470,7 +470,7 @@ double PushOffLoadShareFromSession(const datasets::Session& s, double body_weigh
 // prosthetic foot carries at most half of the load while it pushes off (a
 // person's 0.39, examples/ankle_energetics: the leading leg takes the body
 // as the trailing ankle plantarflexes). With the trailing knee held at
-// 0.7 rad by 200 N·m/rad the prosthetic foot kept 0.71 of it (the push
+// 0.7 rad by 200 N·m/rad the prosthetic foot kept 0.73 of it (the push
 // vaulted the body over the trailing leg, sim/README.md).
 TEST(Simulate, PersonLikePreSwingHandsTheLoadToTheLeadingLegDuringPushOff) {
   SimulationConfig c = PersonLike(/*terminal_swing=*/true);
