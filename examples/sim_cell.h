@@ -18,7 +18,7 @@ struct Cell {
 
 struct CellFlags {
   bool healthy = false;         // the healthy reference on the walker's phase map
-  bool pre_swing = false;       // kPersonPreSwing*
+  bool pre_swing = false;       // kPersonPreSwing* (with terminal_swing: kPersonLikePreSwing*)
   bool terminal_swing = false;  // kPersonTerminalSwingKneeRad
 };
 
@@ -27,8 +27,10 @@ inline sim::SimulationConfig MakeCellConfig(const Cell& cell, int strides, std::
   sim::SimulationConfig config;
   if (flags.healthy) config.calibration.reference = sim::GaitReference::kHealthyPhaseMapped;
   if (flags.pre_swing) {
-    config.walking.pre_swing_knee_rad = sim::kPersonPreSwingKneeRad;
-    config.walking.pre_swing_knee_kp = sim::kPersonPreSwingKneeKp;
+    config.walking.pre_swing_knee_rad =
+        flags.terminal_swing ? sim::kPersonLikePreSwingKneeRad : sim::kPersonPreSwingKneeRad;
+    config.walking.pre_swing_knee_kp =
+        flags.terminal_swing ? sim::kPersonLikePreSwingKneeKp : sim::kPersonPreSwingKneeKp;
   }
   if (flags.terminal_swing) config.walking.terminal_swing_knee_rad = sim::kPersonTerminalSwingKneeRad;
   config.strides = strides;

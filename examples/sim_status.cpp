@@ -13,7 +13,8 @@
 //     --pre-swing gives the walker a person's pre-swing knee flexion
 //     (sim/walking_controller.h, kPersonPreSwing*); --terminal-swing moves
 //     the landing point ahead so the swing knee extends before the strike
-//     (kPersonTerminalSwingKneeRad); --curves prints each
+//     (kPersonTerminalSwingKneeRad; with --pre-swing, the deeper pre-swing
+//     kPersonLikePreSwing*); --curves prints each
 //     cell's mean stride every 5 % (knee, hip, ankle, ankle moment, vertical
 //     GRF, TC estimate) and its unloaded stances per side.
 #include <algorithm>

@@ -51,18 +51,22 @@
 namespace ankletune::sim {
 
 // The person-like pre-swing of WalkingOptions (trailing knee target, gain).
-// At the intact strike the prosthesis holds about the body weight times its
-// toe lever (the trailing foot's load is its ankle moment over the lever),
-// so the leading leg loads only as fast as the trailing knee flexes and
-// lets the ankle plantarflex without lifting the body: 0.7 rad at
-// 200 N·m/rad held the knee against the load's extension moment and the
-// prosthetic foot carried 0.69-0.85 of the load through its push-off;
-// 0.9 rad at 400 N·m/rad (sim/README.md, "Pre-swing") 0.34-0.52.
-inline constexpr double kPersonPreSwingKneeRad = 0.9;
-inline constexpr double kPersonPreSwingKneeKp = 400.0;
+inline constexpr double kPersonPreSwingKneeRad = 0.7;
+inline constexpr double kPersonPreSwingKneeKp = 200.0;
 // The terminal swing of WalkingOptions that goes with the person-like
 // pre-swing (the knee of the leg that reaches the landing point).
 inline constexpr double kPersonTerminalSwingKneeRad = 0.45;
+// The pre-swing that goes with the terminal swing (the person-like
+// configuration). At the intact strike the prosthesis holds about the body
+// weight times its toe lever (the trailing foot's load is its ankle moment
+// over the lever), so the leading leg loads only as fast as the trailing
+// knee flexes and lets the ankle plantarflex without lifting the body:
+// kPersonPreSwing* held the knee against the load's extension moment and
+// the prosthetic foot carried 0.69-0.85 of the load through its push-off,
+// this target 0.34-0.52 (sim/README.md, "Why the leading leg does not
+// load"). Without the terminal swing it made the TC fall sooner.
+inline constexpr double kPersonLikePreSwingKneeRad = 0.9;
+inline constexpr double kPersonLikePreSwingKneeKp = 400.0;
 
 struct WalkingOptions {
   double speed_m_per_s = 0.65;

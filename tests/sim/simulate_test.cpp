@@ -390,13 +390,14 @@ double Mean(const std::vector<double>& v) {
 }
 
 // 60 strides with the healthy reference and the person's pre-swing (and,
-// with terminal_swing, the terminal swing): the person-like configuration.
+// with terminal_swing, the terminal swing with its deeper pre-swing): the
+// person-like configuration.
 SimulationConfig PersonLike(bool terminal_swing) {
   SimulationConfig c;
   c.strides = 60;
   c.calibration.reference = GaitReference::kHealthyPhaseMapped;
-  c.walking.pre_swing_knee_rad = kPersonPreSwingKneeRad;
-  c.walking.pre_swing_knee_kp = kPersonPreSwingKneeKp;
+  c.walking.pre_swing_knee_rad = terminal_swing ? kPersonLikePreSwingKneeRad : kPersonPreSwingKneeRad;
+  c.walking.pre_swing_knee_kp = terminal_swing ? kPersonLikePreSwingKneeKp : kPersonPreSwingKneeKp;
   if (terminal_swing) c.walking.terminal_swing_knee_rad = kPersonTerminalSwingKneeRad;
   return c;
 }
@@ -470,8 +471,8 @@ double PushOffLoadShareFromSession(const datasets::Session& s, double body_weigh
 // prosthetic foot carries at most half of the load while it pushes off (a
 // person's 0.39, examples/ankle_energetics: the leading leg takes the body
 // as the trailing ankle plantarflexes). With the trailing knee held at
-// 0.7 rad by 200 N·m/rad the prosthetic foot kept 0.73 of it (the push
-// vaulted the body over the trailing leg, sim/README.md).
+// 0.7 rad by 200 N·m/rad (kPersonPreSwing*) the prosthetic foot kept 0.73
+// of it (the push vaulted the body over the trailing leg, sim/README.md).
 TEST(Simulate, PersonLikePreSwingHandsTheLoadToTheLeadingLegDuringPushOff) {
   SimulationConfig c = PersonLike(/*terminal_swing=*/true);
   c.k_left_n_per_m = c.k_right_n_per_m = 25000.0;
