@@ -489,9 +489,9 @@ TEST(Simulate, PersonLikePreSwingHandsTheLoadToTheLeadingLegDuringPushOff) {
 // 0.12 J/kg is 7 J for this walker; Moore et al.'s subject nets -0.05 J/kg
 // with 0.21 J/kg positive, examples/ankle_energetics) and peak ankle power at
 // most 150 W (a BiOM's 75-85 W; the person's 1.9 W/kg is 112 W at 59 kg),
-// from the session's device log. Not met (sim/README.md: about 35 J and
-// 270 W per stride, the motor at its 250 W cap), hence disabled; it prints
-// the figures.
+// from the session's device log. Not met (17.4 J and 287 W per stride, the
+// motor at its 250 W cap; 33 J and 259 W with kPersonPreSwing*), hence
+// disabled; it prints the figures.
 TEST(Simulate, DISABLED_PersonLikeTibiaControllerPushesOffWithAPersonsEnergy) {
   SimulationConfig c = PersonLike(/*terminal_swing=*/true);
   c.k_left_n_per_m = c.k_right_n_per_m = 25000.0;
