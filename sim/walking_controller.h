@@ -63,7 +63,8 @@ inline constexpr double kPersonTerminalSwingKneeRad = 0.45;
 // knee flexes and lets the ankle plantarflex without lifting the body:
 // kPersonPreSwing* held the knee against the load's extension moment and
 // the prosthetic foot carried 0.69-0.85 of the load through its push-off,
-// this target 0.34-0.52 (sim/README.md, "Why the leading leg does not
+// this target 0.34-0.52; the gait shifts with it so that the intact foot
+// strikes before the push (sim/README.md, "Why the leading leg does not
 // load"). Without the terminal swing it made the TC fall sooner.
 inline constexpr double kPersonLikePreSwingKneeRad = 0.9;
 inline constexpr double kPersonLikePreSwingKneeKp = 400.0;
