@@ -18,7 +18,7 @@ struct Cell {
 
 struct CellFlags {
   bool healthy = false;         // the healthy reference on the walker's phase map
-  bool pre_swing = false;       // kPersonPreSwing*
+  bool pre_swing = false;       // kPersonPreSwing* (with terminal_swing: kPersonLikePreSwing*)
   bool terminal_swing = false;  // kPersonTerminalSwingKneeRad
   bool own_belt = false;        // each foot on its own belt (WithOwnBeltLanes)
 };
@@ -28,8 +28,10 @@ inline sim::SimulationConfig MakeCellConfig(const Cell& cell, int strides, std::
   sim::SimulationConfig config;
   if (flags.healthy) config.calibration.reference = sim::GaitReference::kHealthyPhaseMapped;
   if (flags.pre_swing) {
-    config.walking.pre_swing_knee_rad = sim::kPersonPreSwingKneeRad;
-    config.walking.pre_swing_knee_kp = sim::kPersonPreSwingKneeKp;
+    config.walking.pre_swing_knee_rad =
+        flags.terminal_swing ? sim::kPersonLikePreSwingKneeRad : sim::kPersonPreSwingKneeRad;
+    config.walking.pre_swing_knee_kp =
+        flags.terminal_swing ? sim::kPersonLikePreSwingKneeKp : sim::kPersonPreSwingKneeKp;
   }
   if (flags.terminal_swing) config.walking.terminal_swing_knee_rad = sim::kPersonTerminalSwingKneeRad;
   if (flags.own_belt) config.walking = sim::WithOwnBeltLanes(config.walking);

@@ -74,6 +74,18 @@ inline constexpr double kOwnBeltMinAnkleM = 0.04;
 // The largest toe-out WalkingOptions accepts (20 deg; a person's foot
 // progression angle is about 5-7 deg).
 inline constexpr double kMaxToeOutRad = 20.0 * 3.14159265358979323846 / 180.0;
+// The pre-swing that goes with the terminal swing (the person-like
+// configuration). At the intact strike the prosthesis holds about the body
+// weight times its toe lever (the trailing foot's load is its ankle moment
+// over the lever), so the leading leg loads only as fast as the trailing
+// knee flexes and lets the ankle plantarflex without lifting the body:
+// kPersonPreSwing* held the knee against the load's extension moment and
+// the prosthetic foot carried 0.69-0.85 of the load through its push-off,
+// this target 0.34-0.52; the gait shifts with it so that the intact foot
+// strikes before the push (sim/README.md, "Why the leading leg does not
+// load"). Without the terminal swing it made the TC fall sooner.
+inline constexpr double kPersonLikePreSwingKneeRad = 0.9;
+inline constexpr double kPersonLikePreSwingKneeKp = 400.0;
 
 struct WalkingOptions {
   double speed_m_per_s = 0.65;
