@@ -8,13 +8,15 @@
 namespace ankletune::tuning {
 namespace {
 
-// Basis of the quadratic in d = u − u0: [1, d_i, ½ d_i², d_i d_j (i<j)];
-// without the cross terms d_i d_j when `diagonal`.
+// Basis of the model in d = u − u0: [1, d_i, ½ d_i², d_i d_j (i<j)];
+// without the cross terms d_i d_j when `diagonal`; then, with `cubic`, the
+// monomials d_i d_j d_k (i ≤ j ≤ k).
 Eigen::VectorXd Basis(const std::vector<double>& u, const std::vector<double>& u0,
-                      bool diagonal) {
+                      bool diagonal, bool cubic) {
   const int n = static_cast<int>(u.size());
-  Eigen::VectorXd phi(diagonal ? QuadraticModel::DiagonalCoefficientCount(n)
-                               : QuadraticModel::CoefficientCount(n));
+  Eigen::VectorXd phi((diagonal ? QuadraticModel::DiagonalCoefficientCount(n)
+                                : QuadraticModel::CoefficientCount(n)) +
+                      (cubic ? QuadraticModel::CubicTermCount(n) : 0));
   int k = 0;
   phi[k++] = 1.0;
   for (int i = 0; i < n; ++i) phi[k++] = u[i] - u0[i];
@@ -25,6 +27,13 @@ Eigen::VectorXd Basis(const std::vector<double>& u, const std::vector<double>& u
       phi[k++] = (i == j) ? 0.5 * di * di : di * dj;
     }
   }
+  if (cubic) {
+    for (int i = 0; i < n; ++i) {
+      for (int j = i; j < n; ++j) {
+        for (int l = j; l < n; ++l) phi[k++] = (u[i] - u0[i]) * (u[j] - u0[j]) * (u[l] - u0[l]);
+      }
+    }
+  }
   return phi;
 }
 
@@ -32,13 +41,19 @@ Eigen::VectorXd Basis(const std::vector<double>& u, const std::vector<double>& u
 
 bool QuadraticModel::Fit(const std::vector<std::vector<double>>& points,
                          const std::vector<double>& values, const std::vector<double>& center,
-                         double radius, double ridge) {
+                         double radius, double ridge, Terms terms,
+                         double cubic_ridge) {
   n_ = static_cast<int>(center.size());
   center_ = center;
   // Too few points for the cross terms: the Hessian is modelled diagonal
   // until there are (the first design holds 1 + 2n points).
-  const bool diagonal = static_cast<int>(points.size()) < CoefficientCount(n_);
-  const int p = diagonal ? DiagonalCoefficientCount(n_) : CoefficientCount(n_);
+  const bool cubic = terms == Terms::kCubic;
+  const bool diagonal =
+      terms == Terms::kDiagonal || static_cast<int>(points.size()) < CoefficientCount(n_);
+  if (diagonal && cubic) return false;
+  cubic_ = cubic;
+  const int p = (diagonal ? DiagonalCoefficientCount(n_) : CoefficientCount(n_)) +
+                (cubic ? CubicTermCount(n_) : 0);
   if (static_cast<int>(points.size()) < p || points.size() != values.size() || !(radius > 0)) {
     return false;
   }
@@ -53,7 +68,7 @@ bool QuadraticModel::Fit(const std::vector<std::vector<double>>& points,
     double dist2 = 0.0;
     for (int j = 0; j < n_; ++j) dist2 += std::pow(points[i][j] - center[j], 2);
     w[i] = std::exp(-0.5 * dist2 / std::pow(bandwidth, 2));
-    a.row(i) = Basis(points[i], center, diagonal).transpose();
+    a.row(i) = Basis(points[i], center, diagonal, cubic).transpose();
     b[i] = values[i];
   }
   // Scale the columns so the ridge term treats every coefficient alike.
@@ -64,6 +79,9 @@ bool QuadraticModel::Fit(const std::vector<std::vector<double>>& points,
   const Eigen::MatrixXd as = wa * scale.cwiseInverse().asDiagonal();
   Eigen::MatrixXd normal = as.transpose() * as;
   normal.diagonal().array() += ridge;
+  if (cubic) {
+    for (int j = p - CubicTermCount(n_); j < p; ++j) normal(j, j) += cubic_ridge;
+  }
   Eigen::LDLT<Eigen::MatrixXd> ldlt(normal);
   if (ldlt.info() != Eigen::Success) return false;
   const Eigen::VectorXd coef_scaled = ldlt.solve(as.transpose() * wb);
@@ -87,8 +105,21 @@ bool QuadraticModel::Fit(const std::vector<std::vector<double>>& points,
       ++k;
     }
   }
+  t_.clear();
+  if (cubic) {
+    for (int i = 0; i < n_; ++i) {
+      for (int j = i; j < n_; ++j) {
+        for (int l = j; l < n_; ++l) t_.push_back({i, j, l, coef[k++]});
+      }
+    }
+  }
   const Eigen::VectorXd r = wa * coef - wb;
   residual_rms_ = std::sqrt(r.squaredNorm() / std::max(1e-300, w.sum()));
+  // Schwarz's criterion with the kernel's effective number of points
+  // (Σw)² / Σw² (Kish): the residual variance pays for every coefficient.
+  const double n_eff = w.sum() * w.sum() / std::max(1e-300, w.squaredNorm());
+  information_criterion_ = n_eff * std::log(std::max(1e-300, residual_rms_ * residual_rms_)) +
+                           p * std::log(n_eff);
   return true;
 }
 
@@ -99,6 +130,9 @@ double QuadraticModel::Value(const std::vector<double>& u) const {
     v += g_[i] * di;
     for (int j = 0; j < n_; ++j) v += 0.5 * di * h_[i * n_ + j] * (u[j] - center_[j]);
   }
+  for (const Cubic& c : t_) {
+    v += c.coef * (u[c.i] - center_[c.i]) * (u[c.j] - center_[c.j]) * (u[c.k] - center_[c.k]);
+  }
   return v;
 }
 
@@ -106,6 +140,13 @@ std::vector<double> QuadraticModel::Gradient(const std::vector<double>& u) const
   std::vector<double> grad(g_);
   for (int i = 0; i < n_; ++i) {
     for (int j = 0; j < n_; ++j) grad[i] += h_[i * n_ + j] * (u[j] - center_[j]);
+  }
+  for (const Cubic& c : t_) {
+    const double di = u[c.i] - center_[c.i], dj = u[c.j] - center_[c.j],
+                 dk = u[c.k] - center_[c.k];
+    grad[c.i] += c.coef * dj * dk;
+    grad[c.j] += c.coef * di * dk;
+    grad[c.k] += c.coef * di * dj;
   }
   return grad;
 }

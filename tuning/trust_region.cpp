@@ -85,13 +85,61 @@ struct SubProblem {
   bool ok = false;
 };
 
+// The final answer's model may add the cubic terms when the evaluations
+// can pay for them: at least this many points per coefficient (the fit is
+// not an interpolation) and this many rollouts (each seed of an evaluation
+// one) per coefficient (its noise averaged), with a ridge on the cubic
+// coefficients that shrinks what the noise leaves undetermined. Without the
+// ridge the cubic fits the noise (BENCHMARKS.md, issue 23): at 3 rollouts
+// per coefficient the 40-rollout answers on valley2 got worse in 5 of the 7
+// streams where it was taken, and with 20 evaluations for 20 coefficients
+// (three variables, no points rule) bowl3's median regret under smooth noise
+// rose 0.0017 → 0.0053 and one answer on cliff3 fell. With the ridge 0.1,
+// 3 rollouts per coefficient: valley2 under smooth noise 0.0037 → 0.0025 at
+// 40 rollouts and 0.0017 → 0.0009 at 80 against ridge 0 at 5 per coefficient.
+constexpr double kCubicPointsPerCoefficient = 1.5;
+constexpr double kCubicRolloutsPerCoefficient = 3.0;
+constexpr double kCubicRidge = 0.1;
+
+// `final_answer`: the objective's model is whichever of the quadratic, the
+// quadratic with a diagonal Hessian and (when the evaluations pay for it)
+// the cubic Schwarz's criterion prefers. The diagonal model spends no
+// coefficients on cross terms the noise hides (5 variables: 10 of 21); a
+// quadratic fitted over the geometry points' spread to a curved valley puts
+// its minimiser off the valley floor by about the curvature times that
+// spread squared (valley2: u1 0.47-0.48 against 0.45), a bias more
+// evaluations do not remove, which the cubic term d1 d0² models. The
+// iterations keep the quadratic: choosing there too made the paths worse
+// (bound3 at 20 rollouts, BENCHMARKS.md).
 SubProblem FitModels(const ParameterSpace& space, const std::vector<Evaluation>& evals,
                      const std::vector<MetricConstraint>& constraints, const Vec& center,
-                     double radius) {
+                     double radius, bool final_answer = false) {
   SubProblem sp;
   Vec values;
   std::vector<Vec> pts = UnitPoints(space, evals, &values);
   sp.ok = sp.objective.Fit(pts, values, center, radius);
+  if (sp.ok && final_answer) {
+    using Terms = QuadraticModel::Terms;
+    QuadraticModel diagonal;
+    if (diagonal.Fit(pts, values, center, radius, 1e-8, Terms::kDiagonal) &&
+        diagonal.information_criterion() < sp.objective.information_criterion()) {
+      sp.objective = diagonal;
+    }
+    const int n = static_cast<int>(center.size());
+    const double coefficients =
+        QuadraticModel::CoefficientCount(n) + QuadraticModel::CubicTermCount(n);
+    size_t rollouts = 0;
+    for (const auto& e : evals) {
+      if (e.ok && !e.infeasible) rollouts += e.seeds.size();
+    }
+    QuadraticModel cubic;
+    if (pts.size() >= kCubicPointsPerCoefficient * coefficients &&
+        rollouts >= kCubicRolloutsPerCoefficient * coefficients &&
+        cubic.Fit(pts, values, center, radius, 1e-8, Terms::kCubic, kCubicRidge) &&
+        cubic.information_criterion() < sp.objective.information_criterion()) {
+      sp.objective = cubic;
+    }
+  }
   for (const auto& c : constraints) {
     QuadraticModel m;
     pts = UnitPoints(space, evals, &values, c.metric);
@@ -448,7 +496,8 @@ TrustRegionResult MinimizeNoisyCost(const ParameterSpace& space, const CostFunct
     }
   }
   const SubProblem final_sp = FitModels(space, result.evaluations, constraints, center,
-                                        std::max(radius, options.min_radius));
+                                        std::max(radius, options.min_radius),
+                                        /*final_answer=*/true);
   if (final_sp.ok) {
     const SmoothNlpResult nlp =
         SolveSubProblem(final_sp, constraints, center, seen_lo, seen_hi, infeasible);

@@ -13,7 +13,9 @@
 // would amplify, so Ipopt never sees a noisy gradient. An evaluation marked
 // infeasible (a fall) enters no model, a step onto one is refused, and the
 // final minimiser is sought no farther than halfway from the centre to the
-// nearest one.
+// nearest one. The final model is the quadratic, the diagonal-Hessian
+// quadratic or (when the evaluations pay for its coefficients) the cubic,
+// whichever Schwarz's criterion prefers.
 //
 // All proposals are a deterministic function of the evaluations, so a job
 // resumed from its EvaluationStore asks for the same points and ends at the

@@ -49,16 +49,20 @@ std::vector<double> RunStreams(const SyntheticProblem& p, const SyntheticNoiseOp
 }
 
 // Medians of this search (hash noise, σ 0.05, 40 rollouts, streams 0-6;
-// the same runs as BENCHMARKS.md's table). Measured against them: with
-// min_radius 0.01 (the search before it was raised to 0.05) the medians are
-// valley2 0.0055, bowl3 0.0022, bound3 0.0034, cliff3 0.0114, valley5 0.0172
-// (1.4-2.5× the record); the search before its noise-averaging geometry and
-// 1 + 2n first design (first design 1 + 2n + 2^n, geometry points down to
-// ±0.005) gives 0.0116, 0.0078, 0.0080, 0.0232 (one answer fell), 0.0095
-// (1.3-6.9×), and one answer under smooth noise below fell. Each fails here.
+// the same runs as BENCHMARKS.md's table; its final answer's model chosen
+// among the quadratic, the diagonal-Hessian quadratic and the cubic by
+// Schwarz's criterion). Measured against them: the search whose final model
+// is always the quadratic gives valley2 0.004061, bowl3 0.001122, bound3
+// 0.001357, cliff3 0.004917, valley5 0.007147 (bound3 1.27×, valley5 1.47×
+// the record: fails); with min_radius 0.01 as well, 0.0055, 0.0022, 0.0034,
+// 0.0114, 0.0172; the search before its noise-averaging geometry and 1 + 2n
+// first design gives 0.0116, 0.0078, 0.0080, 0.0232 (one answer fell),
+// 0.0095, and one answer under smooth noise below fell. Each fails here.
+// (bowl3's record rose from 0.001122: on these 7 streams the diagonal model
+// lands farther; over 20 streams its median is 0.0016 either way.)
 const std::map<std::string, double> kRecordedMedianRegret = {
-    {"valley2", 0.004061}, {"bowl3", 0.001122}, {"bound3", 0.001357},
-    {"cliff3", 0.004917},  {"valley5", 0.007147}};
+    {"valley2", 0.004058}, {"bowl3", 0.001944}, {"bound3", 0.001067},
+    {"cliff3", 0.004856},  {"valley5", 0.004871}};
 
 TEST(SearchRegressionTest, MedianRegretAt40RolloutsHoldsItsRecord) {
   for (const SyntheticProblem& p : WalkerShapedProblems()) {
@@ -67,6 +71,28 @@ TEST(SearchRegressionTest, MedianRegretAt40RolloutsHoldsItsRecord) {
     const double record = kRecordedMedianRegret.at(p.name);
     EXPECT_LE(median, kAllowedGrowth * record) << p.name << ": median regret " << median;
     EXPECT_EQ(falls, 0) << p.name;
+  }
+}
+
+// The curved valley under smooth noise at 80 rollouts as the bench spends
+// them (4 seeds × 20 evaluations, streams 0-6): the final answer's model
+// takes the cubic terms there, which remove the quadratic's offset from the
+// valley floor (u1 0.47-0.48 against 0.45). Recorded: the median of this
+// search over the 7 streams. Measured against it, the search whose final
+// model is always the quadratic gives 0.005144 (5.3× the record), and the
+// cubic without its ridge, taken from 5 rollouts per coefficient, 0.001885
+// (1.9×): both fail here.
+constexpr double kRecordedValleySmooth80 = 0.000978;
+
+TEST(SearchRegressionTest, CurvedValleyUnderSmoothNoiseAt80RolloutsHoldsItsRecord) {
+  for (const SyntheticProblem& p : WalkerShapedProblems()) {
+    if (p.name != "valley2") continue;
+    SyntheticNoiseOptions noise;
+    noise.correlation = 0.2;
+    int falls = 0;
+    const double median = Median(RunStreams(p, noise, 80, 4, &falls));
+    EXPECT_LE(median, kAllowedGrowth * kRecordedValleySmooth80) << "median regret " << median;
+    EXPECT_EQ(falls, 0);
   }
 }
 
