@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 
+
 #include <algorithm>
 #include <cmath>
 
@@ -52,6 +53,7 @@ bool QuadraticModel::Fit(const std::vector<std::vector<double>>& points,
       terms == Terms::kDiagonal || static_cast<int>(points.size()) < CoefficientCount(n_);
   if (diagonal && cubic) return false;
   cubic_ = cubic;
+  terms_ = terms;
   const int p = (diagonal ? DiagonalCoefficientCount(n_) : CoefficientCount(n_)) +
                 (cubic ? CubicTermCount(n_) : 0);
   if (static_cast<int>(points.size()) < p || points.size() != values.size() || !(radius > 0)) {
@@ -115,12 +117,46 @@ bool QuadraticModel::Fit(const std::vector<std::vector<double>>& points,
   }
   const Eigen::VectorXd r = wa * coef - wb;
   residual_rms_ = std::sqrt(r.squaredNorm() / std::max(1e-300, w.sum()));
+  // Covariance of the scaled coefficients under independent noise of the
+  // residual variance (the kernel weights are not inverse variances: the
+  // sandwich N⁻¹ Aᵀ W² A N⁻¹, N the ridged normal matrix), for
+  // DifferenceStandardError.
+  {
+    const Eigen::MatrixXd n_inv = ldlt.solve(Eigen::MatrixXd::Identity(p, p));
+    const Eigen::MatrixXd meat = as.transpose() * w.asDiagonal() * as;
+    const Eigen::MatrixXd cov = residual_rms_ * residual_rms_ * (n_inv * meat * n_inv);
+    covariance_.resize(static_cast<size_t>(p) * p);
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
+        covariance_.data(), p, p) = cov;
+    scale_.assign(scale.data(), scale.data() + p);
+    diagonal_ = diagonal;
+  }
   // Schwarz's criterion with the kernel's effective number of points
   // (Σw)² / Σw² (Kish): the residual variance pays for every coefficient.
   const double n_eff = w.sum() * w.sum() / std::max(1e-300, w.squaredNorm());
   information_criterion_ = n_eff * std::log(std::max(1e-300, residual_rms_ * residual_rms_)) +
                            p * std::log(n_eff);
   return true;
+}
+
+double QuadraticModel::DifferenceStandardError(const std::vector<double>& a,
+                                               const std::vector<double>& b) const {
+  const int p = static_cast<int>(scale_.size());
+  const Eigen::VectorXd d =
+      (Basis(a, center_, diagonal_, cubic_) - Basis(b, center_, diagonal_, cubic_))
+          .cwiseQuotient(Eigen::Map<const Eigen::VectorXd>(scale_.data(), p));
+  const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>
+      cov(covariance_.data(), p, p);
+  return std::sqrt(std::max(0.0, d.dot(cov * d)));
+}
+
+const char* QuadraticModel::terms_name() const {
+  switch (terms_) {
+    case Terms::kDiagonal: return "diagonal";
+    case Terms::kCubic: return "cubic";
+    case Terms::kQuadratic: break;
+  }
+  return "quadratic";
 }
 
 double QuadraticModel::Value(const std::vector<double>& u) const {

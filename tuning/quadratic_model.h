@@ -51,6 +51,12 @@ class QuadraticModel {
   // among the terms fitted to the same points and kernel.
   double information_criterion() const { return information_criterion_; }
   bool cubic() const { return cubic_; }
+  // The terms of the last fit as asked ("quadratic", "diagonal", "cubic").
+  Terms terms() const { return terms_; }
+  const char* terms_name() const;
+  // Standard error of Value(a) − Value(b) from the coefficients' covariance
+  // under independent noise of the residual variance.
+  double DifferenceStandardError(const std::vector<double>& a, const std::vector<double>& b) const;
 
  private:
   int n_ = 0;
@@ -61,6 +67,10 @@ class QuadraticModel {
   double residual_rms_ = 0.0;
   double information_criterion_ = 0.0;
   bool cubic_ = false;
+  Terms terms_ = Terms::kQuadratic;
+  bool diagonal_ = false;
+  std::vector<double> covariance_;  // of the scaled coefficients, p×p row-major
+  std::vector<double> scale_;       // the columns' scale
   struct Cubic {
     int i, j, k;
     double coef;

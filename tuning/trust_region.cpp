@@ -220,6 +220,37 @@ double InfNorm(const Vec& a, const Vec& b) {
   return d;
 }
 
+// One-sided 5 % test of a richer final model's gain over the quadratic's
+// answer (FinalAnswerRefused).
+constexpr double kFinalModelGainZ = 1.645;
+
+// The final answer of a model richer than the quadratic (the diagonal or
+// the cubic that Schwarz's criterion preferred, FitModels' final_answer) is
+// taken only inside the final trust region around the centre, and only as a
+// refinement of the quadratic's answer, the model every step of the search
+// was judged by: within min_radius of it, or farther when the richer model
+// predicts the quadratic's answer worse than its own by more than
+// kFinalModelGainZ standard errors of that difference. On the walker
+// (63 kN/m, SimulatedTuning, tests/tuning/search_regression_test.cpp) the
+// diagonal model's minimiser lay 0.29 of K's range from the quadratic's,
+// where the cost is flat within the noise (gain 0.017 ± 0.087), and fell
+// on a fresh seed; on the synthetic problems the diagonal model's answers
+// lie within 0.008 of the quadratic's and the cubic's that remove valley2's
+// bias within 0.05 or with gains of 2-6 standard errors (BENCHMARKS.md).
+// Returns why the answer is refused ("" when it is not).
+std::string FinalAnswerRefused(const Vec& center, double radius, double refine_radius,
+                               const SmoothNlpResult& quadratic_answer,
+                               const QuadraticModel& chosen, const SmoothNlpResult& answer) {
+  if (InfNorm(answer.u, center) > radius) return "outside the final trust region";
+  const double gain = chosen.Value(quadratic_answer.u) - answer.objective;
+  const double gain_se = chosen.DifferenceStandardError(quadratic_answer.u, answer.u);
+  if (InfNorm(answer.u, quadratic_answer.u) > refine_radius &&
+      !(gain > kFinalModelGainZ * gain_se)) {
+    return "farther than min_radius from the quadratic's answer and not significantly better";
+  }
+  return "";
+}
+
 }  // namespace
 
 bool ParameterSpace::IsValid(std::string* error) const {
@@ -495,15 +526,31 @@ TrustRegionResult MinimizeNoisyCost(const ParameterSpace& space, const CostFunct
       seen_hi[i] = std::max(seen_hi[i], u[i]);
     }
   }
-  const SubProblem final_sp = FitModels(space, result.evaluations, constraints, center,
-                                        std::max(radius, options.min_radius),
-                                        /*final_answer=*/true);
-  if (final_sp.ok) {
-    const SmoothNlpResult nlp =
-        SolveSubProblem(final_sp, constraints, center, seen_lo, seen_hi, infeasible);
+  const double final_fit_radius = std::max(radius, options.min_radius);
+  const SubProblem quadratic_sp =
+      FitModels(space, result.evaluations, constraints, center, final_fit_radius);
+  if (quadratic_sp.ok) {
+    SmoothNlpResult nlp =
+        SolveSubProblem(quadratic_sp, constraints, center, seen_lo, seen_hi, infeasible);
+    double noise = quadratic_sp.objective.residual_rms();
+    const SubProblem chosen_sp = FitModels(space, result.evaluations, constraints, center,
+                                           final_fit_radius, /*final_answer=*/true);
+    if (chosen_sp.ok && chosen_sp.objective.terms() != QuadraticModel::Terms::kQuadratic) {
+      const SmoothNlpResult alt =
+          SolveSubProblem(chosen_sp, constraints, center, seen_lo, seen_hi, infeasible);
+      const std::string why =
+          FinalAnswerRefused(center, final_fit_radius, options.min_radius, nlp,
+                             chosen_sp.objective, alt);
+      if (why.empty()) {
+        nlp = alt;
+        noise = chosen_sp.objective.residual_rms();
+      }
+      result.final_model = why.empty() ? chosen_sp.objective.terms_name() : "quadratic";
+      result.final_model_note = why;
+    }
     result.x = space.FromUnit(nlp.u);
     result.predicted_cost = nlp.objective;
-    result.model_noise = final_sp.objective.residual_rms();
+    result.model_noise = noise;
     result.ipopt_status = nlp.status_text;
     result.ipopt_converged = nlp.converged;
   } else {

@@ -15,7 +15,10 @@
 // final minimiser is sought no farther than halfway from the centre to the
 // nearest one. The final model is the quadratic, the diagonal-Hessian
 // quadratic or (when the evaluations pay for its coefficients) the cubic,
-// whichever Schwarz's criterion prefers.
+// whichever Schwarz's criterion prefers; a richer model's minimiser is
+// taken only inside the final trust region and within min_radius of the
+// quadratic's, or farther when it predicts the quadratic's answer
+// significantly worse (one-sided 5 %); else the quadratic's.
 //
 // All proposals are a deterministic function of the evaluations, so a job
 // resumed from its EvaluationStore asks for the same points and ends at the
@@ -89,6 +92,10 @@ struct TrustRegionResult {
   std::vector<Evaluation> evaluations;     // in the order asked
   std::vector<TrustRegionIteration> iterations;
   int reused_evaluations = 0;       // found in the store (resume)
+  // The model whose minimiser x is: "quadratic", "diagonal" or "cubic", and
+  // why a richer model's answer was refused, if it was.
+  std::string final_model = "quadratic";
+  std::string final_model_note;
 };
 
 struct TrustRegionProgress {

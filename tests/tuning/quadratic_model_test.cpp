@@ -179,5 +179,36 @@ TEST(QuadraticModelTest, CriterionDropsCrossTermsTheDataDoNotHold) {
   EXPECT_EQ(full_taken, kTrials);
 }
 
+// The standard error of a difference of predictions against a second
+// method: the spread of that difference over 2000 fits of the same design
+// to independent Gaussian noise (σ 0.05). Fixed design, so the only
+// randomness is the noise; the sandwich formula with the residual variance
+// must match the replicates' SD within 10 % on average (its own estimate
+// scatters with each fit's residuals).
+TEST(QuadraticModelTest, DifferenceStandardErrorMatchesTheSpreadOverNoiseReplicates) {
+  const Vec center{0.5, 0.5};
+  const std::vector<Vec> pts = UniformPoints(30, center, 0.2, 11);
+  const Vec a{0.45, 0.62}, b{0.58, 0.41};
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  constexpr int kReplicates = 2000;
+  double sum = 0.0, sum2 = 0.0, se_sum = 0.0;
+  for (int k = 0; k < kReplicates; ++k) {
+    Vec values;
+    for (const Vec& u : pts) values.push_back(Cubic(u) + noise(rng));
+    QuadraticModel m;
+    ASSERT_TRUE(m.Fit(pts, values, center, 0.1));
+    const double d = m.Value(a) - m.Value(b);
+    sum += d;
+    sum2 += d * d;
+    se_sum += m.DifferenceStandardError(a, b);
+  }
+  const double mean = sum / kReplicates;
+  const double sd = std::sqrt(sum2 / kReplicates - mean * mean);
+  const double se = se_sum / kReplicates;
+  EXPECT_NEAR(se / sd, 1.0, 0.1) << "formula " << se << ", replicates " << sd;
+  EXPECT_GT(sd, 0.005);  // the difference is not trivially determined
+}
+
 }  // namespace
 }  // namespace ankletune::tuning

@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -112,6 +114,96 @@ TEST(SearchRegressionTest, ReturnedPointNeverFallsUnderSmoothNoise) {
       EXPECT_EQ(falls, 0) << seeds << " seeds per evaluation";
     }
   }
+}
+
+// The 30 evaluations of the walker job of SimulatedTuning (63 kN/m, K_d, K,
+// B_d, 2 seeds per evaluation, stride normalisation, λ_L unweighted; none
+// fell), in the order the search asked them: K_d, K, B_d, cost, peak motor
+// power [W] (the job's constraint ≤ 250 W). Replayed here, the search asks
+// the same points and its final answer is computed without a rollout.
+// Measured on the walker's 3 fresh seeds of that job: the set (25, 0.566,
+// 0.0104), the minimiser of the diagonal-Hessian quadratic that Schwarz's
+// criterion preferred, fell on 1 of 3 (cost 36.3 against TC 3.00, AC20
+// 3.06); the full quadratic's (25, 0.739, 0) fell on none and beat TC and
+// AC10/15/20 (2.83 against 3.00, 3.22, 3.05, 2.89). The two models disagree
+// by 0.29 of K's range where the cost is flat within the noise (the
+// diagonal model gains 0.017 ± 0.087 over the quadratic's answer): a
+// richer model's answer is taken only when its gain is significant.
+constexpr double kWalker63Evaluations[][5] = {
+    {15, 0.45000000000000001, 0, 3.3250965817927249, 250},
+    {10, 0.45000000000000001, 0, 3.5392348108211222, 111.80099028572843},
+    {20, 0.45000000000000001, 0, 3.2420220050916257, 250},
+    {15, 0.29999999999999999, 0, 3.2869093208585327, 213.12446946724356},
+    {15, 0.60000000000000009, 0, 3.3290414501109065, 224.89551579209206},
+    {15, 0.45000000000000001, 0.025000000000000001, 3.3022551762788228, 218.54467205954677},
+    {15, 0.45000000000000001, 0.050000000000000003, 3.3004305999945176, 245.96931465692217},
+    {20, 0.29999999999999999, 0.039670403696904395, 3.2901141303251995, 243.79497618944725},
+    {17.5, 0.22499999999999998, 0.052170403696904399, 3.3405469182405736, 240.07712980697852},
+    {17.5, 0.375, 0.01592542544288145, 3.2354963820897837, 228.38769670400359},
+    {15.5, 0.435, 0.025925425442881452, 3.2746323111106856, 246.92637212658781},
+    {22.5, 0.22499999999999998, 0, 3.2203187632583012, 250.00000000000003},
+    {20, 0.20000000000000001, 0.012500000000000001, 3.2006190332819924, 243.5855748539563},
+    {19.003732761693144, 0.20000000000000001, 0, 3.2248233849421606, 250},
+    {14.003732761693142, 0.20000000000000001, 0, 3.4347141057978092, 194.41438520619721},
+    {21.296516207691283, 0.21859733281194493, 0.0035093052408693344, 3.1907509532035676, 250.00000000000003},
+    {23.796516207691283, 0.29359733281194494, 0, 3.0882167989747034, 250.00000000000003},
+    {25, 0.34771232546111114, 0, 2.9699347383506387, 250.00000000000003},
+    {25, 0.28771232546111114, 0, 2.9412810514673047, 250.00000000000003},
+    {25, 0.5, 0, 2.950225751504254, 250.00000000000003},
+    {22.5, 0.57500000000000007, 0, 3.1031213865408787, 250.00000000000003},
+    {25, 0.544801599022534, 0, 2.5184055835278505, 250.00000000000003},
+    {25, 0.69480159902253402, 0.025000000000000001, 3.1759695065514508, 250.00000000000003},
+    {25, 0.69480159902253402, 0, 3.1477819063374293, 250.00000000000003},
+    {25, 0.76980159902253398, 0.012500000000000001, 2.5433416753982714, 250.00000000000003},
+    {25, 0.80000000000000004, 0, 2.9991948618525659, 250.00000000000003},
+    {25, 0.65000000000000013, 0, 3.0694660212615275, 250.00000000000003},
+    {25, 0.73466639308945814, 0.0094705030493465112, 3.0491014779663193, 250.00000000000003},
+    {22.5, 0.80000000000000004, 0.021970503049346512, 3.1196611166559061, 250.00000000000003},
+    {25, 0.57270792681568383, 0.0078810368679328724, 3.0931541214903793, 250.00000000000003},
+};
+
+TEST(SearchRegressionTest, RecordedWalkerEvaluationsKeepTheAnswerOffTheSetThatFell) {
+  ParameterSpace space;
+  space.names = {"K_d_nm_per_deg", "K", "B_d_nms_per_deg"};
+  space.lower = {5.0, 0.2, 0.0};
+  space.upper = {25.0, 0.8, 0.1};
+  space.start = {15.0, 0.45, 0.0};
+  int unknown = 0;
+  const CostFunction cost = [&](const std::vector<double>& x, const std::vector<uint64_t>&) {
+    for (const auto& row : kWalker63Evaluations) {
+      bool same = true;
+      for (size_t i = 0; i < 3; ++i) same = same && std::abs(row[i] - x[i]) <= 1e-9 * (1.0 + std::abs(x[i]));
+      if (!same) continue;
+      Evaluation e;
+      e.cost = row[3];
+      e.metrics["peak_motor_power_w"] = row[4];
+      return e;
+    }
+    ++unknown;
+    Evaluation e;
+    e.ok = false;
+    e.error = "not recorded";
+    return e;
+  };
+  TrustRegionOptions o;
+  o.max_evaluations = 30;
+  EvaluationStore store;
+  const std::vector<MetricConstraint> power = {
+      {"peak_motor_power_w", -std::numeric_limits<double>::infinity(), 250.0}};
+  // Two tuning seeds and the run's salt, as the job passes them.
+  const TrustRegionResult r = MinimizeNoisyCost(space, cost, {1, 2, 3}, power, o, &store);
+  ASSERT_EQ(unknown, 0) << "the search asked a point the walker job did not: its path changed, "
+                           "re-record the evaluations";
+  const std::vector<double> u = space.ToUnit(r.x);
+  const std::vector<double> fell = space.ToUnit({25.0, 0.566, 0.0104});
+  const std::vector<double> walked = space.ToUnit({25.0, 0.739, 0.0});
+  double from_fell = 0.0, from_walked = 0.0;
+  for (size_t i = 0; i < 3; ++i) {
+    from_fell = std::max(from_fell, std::abs(u[i] - fell[i]));
+    from_walked = std::max(from_walked, std::abs(u[i] - walked[i]));
+  }
+  EXPECT_GT(from_fell, 0.1) << "K_d " << r.x[0] << " K " << r.x[1] << " B_d " << r.x[2];
+  EXPECT_LT(from_walked, 0.02) << "K_d " << r.x[0] << " K " << r.x[1] << " B_d " << r.x[2];
 }
 
 }  // namespace
