@@ -125,10 +125,11 @@ TEST(SearchRegressionTest, ReturnedPointNeverFallsUnderSmoothNoise) {
 // 0.0104), the minimiser of the diagonal-Hessian quadratic that Schwarz's
 // criterion preferred, fell on 1 of 3 (cost 36.3 against TC 3.00, AC20
 // 3.06); the full quadratic's (25, 0.739, 0) fell on none and beat TC and
-// AC10/15/20 (2.83 against 3.00, 3.22, 3.05, 2.89). The two models disagree
+// AC10/15/20 (2.78 against 3.00, 3.35, 3.28, 3.06). The two models disagree
 // by 0.29 of K's range where the cost is flat within the noise (the
-// diagonal model gains 0.017 ± 0.087 over the quadratic's answer): a
-// richer model's answer is taken only when its gain is significant.
+// diagonal model gains 0.017 ± 0.087 over the quadratic's answer): farther
+// than min_radius from the quadratic's answer, a richer model's is taken
+// only when its gain is significant.
 constexpr double kWalker63Evaluations[][5] = {
     {15, 0.45000000000000001, 0, 3.3250965817927249, 250},
     {10, 0.45000000000000001, 0, 3.5392348108211222, 111.80099028572843},
