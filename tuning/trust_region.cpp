@@ -234,14 +234,22 @@ constexpr double kFinalModelGainZ = 1.645;
 // (63 kN/m, SimulatedTuning, tests/tuning/search_regression_test.cpp) the
 // diagonal model's minimiser lay 0.29 of K's range from the quadratic's,
 // where the cost is flat within the noise (gain 0.017 ± 0.087), and fell
-// on a fresh seed; on the synthetic problems the diagonal model's answers
+// on a fresh seed. Nor is it taken with a fall within kMinGeometryOffset
+// (the models see only the feasible points, and a richer one bends most
+// where they end): at 25 kN/m the diagonal model's minimiser, 0.04 from
+// the quadratic's and 0.09 from a tuning fall, fell on a fresh seed where
+// the quadratic's did not. On the synthetic problems the diagonal model's answers
 // lie within 0.008 of the quadratic's and the cubic's that remove valley2's
 // bias within 0.05 or with gains of 2-6 standard errors (BENCHMARKS.md).
 // Returns why the answer is refused ("" when it is not).
 std::string FinalAnswerRefused(const Vec& center, double radius, double refine_radius,
+                               const std::vector<Vec>& infeasible,
                                const SmoothNlpResult& quadratic_answer,
                                const QuadraticModel& chosen, const SmoothNlpResult& answer) {
   if (InfNorm(answer.u, center) > radius) return "outside the final trust region";
+  for (const Vec& q : infeasible) {
+    if (InfNorm(q, answer.u) <= kMinGeometryOffset) return "a fall within the geometry spread";
+  }
   const double gain = chosen.Value(quadratic_answer.u) - answer.objective;
   const double gain_se = chosen.DifferenceStandardError(quadratic_answer.u, answer.u);
   if (InfNorm(answer.u, quadratic_answer.u) > refine_radius &&
@@ -539,7 +547,7 @@ TrustRegionResult MinimizeNoisyCost(const ParameterSpace& space, const CostFunct
       const SmoothNlpResult alt =
           SolveSubProblem(chosen_sp, constraints, center, seen_lo, seen_hi, infeasible);
       const std::string why =
-          FinalAnswerRefused(center, final_fit_radius, options.min_radius, nlp,
+          FinalAnswerRefused(center, final_fit_radius, options.min_radius, infeasible, nlp,
                              chosen_sp.objective, alt);
       if (why.empty()) {
         nlp = alt;

@@ -16,9 +16,10 @@
 // nearest one. The final model is the quadratic, the diagonal-Hessian
 // quadratic or (when the evaluations pay for its coefficients) the cubic,
 // whichever Schwarz's criterion prefers; a richer model's minimiser is
-// taken only inside the final trust region and within min_radius of the
-// quadratic's, or farther when it predicts the quadratic's answer
-// significantly worse (one-sided 5 %); else the quadratic's.
+// taken only inside the final trust region, with no fall within 0.1 of it,
+// and within min_radius of the quadratic's, or farther when it predicts the
+// quadratic's answer significantly worse (one-sided 5 %); else the
+// quadratic's.
 //
 // All proposals are a deterministic function of the evaluations, so a job
 // resumed from its EvaluationStore asks for the same points and ends at the
