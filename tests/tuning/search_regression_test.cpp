@@ -132,8 +132,8 @@ TEST(SearchRegressionTest, ReturnedPointNeverFallsUnderSmoothNoise) {
 // - 25 kN/m (7 of 30 fell, from K_d ≈ 21.3 on): the diagonal model's
 //   (20.44, 0.304, 0), 0.04 of K's range from the quadratic's and 0.09 from
 //   a tuning fall, fell on a fresh seed (cost 36.0); the quadratic's,
-//   (20.49, 0.328, 0), is the answer of the search before the final model's
-//   choice, which passed SimulatedTuning.
+//   (20.49, 0.328, 0), fell on none and beat TC and AC10/15/20 (2.73
+//   against 3.00, 3.19, 3.09; AC20 fell on a fresh seed, 36.2).
 constexpr double kWalker63Evaluations[][6] = {
     {15, 0.45000000000000001, 0, 3.3250965817927249, 250, 0},
     {10, 0.45000000000000001, 0, 3.5392348108211222, 111.80099028572843, 0},

@@ -104,9 +104,11 @@ TEST_P(SimulatedTuning, TunedBeatsTcAndThePapersAcOnFreshSeeds) {
   fs::remove_all(out);
 }
 
-// Both compliant terrains of the paper (measured: 63 kN/m tuned K_d 25.0,
-// cost 2.83 against TC 3.00, AC10 3.22, AC15 3.05, AC20 2.89; 25 kN/m tuned
-// K_d 25.0, 2.38 against 3.00, 2.89, 2.86, 2.60; ≈ 6 min per terrain).
+// Both compliant terrains of the paper (measured: 63 kN/m tuned (K_d, K,
+// B_d) = (25.0, 0.739, 0), cost 2.78 against TC 3.00, AC10 3.35, AC15 3.28,
+// AC20 3.06; 25 kN/m (20.49, 0.328, 0), 2.73 against 3.00, 3.19, 3.09 and
+// AC20 36.2, which fell on a fresh seed; 10-24 min per terrain on two
+// shared cores).
 INSTANTIATE_TEST_SUITE_P(CompliantTerrains, SimulatedTuning, ::testing::Values("63", "25"),
                          [](const ::testing::TestParamInfo<const char*>& p) {
                            return std::string("k") + p.param + "kN";
