@@ -71,7 +71,7 @@ fi
 if [ "$what" = tuning ] || [ "$what" = both ]; then
   # A new directory each time: evaluations of an earlier walker must not be
   # resumed. REUSE=1 rewrites the text from the newest finished run in OUT.
-  last=$(ls -td "$out"/tune_simulated.*/ 2>/dev/null | head -1)
+  last=$(ls -td "$out"/tune_simulated.*/ 2>/dev/null | head -1 || true)
   if [ -n "${REUSE:-}" ] && [ -n "$last" ] && [ -f "$last/result.json" ] && [ -f "${last%/}.seconds" ]; then
     run=${last%/}
     seconds=$(cat "$run.seconds")
