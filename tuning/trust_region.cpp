@@ -85,13 +85,61 @@ struct SubProblem {
   bool ok = false;
 };
 
+// The final answer's model may add the cubic terms when the evaluations
+// can pay for them: at least this many points per coefficient (the fit is
+// not an interpolation) and this many rollouts (each seed of an evaluation
+// one) per coefficient (its noise averaged), with a ridge on the cubic
+// coefficients that shrinks what the noise leaves undetermined. Without the
+// ridge the cubic fits the noise (BENCHMARKS.md, issue 23): at 3 rollouts
+// per coefficient the 40-rollout answers on valley2 got worse in 5 of the 7
+// streams where it was taken, and with 20 evaluations for 20 coefficients
+// (three variables, no points rule) bowl3's median regret under smooth noise
+// rose 0.0017 → 0.0053 and one answer on cliff3 fell. With the ridge 0.1,
+// 3 rollouts per coefficient: valley2 under smooth noise 0.0037 → 0.0025 at
+// 40 rollouts and 0.0017 → 0.0009 at 80 against ridge 0 at 5 per coefficient.
+constexpr double kCubicPointsPerCoefficient = 1.5;
+constexpr double kCubicRolloutsPerCoefficient = 3.0;
+constexpr double kCubicRidge = 0.1;
+
+// `final_answer`: the objective's model is whichever of the quadratic, the
+// quadratic with a diagonal Hessian and (when the evaluations pay for it)
+// the cubic Schwarz's criterion prefers. The diagonal model spends no
+// coefficients on cross terms the noise hides (5 variables: 10 of 21); a
+// quadratic fitted over the geometry points' spread to a curved valley puts
+// its minimiser off the valley floor by about the curvature times that
+// spread squared (valley2: u1 0.47-0.48 against 0.45), a bias more
+// evaluations do not remove, which the cubic term d1 d0² models. The
+// iterations keep the quadratic: choosing there too made the paths worse
+// (bound3 at 20 rollouts, BENCHMARKS.md).
 SubProblem FitModels(const ParameterSpace& space, const std::vector<Evaluation>& evals,
                      const std::vector<MetricConstraint>& constraints, const Vec& center,
-                     double radius) {
+                     double radius, bool final_answer = false) {
   SubProblem sp;
   Vec values;
   std::vector<Vec> pts = UnitPoints(space, evals, &values);
   sp.ok = sp.objective.Fit(pts, values, center, radius);
+  if (sp.ok && final_answer) {
+    using Terms = QuadraticModel::Terms;
+    QuadraticModel diagonal;
+    if (diagonal.Fit(pts, values, center, radius, 1e-8, Terms::kDiagonal) &&
+        diagonal.information_criterion() < sp.objective.information_criterion()) {
+      sp.objective = diagonal;
+    }
+    const int n = static_cast<int>(center.size());
+    const double coefficients =
+        QuadraticModel::CoefficientCount(n) + QuadraticModel::CubicTermCount(n);
+    size_t rollouts = 0;
+    for (const auto& e : evals) {
+      if (e.ok && !e.infeasible) rollouts += e.seeds.size();
+    }
+    QuadraticModel cubic;
+    if (pts.size() >= kCubicPointsPerCoefficient * coefficients &&
+        rollouts >= kCubicRolloutsPerCoefficient * coefficients &&
+        cubic.Fit(pts, values, center, radius, 1e-8, Terms::kCubic, kCubicRidge) &&
+        cubic.information_criterion() < sp.objective.information_criterion()) {
+      sp.objective = cubic;
+    }
+  }
   for (const auto& c : constraints) {
     QuadraticModel m;
     pts = UnitPoints(space, evals, &values, c.metric);
@@ -170,6 +218,45 @@ double InfNorm(const Vec& a, const Vec& b) {
   double d = 0.0;
   for (size_t i = 0; i < a.size(); ++i) d = std::max(d, std::abs(a[i] - b[i]));
   return d;
+}
+
+// One-sided 5 % test of a richer final model's gain over the quadratic's
+// answer (FinalAnswerRefused).
+constexpr double kFinalModelGainZ = 1.645;
+
+// The final answer of a model richer than the quadratic (the diagonal or
+// the cubic that Schwarz's criterion preferred, FitModels' final_answer) is
+// taken only inside the final trust region around the centre, and only as a
+// refinement of the quadratic's answer, the model every step of the search
+// was judged by: within min_radius of it, or farther when the richer model
+// predicts the quadratic's answer worse than its own by more than
+// kFinalModelGainZ standard errors of that difference. On the walker
+// (63 kN/m, SimulatedTuning, tests/tuning/search_regression_test.cpp) the
+// diagonal model's minimiser lay 0.29 of K's range from the quadratic's,
+// where the cost is flat within the noise (gain 0.017 ± 0.087), and fell
+// on a fresh seed. Nor is it taken with a fall within kMinGeometryOffset
+// (the models see only the feasible points, and a richer one bends most
+// where they end): at 25 kN/m the diagonal model's minimiser, 0.04 from
+// the quadratic's and 0.09 from a tuning fall, fell on a fresh seed where
+// the quadratic's did not. On the synthetic problems the diagonal model's answers
+// lie within 0.008 of the quadratic's and the cubic's that remove valley2's
+// bias within 0.05 or with gains of 2-6 standard errors (BENCHMARKS.md).
+// Returns why the answer is refused ("" when it is not).
+std::string FinalAnswerRefused(const Vec& center, double radius, double refine_radius,
+                               const std::vector<Vec>& infeasible,
+                               const SmoothNlpResult& quadratic_answer,
+                               const QuadraticModel& chosen, const SmoothNlpResult& answer) {
+  if (InfNorm(answer.u, center) > radius) return "outside the final trust region";
+  for (const Vec& q : infeasible) {
+    if (InfNorm(q, answer.u) <= kMinGeometryOffset) return "a fall within the geometry spread";
+  }
+  const double gain = chosen.Value(quadratic_answer.u) - answer.objective;
+  const double gain_se = chosen.DifferenceStandardError(quadratic_answer.u, answer.u);
+  if (InfNorm(answer.u, quadratic_answer.u) > refine_radius &&
+      !(gain > kFinalModelGainZ * gain_se)) {
+    return "farther than min_radius from the quadratic's answer and not significantly better";
+  }
+  return "";
 }
 
 }  // namespace
@@ -447,14 +534,31 @@ TrustRegionResult MinimizeNoisyCost(const ParameterSpace& space, const CostFunct
       seen_hi[i] = std::max(seen_hi[i], u[i]);
     }
   }
-  const SubProblem final_sp = FitModels(space, result.evaluations, constraints, center,
-                                        std::max(radius, options.min_radius));
-  if (final_sp.ok) {
-    const SmoothNlpResult nlp =
-        SolveSubProblem(final_sp, constraints, center, seen_lo, seen_hi, infeasible);
+  const double final_fit_radius = std::max(radius, options.min_radius);
+  const SubProblem quadratic_sp =
+      FitModels(space, result.evaluations, constraints, center, final_fit_radius);
+  if (quadratic_sp.ok) {
+    SmoothNlpResult nlp =
+        SolveSubProblem(quadratic_sp, constraints, center, seen_lo, seen_hi, infeasible);
+    double noise = quadratic_sp.objective.residual_rms();
+    const SubProblem chosen_sp = FitModels(space, result.evaluations, constraints, center,
+                                           final_fit_radius, /*final_answer=*/true);
+    if (chosen_sp.ok && chosen_sp.objective.terms() != QuadraticModel::Terms::kQuadratic) {
+      const SmoothNlpResult alt =
+          SolveSubProblem(chosen_sp, constraints, center, seen_lo, seen_hi, infeasible);
+      const std::string why =
+          FinalAnswerRefused(center, final_fit_radius, options.min_radius, infeasible, nlp,
+                             chosen_sp.objective, alt);
+      if (why.empty()) {
+        nlp = alt;
+        noise = chosen_sp.objective.residual_rms();
+      }
+      result.final_model = why.empty() ? chosen_sp.objective.terms_name() : "quadratic";
+      result.final_model_note = why;
+    }
     result.x = space.FromUnit(nlp.u);
     result.predicted_cost = nlp.objective;
-    result.model_noise = final_sp.objective.residual_rms();
+    result.model_noise = noise;
     result.ipopt_status = nlp.status_text;
     result.ipopt_converged = nlp.converged;
   } else {
