@@ -23,7 +23,7 @@
 // toe-off (generation), and swing.
 //
 //   ankle_energetics [strides] [seed] [--healthy] [--pre-swing]
-//                    [--terminal-swing] [CELL...]
+//                    [--terminal-swing] [--own-belt] [CELL...]
 //     without cells: the person only (figures in sim/README.md).
 #include <algorithm>
 #include <cmath>
@@ -182,28 +182,12 @@ void PrintSummary(const char* name, const AnkleStride& s, double mass_kg) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int strides = argc > 1 ? std::atoi(argv[1]) : 200;
-  const std::uint64_t seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
-  ankletune::examples::CellFlags flags;
-  std::vector<ankletune::examples::Cell> cells;
-  for (int i = 3; i < argc; ++i) {
-    const std::string arg = argv[i];
-    const std::pair<const char*, bool*> table[] = {{"--healthy", &flags.healthy},
-                                                   {"--pre-swing", &flags.pre_swing},
-                                                   {"--terminal-swing", &flags.terminal_swing}};
-    bool* flag = nullptr;
-    for (const auto& f : table) if (arg == f.first) flag = f.second;
-    if (flag) {
-      *flag = true;
-      continue;
-    }
-    const auto colon = arg.find(':');
-    if (colon == std::string::npos) {
-      std::fprintf(stderr, "ankle_energetics: cell '%s' is not CONTROLLER:TERRAIN\n", arg.c_str());
-      return 2;
-    }
-    cells.push_back({arg.substr(0, colon), arg.substr(colon + 1)});
-  }
+  ankletune::examples::CellArgs args;
+  if (!ankletune::examples::ParseCellArgs(argc, argv, "ankle_energetics", {}, false, &args)) return 2;
+  const int strides = args.strides;
+  const std::uint64_t seed = args.seed;
+  const auto& flags = args.flags;
+  const auto& cells = args.cells;
   AnkleStride person;
   bool read = false;
   try {

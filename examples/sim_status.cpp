@@ -38,36 +38,13 @@ using ankletune::sim::SimulationConfig;
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int strides = argc > 1 ? std::atoi(argv[1]) : 200;
-  const std::uint64_t seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
-  std::vector<Cell> cells;
-  CellFlags cell_flags;
   bool curves = false;
-  for (int i = 3; i < argc; ++i) {
-    const std::string arg = argv[i];
-    const std::pair<const char*, bool*> flags[] = {
-        {"--healthy", &cell_flags.healthy}, {"--pre-swing", &cell_flags.pre_swing},
-        {"--terminal-swing", &cell_flags.terminal_swing}, {"--own-belt", &cell_flags.own_belt},
-        {"--curves", &curves}};
-    bool* flag = nullptr;
-    for (const auto& f : flags) {
-      if (arg == f.first) flag = f.second;
-    }
-    if (flag) {
-      *flag = true;
-      continue;
-    }
-    const auto colon = arg.find(':');
-    if (colon == std::string::npos) {
-      std::fprintf(stderr, "sim_status: cell '%s' is not CONTROLLER:TERRAIN\n", arg.c_str());
-      return 2;
-    }
-    cells.push_back({arg.substr(0, colon), arg.substr(colon + 1)});
-  }
-  if (cells.empty()) {
-    for (const char* terrain : {"rigid", "63", "25"})
-      for (const char* controller : {"TC", "AC10", "AC15", "AC20"}) cells.push_back({controller, terrain});
-  }
+  ankletune::examples::CellArgs args;
+  if (!ankletune::examples::ParseCellArgs(argc, argv, "sim_status", {{"--curves", &curves}}, true, &args)) return 2;
+  const int strides = args.strides;
+  const std::uint64_t seed = args.seed;
+  const std::vector<Cell>& cells = args.cells;
+  const CellFlags& cell_flags = args.flags;
   std::printf(
       "| cell | fell | strides | speed m/s | stride s | sink L/R (W/k) | unloaded | > 1.5 BW | crossing | "
       "vGRF peak/valley/peak BW | work J | work J/kg | peak ankle W | peak motor W | CoM mm | "
