@@ -10,6 +10,10 @@
 #
 #   nice -n 19 bench/eight_seed_tuning.sh build/app/ankletune OUT [-j N | mpirun]
 set -euo pipefail
+if [ $# -lt 2 ] || [ ! -x "$1" ]; then
+  echo "usage: bench/eight_seed_tuning.sh ANKLETUNE OUT [-j N | mpirun [RANKS]] (ANKLETUNE: an executable, got '${1:-}')" >&2
+  exit 2
+fi
 bin=$(readlink -f "$1"); out=$2; shift 2
 here=$(cd "$(dirname "$0")" && pwd)
 mkdir -p "$out"
